@@ -1,0 +1,72 @@
+//! `M = L D Lᵀ` and solves with it: `M⁻¹` and `M⁻¹ b`, in place.
+
+use super::{check, crba};
+use crate::model::{Error, Model};
+use crate::{Data, Real};
+use nalgebra::{DMatrix, DVector};
+
+/// Factors the mass matrix in `data` into `data.ldlt` (`D` on the diagonal,
+/// unit-lower `L` below it): `D_j = M_jj − Σ_k L_jk² D_k`,
+/// `L_ij = (M_ij − Σ_k L_ik L_jk D_k) / D_j`.
+fn factor<T: Real>(data: &mut Data<T>) {
+    let n = data.mass_matrix.nrows();
+    let (m, f) = (&data.mass_matrix, &mut data.ldlt);
+    for j in 0..n {
+        let mut d = m[(j, j)];
+        for k in 0..j {
+            d -= f[(j, k)] * f[(j, k)] * f[(k, k)];
+        }
+        f[(j, j)] = d;
+        for i in j + 1..n {
+            let mut l = m[(i, j)];
+            for k in 0..j {
+                l -= f[(i, k)] * f[(j, k)] * f[(k, k)];
+            }
+            f[(i, j)] = l / d;
+        }
+    }
+}
+
+/// Overwrites `x` with `(L D Lᵀ)⁻¹ x`.
+fn solve_in_place<T: Real>(f: &DMatrix<T>, x: &mut [T]) {
+    let n = x.len();
+    for i in 0..n {
+        for k in 0..i {
+            let lx = f[(i, k)] * x[k];
+            x[i] -= lx;
+        }
+    }
+    for i in 0..n {
+        x[i] = x[i] / f[(i, i)];
+    }
+    for i in (0..n).rev() {
+        for k in i + 1..n {
+            let lx = f[(k, i)] * x[k];
+            x[i] -= lx;
+        }
+    }
+}
+
+/// `M(q)⁻¹`.
+pub fn mass_matrix_inverse<'d, T: Real>(model: &Model, data: &'d mut Data<T>, q: &[T]) -> Result<&'d DMatrix<T>, Error> {
+    crba(model, data, q)?;
+    factor(data);
+    let n = model.dof();
+    for j in 0..n {
+        let mut col = data.minv.column_mut(j);
+        col.fill(T::zero());
+        col[j] = T::one();
+        solve_in_place(&data.ldlt, col.as_mut_slice());
+    }
+    Ok(&data.minv)
+}
+
+/// `M(q)⁻¹ b`, into `data.qdd`.
+pub fn solve_mass_matrix<'d, T: Real>(model: &Model, data: &'d mut Data<T>, q: &[T], b: &[T]) -> Result<&'d DVector<T>, Error> {
+    check(model, "b", b)?;
+    crba(model, data, q)?;
+    factor(data);
+    data.qdd.as_mut_slice().copy_from_slice(b);
+    solve_in_place(&data.ldlt, data.qdd.as_mut_slice());
+    Ok(&data.qdd)
+}

@@ -1,0 +1,117 @@
+//! The generic engine: kinematics and dynamics of any [`Model`], over any [`Real`].
+//!
+//! Each function takes the model, the scratch [`Data`] and the joint state
+//! (slices in joint order), writes its result into `data`, and returns a view
+//! of it. A state of the wrong size is an `Err`; nothing allocates.
+
+mod aba;
+mod coriolis;
+mod crba;
+mod energy;
+mod jacobian;
+mod kinematics;
+mod ldlt;
+mod rnea;
+
+pub use aba::aba;
+pub use coriolis::coriolis_matrix;
+pub use crba::crba;
+pub use energy::{kinetic_energy, potential_energy};
+pub use jacobian::{frame_jacobian, frame_jacobian_dot_times_qd};
+pub use kinematics::{forward_kinematics, frame_pose};
+pub use ldlt::{mass_matrix_inverse, solve_mass_matrix};
+pub use rnea::{gravity, nonlinear_effects, rnea};
+
+use crate::model::{Error, Joint, Model, Problem};
+use crate::spatial::{Force, Motion};
+use crate::{Data, Real};
+
+/// `Ok` when `x` has one entry per degree of freedom.
+pub(crate) fn check<T>(model: &Model, what: &'static str, x: &[T]) -> Result<(), Error> {
+    if x.len() == model.dof() {
+        Ok(())
+    } else {
+        Err(Problem::Dimension { what, expected: model.dof(), got: x.len() }.into())
+    }
+}
+
+/// The joint's motion subspace `S` (its axis as a unit motion) in its frame.
+pub(crate) fn subspace<T: Real>(joint: &Joint) -> Motion<T> {
+    let axis = crate::spatial::vector(&joint.axis);
+    if joint.kind.is_rotational() {
+        Motion { ang: axis, lin: nalgebra::Vector3::zeros() }
+    } else {
+        Motion { ang: nalgebra::Vector3::zeros(), lin: axis }
+    }
+}
+
+/// `S q̇`: the joint's velocity for rate `qd`.
+pub(crate) fn joint_velocity<T: Real>(joint: &Joint, qd: T) -> Motion<T> {
+    let s = subspace::<T>(joint);
+    Motion { ang: s.ang * qd, lin: s.lin * qd }
+}
+
+/// `Sᵀ f`: the part of a force the joint transmits (a torque or a force).
+pub(crate) fn joint_effort<T: Real>(joint: &Joint, f: &Force<T>) -> T {
+    let a = &joint.axis;
+    let g = if joint.kind.is_rotational() { &f.ang } else { &f.lin };
+    T::combination(&[(a.x, g.x), (a.y, g.y), (a.z, g.z)], 0.0)
+}
+
+/// Joint placements and poses (`ˡⁱMᵢ`, `⁰Mᵢ`) at `q`.
+pub(crate) fn placements<T: Real>(model: &Model, data: &mut Data<T>, q: &[T]) -> Result<(), Error> {
+    check(model, "q", q)?;
+    for (i, joint) in model.joints.iter().enumerate() {
+        let local = joint.transform(q[i]);
+        data.joint_poses[i] = match joint.parent {
+            Some(p) => data.joint_poses[p].compose(&local),
+            None => local,
+        };
+        data.local[i] = local;
+    }
+    Ok(())
+}
+
+/// Velocities and accelerations of every joint frame (after `placements`):
+/// `vᵢ = ˡⁱXᵢ⁻¹ v_λ + S q̇ᵢ`, `aᵢ = ˡⁱXᵢ⁻¹ a_λ + S q̈ᵢ + vᵢ × S q̇ᵢ`, from the
+/// base acceleration `a₀` (`−g` to include gravity). `None` stands for zero rates.
+pub(crate) fn motions<T: Real>(
+    model: &Model,
+    data: &mut Data<T>,
+    qd: Option<&[T]>,
+    qdd: Option<&[T]>,
+    a0: Motion<T>,
+) -> Result<(), Error> {
+    if let Some(qd) = qd {
+        check(model, "qd", qd)?;
+    }
+    if let Some(qdd) = qdd {
+        check(model, "qdd", qdd)?;
+    }
+    for (i, joint) in model.joints.iter().enumerate() {
+        let x = &data.local[i];
+        let (v_parent, a_parent) = match joint.parent {
+            Some(p) => (x.inv_act_motion(&data.v[p]), x.inv_act_motion(&data.a[p])),
+            None => (Motion::zero(), x.inv_act_motion(&a0)),
+        };
+        let (v, mut a) = match qd {
+            Some(qd) => {
+                let vj = joint_velocity(joint, qd[i]);
+                let v = v_parent + vj;
+                (v, a_parent + v.cross(&vj))
+            }
+            None => (v_parent, a_parent),
+        };
+        if let Some(qdd) = qdd {
+            a = a + joint_velocity(joint, qdd[i]);
+        }
+        data.v[i] = v;
+        data.a[i] = a;
+    }
+    Ok(())
+}
+
+/// The base acceleration that stands for gravity: `a₀ = [0; −g]`.
+pub(crate) fn gravity_acceleration<T: Real>(model: &Model) -> Motion<T> {
+    Motion { ang: nalgebra::Vector3::zeros(), lin: -crate::spatial::vector::<T>(&model.gravity) }
+}

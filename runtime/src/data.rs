@@ -1,0 +1,92 @@
+//! Per-call scratch of the algorithms, created once per model (Pinocchio's `Data`).
+
+use crate::model::Model;
+use crate::spatial::{Force, Inertia, Motion, Transform};
+use crate::Real;
+use nalgebra::{DMatrix, DVector, Matrix6, Matrix6xX};
+
+/// Everything the algorithms compute, sized for one model: after `Data::new`
+/// no algorithm allocates.
+#[derive(Clone, Debug)]
+pub struct Data<T: Real> {
+    /// Pose of each joint frame in its parent's frame, `ˡⁱMᵢ(q)`.
+    pub local: Vec<Transform<T>>,
+    /// Pose of each joint frame in the base frame, `⁰Mᵢ(q)`.
+    pub joint_poses: Vec<Transform<T>>,
+    /// Pose of each frame in the base frame.
+    pub frame_poses: Vec<Transform<T>>,
+    /// Spatial velocity of each joint frame, in that frame.
+    pub v: Vec<Motion<T>>,
+    /// Spatial acceleration of each joint frame, in that frame.
+    pub a: Vec<Motion<T>>,
+    /// Spatial force transmitted by each joint, in its frame.
+    pub f: Vec<Force<T>>,
+    /// Composite inertia of each subtree, in the joint frame (CRBA).
+    pub composite: Vec<Inertia<T>>,
+    /// Articulated-body inertia of each subtree (ABA).
+    pub articulated: Vec<Matrix6<T>>,
+    /// Articulated bias force of each subtree (ABA).
+    pub bias: Vec<Force<T>>,
+    /// `IA S`, `Sᵀ IA S` and `τ − Sᵀ pA` of each joint (ABA).
+    pub(crate) aba_u: Vec<Motion<T>>,
+    pub(crate) aba_d: Vec<T>,
+    pub(crate) aba_tau: Vec<T>,
+    /// Joint motion axes, their time derivatives, composite inertias and
+    /// Coriolis body matrices in the base frame (Coriolis matrix).
+    pub(crate) world_axis: Vec<Motion<T>>,
+    pub(crate) world_axis_dot: Vec<Motion<T>>,
+    pub(crate) world_inertia: Vec<Matrix6<T>>,
+    pub(crate) world_coriolis: Vec<Matrix6<T>>,
+    /// Joint torques (RNEA, gravity).
+    pub tau: DVector<T>,
+    /// Joint accelerations (ABA, `M⁻¹` solves).
+    pub qdd: DVector<T>,
+    /// The joint-space inertia matrix `M(q)` (CRBA).
+    pub mass_matrix: DMatrix<T>,
+    /// The `L D Lᵀ` factors of `M`: `D` on the diagonal, `L` below.
+    pub ldlt: DMatrix<T>,
+    /// `M(q)⁻¹`.
+    pub minv: DMatrix<T>,
+    /// The Coriolis matrix `C(q, q̇)`.
+    pub coriolis: DMatrix<T>,
+    /// The Jacobian of the last frame asked for: rows linear, then angular.
+    pub jacobian: Matrix6xX<T>,
+}
+
+impl<T: Real> Data<T> {
+    pub fn new(model: &Model) -> Self {
+        let n = model.dof();
+        Data {
+            local: vec![Transform::identity(); n],
+            joint_poses: vec![Transform::identity(); n],
+            frame_poses: vec![Transform::identity(); model.frames.len()],
+            v: vec![Motion::zero(); n],
+            a: vec![Motion::zero(); n],
+            f: vec![Force::zero(); n],
+            composite: vec![Inertia::zero(); n],
+            articulated: vec![Matrix6::zeros(); n],
+            bias: vec![Force::zero(); n],
+            aba_u: vec![Motion::zero(); n],
+            aba_d: vec![T::zero(); n],
+            aba_tau: vec![T::zero(); n],
+            world_axis: vec![Motion::zero(); n],
+            world_axis_dot: vec![Motion::zero(); n],
+            world_inertia: vec![Matrix6::zeros(); n],
+            world_coriolis: vec![Matrix6::zeros(); n],
+            tau: DVector::zeros(n),
+            qdd: DVector::zeros(n),
+            mass_matrix: DMatrix::zeros(n, n),
+            ldlt: DMatrix::zeros(n, n),
+            minv: DMatrix::zeros(n, n),
+            coriolis: DMatrix::zeros(n, n),
+            jacobian: Matrix6xX::zeros(n),
+        }
+    }
+}
+
+impl Model {
+    /// Scratch for the `f64` engine.
+    pub fn data(&self) -> Data<f64> {
+        Data::new(self)
+    }
+}

@@ -1,0 +1,349 @@
+//! Denavit–Hartenberg tables: built inline or read from TOML.
+//!
+//! Standard (distal) convention: `A_i = Rz(θ_i) Tz(d_i) Tx(a_i) Rx(α_i)`; joint
+//! `i` moves about (along) `z_{i-1}` and link `i` is fixed to frame `{i}`.
+//! Modified (proximal, Craig) convention: `A_i = Rx(α_{i-1}) Tx(a_{i-1}) Rz(θ_i) Tz(d_i)`,
+//! the row of joint `i` holding `a_{i-1}, α_{i-1}`; joint `i` moves about `z_i`.
+//! Revolute: `θ_i = q_i + θ_offset`, `d_i = d`; prismatic: `θ_i = θ_offset`,
+//! `d_i = q_i + d`. Each link's mass, centre of mass and inertia (about the
+//! centre of mass, axes of frame `{i}`) are given in DH frame `{i}`.
+//!
+//! The TOML format (every key required except `tool`):
+//! ```toml
+//! name = "puma560"
+//! convention = "standard_dh"        # or "modified_dh"
+//! gravity = [0.0, 0.0, -9.81]       # base frame {0}
+//! tip_frame = "link6"               # "link<n>", or the tool frame's name
+//! # tool = { xyz = [0, 0, 0.1], rpy = [0, 0, 0] }  # T_tip = T_n Trans(xyz) Rz(yaw) Ry(pitch) Rx(roll)
+//!
+//! [[joint]]
+//! name = "joint1"
+//! type = "revolute"                 # or "prismatic"
+//! a = 0.0
+//! alpha = 1.5707963267948966
+//! d = 0.0
+//! theta_offset = 0.0
+//! qlim = [-2.79, 2.79]
+//! mass = 0.0
+//! com = [0.0, 0.0, 0.0]
+//! inertia = { ixx = 0.0, iyy = 0.35, izz = 0.0, ixy = 0.0, ixz = 0.0, iyz = 0.0 }
+//! ```
+//! The model has frames `link0` (the base, DH frame `{0}`), `link1`..`link<n>`
+//! and, with a tool, the tip frame.
+
+use super::{Error, JointKind, Limits, Model, ModelBuilder, Problem};
+use crate::spatial::Transform;
+use nalgebra::{Matrix3, Vector3};
+use serde::Deserialize;
+use std::path::Path;
+
+/// Which DH convention a table follows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+pub enum Convention {
+    /// Distal: `A_i = Rz(θ_i) Tz(d_i) Tx(a_i) Rx(α_i)`.
+    #[serde(rename = "standard_dh")]
+    Standard,
+    /// Proximal (Craig): `A_i = Rx(α_{i-1}) Tx(a_{i-1}) Rz(θ_i) Tz(d_i)`.
+    #[serde(rename = "modified_dh")]
+    Modified,
+}
+
+/// One row of a DH table and the link it moves.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DhJoint {
+    pub name: Option<String>,
+    /// `Revolute` or `Prismatic`.
+    pub kind: JointKind,
+    pub a: f64,
+    pub alpha: f64,
+    pub d: f64,
+    pub theta_offset: f64,
+    /// `[lower, upper]`; a revolute joint without them is continuous.
+    pub qlim: Option<[f64; 2]>,
+    pub mass: f64,
+    /// Centre of mass in frame `{i}`.
+    pub com: [f64; 3],
+    /// Inertia about the centre of mass, axes of frame `{i}`.
+    pub inertia: Matrix3<f64>,
+}
+
+impl DhJoint {
+    /// A massless revolute joint with parameters `a, α, d`.
+    pub fn revolute(a: f64, alpha: f64, d: f64) -> Self {
+        DhJoint {
+            name: None,
+            kind: JointKind::Revolute,
+            a,
+            alpha,
+            d,
+            theta_offset: 0.0,
+            qlim: None,
+            mass: 0.0,
+            com: [0.0; 3],
+            inertia: Matrix3::zeros(),
+        }
+    }
+
+    /// A massless prismatic joint with parameters `a, α, θ_offset`.
+    pub fn prismatic(a: f64, alpha: f64, theta_offset: f64) -> Self {
+        DhJoint { kind: JointKind::Prismatic, theta_offset, ..Self::revolute(a, alpha, 0.0) }
+    }
+
+    pub fn name(mut self, name: &str) -> Self {
+        self.name = Some(name.into());
+        self
+    }
+
+    pub fn theta_offset(mut self, offset: f64) -> Self {
+        self.theta_offset = offset;
+        self
+    }
+
+    /// The `d` offset (of `q` for a prismatic joint).
+    pub fn d(mut self, d: f64) -> Self {
+        self.d = d;
+        self
+    }
+
+    pub fn limits(mut self, lower: f64, upper: f64) -> Self {
+        self.qlim = Some([lower, upper]);
+        self
+    }
+
+    /// The link's mass, centre of mass and inertia about it, in frame `{i}`.
+    pub fn body(mut self, mass: f64, com: [f64; 3], inertia: Matrix3<f64>) -> Self {
+        self.mass = mass;
+        self.com = com;
+        self.inertia = inertia;
+        self
+    }
+}
+
+/// A DH table: the inline way to describe a serial robot.
+///
+/// ```
+/// use articulate_runtime::model::dh::{DhJoint, DhTable};
+/// use nalgebra::Matrix3;
+/// let rod = |m: f64, l: f64| Matrix3::from_diagonal(&[0.0, m * l * l / 12.0, m * l * l / 12.0].into());
+/// let model = DhTable::standard("planar2r")
+///     .gravity([0.0, -9.81, 0.0])
+///     .joint(DhJoint::revolute(1.0, 0.0, 0.0).body(1.2, [-0.5, 0.0, 0.0], rod(1.2, 1.0)))
+///     .joint(DhJoint::revolute(0.8, 0.0, 0.0).body(0.9, [-0.4, 0.0, 0.0], rod(0.9, 0.8)))
+///     .build()
+///     .unwrap();
+/// assert_eq!(model.dof(), 2);
+/// assert_eq!(model.tip_frame().name, "link2");
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct DhTable {
+    pub name: String,
+    pub convention: Convention,
+    pub gravity: [f64; 3],
+    pub joints: Vec<DhJoint>,
+    /// The tip frame's pose in frame `{n}`, and its name.
+    pub tool: Option<(String, Transform<f64>)>,
+}
+
+impl DhTable {
+    /// An empty standard-DH table, gravity `(0, 0, −9.81)`.
+    pub fn standard(name: &str) -> Self {
+        DhTable { name: name.into(), convention: Convention::Standard, gravity: [0.0, 0.0, -9.81], joints: vec![], tool: None }
+    }
+
+    /// An empty modified-DH table, gravity `(0, 0, −9.81)`.
+    pub fn modified(name: &str) -> Self {
+        DhTable { convention: Convention::Modified, ..Self::standard(name) }
+    }
+
+    pub fn gravity(mut self, g: [f64; 3]) -> Self {
+        self.gravity = g;
+        self
+    }
+
+    pub fn joint(mut self, j: DhJoint) -> Self {
+        self.joints.push(j);
+        self
+    }
+
+    /// A tip frame `name` at `Trans(xyz) Rz(yaw) Ry(pitch) Rx(roll)` in frame `{n}`.
+    pub fn tool(mut self, name: &str, xyz: [f64; 3], rpy: [f64; 3]) -> Self {
+        self.tool = Some((name.into(), Transform::from_xyz_rpy(xyz, rpy)));
+        self
+    }
+
+    /// The model of this table.
+    pub fn build(&self) -> Result<Model, Problem> {
+        let mut b = ModelBuilder::new(&self.name, "link0", Vector3::from(self.gravity));
+        let mut link_in_joint = Transform::identity(); // frame {i-1} in joint frame i-1
+        for (i, row) in self.joints.iter().enumerate() {
+            let n = i + 1;
+            let name = row.name.clone().unwrap_or_else(|| format!("joint{n}"));
+            let at = |what: &str, x: f64| {
+                if x.is_finite() {
+                    Ok(x)
+                } else {
+                    Err(Problem::NonFinite { what: format!("`{what}` of DH row {n} (joint `{name}`)") })
+                }
+            };
+            let (a, alpha, d, offset) = (at("a", row.a)?, at("alpha", row.alpha)?, at("d", row.d)?, at("theta_offset", row.theta_offset)?);
+            let prismatic = match row.kind {
+                JointKind::Prismatic => true,
+                JointKind::Revolute | JointKind::Continuous => false,
+            };
+            let tz = Transform::translation(Vector3::new(0.0, 0.0, d));
+            let (placement, link) = match self.convention {
+                Convention::Standard => {
+                    let rz = link_in_joint.compose(&Transform::rot_z(offset));
+                    let tail = Transform::translation(Vector3::new(a, 0.0, 0.0)).compose(&Transform::rot_x(alpha));
+                    if prismatic {
+                        (rz.compose(&tz), tail)
+                    } else {
+                        (rz, tz.compose(&tail))
+                    }
+                }
+                Convention::Modified => {
+                    let head = Transform::rot_x(alpha).compose(&Transform::translation(Vector3::new(a, 0.0, 0.0)));
+                    (head.compose(&Transform::rot_z(offset)).compose(&tz), Transform::identity())
+                }
+            };
+            let limits = match row.qlim {
+                Some([lower, upper]) => {
+                    at("qlim", lower)?;
+                    at("qlim", upper)?;
+                    if lower > upper {
+                        return Err(Problem::Dh(format!("DH row {n} (joint `{name}`): qlim [{lower}, {upper}] has lower > upper")));
+                    }
+                    Some(Limits { lower, upper, velocity: None, effort: None })
+                }
+                None => None,
+            };
+            let kind = match (prismatic, limits) {
+                (true, _) => JointKind::Prismatic,
+                (false, Some(_)) => JointKind::Revolute,
+                (false, None) => JointKind::Continuous,
+            };
+            let parent = i.checked_sub(1);
+            let j = b.add_joint(&name, kind, Vector3::z(), parent, placement, limits)?;
+            let link_name = format!("link{n}");
+            b.add_body(&link_name, Some(j), &link, row.mass, Vector3::from(row.com), row.inertia)?;
+            b.add_frame(&link_name, Some(j), link)?;
+            link_in_joint = link;
+        }
+        if let Some((name, tool)) = &self.tool {
+            if self.joints.is_empty() {
+                return Err(Problem::NoDof);
+            }
+            b.add_frame(name, Some(self.joints.len() - 1), link_in_joint.compose(tool))?;
+        }
+        b.build()
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TomlTable {
+    name: String,
+    convention: Convention,
+    gravity: [f64; 3],
+    tip_frame: String,
+    tool: Option<TomlTool>,
+    joint: Vec<TomlJoint>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TomlTool {
+    xyz: [f64; 3],
+    rpy: [f64; 3],
+}
+
+#[derive(Deserialize, Clone, Copy)]
+#[serde(rename_all = "lowercase")]
+enum TomlJointType {
+    Revolute,
+    Prismatic,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TomlJoint {
+    name: String,
+    #[serde(rename = "type")]
+    kind: TomlJointType,
+    a: f64,
+    alpha: f64,
+    d: f64,
+    theta_offset: f64,
+    qlim: [f64; 2],
+    mass: f64,
+    com: [f64; 3],
+    inertia: TomlInertia,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TomlInertia {
+    ixx: f64,
+    iyy: f64,
+    izz: f64,
+    ixy: f64,
+    ixz: f64,
+    iyz: f64,
+}
+
+/// The table in a TOML text.
+pub fn parse_toml(text: &str) -> Result<DhTable, Problem> {
+    let t: TomlTable = toml::from_str(text).map_err(|e| Problem::Parse(format!("invalid DH table: {e}")))?;
+    let n = t.joint.len();
+    let last = format!("link{n}");
+    let tool = match t.tool {
+        Some(tool) => {
+            if (1..=n).any(|i| t.tip_frame == format!("link{i}")) {
+                return Err(Problem::Dh(format!(
+                    "tip_frame `{}` names a DH frame, but a tool is given: name the tool frame",
+                    t.tip_frame
+                )));
+            }
+            Some((t.tip_frame, Transform::from_xyz_rpy(tool.xyz, tool.rpy)))
+        }
+        None if t.tip_frame == last => None,
+        None => {
+            return Err(Problem::Dh(format!("tip_frame `{}` must be `{last}` (DH frame {{{n}}}) when there is no tool", t.tip_frame)))
+        }
+    };
+    let joints = t
+        .joint
+        .into_iter()
+        .map(|j| {
+            let i = &j.inertia;
+            DhJoint {
+                name: Some(j.name),
+                kind: match j.kind {
+                    TomlJointType::Revolute => JointKind::Revolute,
+                    TomlJointType::Prismatic => JointKind::Prismatic,
+                },
+                a: j.a,
+                alpha: j.alpha,
+                d: j.d,
+                theta_offset: j.theta_offset,
+                qlim: Some(j.qlim),
+                mass: j.mass,
+                com: j.com,
+                inertia: Matrix3::new(i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz),
+            }
+        })
+        .collect();
+    Ok(DhTable { name: t.name, convention: t.convention, gravity: t.gravity, joints, tool })
+}
+
+/// Reads a DH TOML file into a model.
+pub fn load_file(path: &Path) -> Result<Model, Error> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Error::new(Problem::Io { path: path.display().to_string(), message: e.to_string() }))?;
+    load_str(&text).map_err(|e| e.in_file(path))
+}
+
+/// Reads a DH TOML text into a model.
+pub fn load_str(text: &str) -> Result<Model, Error> {
+    Ok(parse_toml(text)?.build()?)
+}

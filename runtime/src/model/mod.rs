@@ -1,0 +1,319 @@
+//! The robot model: a kinematic tree of moving joints, the bodies they carry,
+//! and named frames. Immutable once built; per-call scratch lives in [`crate::Data`].
+//!
+//! Joints are numbered in depth-first order of the tree (the URDF's order), and
+//! every joint-space vector and matrix follows that order. Joint `i` carries
+//! one body whose inertia (the link behind the joint plus everything rigidly
+//! attached to it through fixed or locked joints) is expressed in the joint frame.
+
+mod check;
+pub mod dh;
+mod error;
+pub mod urdf;
+
+pub use check::INERTIA_TOLERANCE;
+pub use error::{Error, Problem, Warning};
+
+use crate::spatial::{axis_rotation, vector, Inertia, Transform};
+use crate::Real;
+use nalgebra::{Matrix3, Vector3};
+
+/// What a joint does.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JointKind {
+    /// Rotates about its axis, between limits.
+    Revolute,
+    /// Rotates about its axis without limits.
+    Continuous,
+    /// Slides along its axis.
+    Prismatic,
+}
+
+impl JointKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            JointKind::Revolute => "revolute",
+            JointKind::Continuous => "continuous",
+            JointKind::Prismatic => "prismatic",
+        }
+    }
+
+    /// Rotational (revolute or continuous)?
+    pub fn is_rotational(self) -> bool {
+        self != JointKind::Prismatic
+    }
+
+    /// The joint's motion at position `q` about (along) the unit `axis`:
+    /// `(R(axis, q), 0)` or `(1, q axis)`.
+    pub fn motion<T: Real>(self, axis: &Vector3<f64>, q: T) -> Transform<T> {
+        if self.is_rotational() {
+            let (s, c) = q.sin_cos();
+            Transform::new(axis_rotation(axis, s, c), Vector3::zeros())
+        } else {
+            Transform::new(Matrix3::identity(), vector::<T>(axis) * q)
+        }
+    }
+}
+
+/// Joint limits, in rad (m) and rad/s (m/s), N m (N).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Limits {
+    pub lower: f64,
+    pub upper: f64,
+    /// Maximum speed, when given.
+    pub velocity: Option<f64>,
+    /// Maximum effort, when given.
+    pub effort: Option<f64>,
+}
+
+/// One moving joint and the body it carries.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Joint {
+    pub name: String,
+    pub kind: JointKind,
+    /// The unit axis in the joint frame.
+    pub axis: Vector3<f64>,
+    /// The moving joint this one hangs from (`None`: the base).
+    pub parent: Option<usize>,
+    /// The joint frame's pose in the parent joint's frame at `q = 0`.
+    pub placement: Transform<f64>,
+    pub limits: Option<Limits>,
+    /// The inertia the joint moves, in the joint frame.
+    pub inertia: Inertia<f64>,
+}
+
+impl Joint {
+    /// The pose of the joint frame in its parent joint's frame at position `q`.
+    pub fn transform<T: Real>(&self, q: T) -> Transform<T> {
+        Transform::from_f64(&self.placement).compose(&self.kind.motion(&self.axis, q))
+    }
+}
+
+/// A named frame, rigidly attached to a joint (or to the base).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Frame {
+    pub name: String,
+    /// The joint it moves with (`None`: fixed to the base).
+    pub joint: Option<usize>,
+    /// Its pose in that joint's frame (or in the base frame).
+    pub placement: Transform<f64>,
+}
+
+/// A robot model: joints in depth-first order, frames, gravity.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Model {
+    pub name: String,
+    pub joints: Vec<Joint>,
+    pub frames: Vec<Frame>,
+    /// Gravity in the base frame, m/s².
+    pub gravity: Vector3<f64>,
+    /// The frame the tools call the tip (the end effector).
+    pub tip: usize,
+    /// What the loader noticed but accepted.
+    pub warnings: Vec<Warning>,
+}
+
+impl Model {
+    /// Number of degrees of freedom.
+    pub fn dof(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// The base frame (the first frame, fixed to the world).
+    pub fn base_frame(&self) -> &Frame {
+        &self.frames[0]
+    }
+
+    /// The tip frame.
+    pub fn tip_frame(&self) -> &Frame {
+        &self.frames[self.tip]
+    }
+
+    /// The index of the frame called `name`.
+    pub fn frame_id(&self, name: &str) -> Option<usize> {
+        self.frames.iter().position(|f| f.name == name)
+    }
+
+    /// The index of the joint called `name`.
+    pub fn joint_id(&self, name: &str) -> Option<usize> {
+        self.joints.iter().position(|j| j.name == name)
+    }
+
+    /// Joint names in joint order.
+    pub fn joint_names(&self) -> impl Iterator<Item = &str> {
+        self.joints.iter().map(|j| j.name.as_str())
+    }
+
+    /// Total mass moved by the joints (the fixed base excluded).
+    pub fn total_mass(&self) -> f64 {
+        self.joints.iter().map(|j| j.inertia.mass).sum()
+    }
+
+    /// Is joint `ancestor` on the path from joint `j` to the base (or `j` itself)?
+    pub fn supports(&self, ancestor: usize, mut j: usize) -> bool {
+        loop {
+            if j == ancestor {
+                return true;
+            }
+            match self.joints[j].parent {
+                Some(p) => j = p,
+                None => return false,
+            }
+        }
+    }
+
+    /// Reads a URDF file (whole tree, or the chain chosen by `options`).
+    pub fn from_urdf_file(path: impl AsRef<std::path::Path>, options: &urdf::UrdfOptions) -> Result<Model, Error> {
+        urdf::load_file(path.as_ref(), options)
+    }
+
+    /// Reads a DH table from a TOML file (format: `dh` module docs).
+    pub fn from_dh_file(path: impl AsRef<std::path::Path>) -> Result<Model, Error> {
+        dh::load_file(path.as_ref())
+    }
+
+    /// Reads a URDF or a DH TOML file, by extension.
+    pub fn from_file(path: impl AsRef<std::path::Path>, options: &urdf::UrdfOptions) -> Result<Model, Error> {
+        let path = path.as_ref();
+        match path.extension().and_then(|e| e.to_str()) {
+            Some("toml") => {
+                if options.root.is_some() || options.tip.is_some() || !options.lock.is_empty() {
+                    return Err(Error::new(Problem::Option("root, tip and lock apply to URDF files only".into())).in_file(path));
+                }
+                Self::from_dh_file(path)
+            }
+            _ => Self::from_urdf_file(path, options),
+        }
+    }
+}
+
+/// Builds a [`Model`] one joint and frame at a time; `build` validates the whole.
+#[derive(Clone, Debug)]
+pub struct ModelBuilder {
+    model: Model,
+}
+
+impl ModelBuilder {
+    /// A model with its base frame called `base`.
+    pub fn new(name: &str, base: &str, gravity: Vector3<f64>) -> Self {
+        let base = Frame { name: base.into(), joint: None, placement: Transform::identity() };
+        ModelBuilder {
+            model: Model { name: name.into(), joints: vec![], frames: vec![base], gravity, tip: 0, warnings: vec![] },
+        }
+    }
+
+    /// Adds a massless joint below `parent`; returns its index.
+    pub fn add_joint(
+        &mut self,
+        name: &str,
+        kind: JointKind,
+        axis: Vector3<f64>,
+        parent: Option<usize>,
+        placement: Transform<f64>,
+        limits: Option<Limits>,
+    ) -> Result<usize, Problem> {
+        check::axis(name, &axis)?;
+        check::transform(&format!("origin of joint `{name}`"), &placement)?;
+        if self.model.joints.iter().any(|j| j.name == name) {
+            return Err(Problem::Duplicate { what: "joint", name: name.into() });
+        }
+        self.model.joints.push(Joint {
+            name: name.into(),
+            kind,
+            axis: axis.normalize(),
+            parent,
+            placement,
+            limits,
+            inertia: Inertia::zero(),
+        });
+        Ok(self.model.joints.len() - 1)
+    }
+
+    /// Adds the body `(mass, com, inertia about the com)` given in the frame
+    /// `placement` of `joint` to what that joint carries (the base: ignored).
+    /// `link` names it in messages.
+    pub fn add_body(
+        &mut self,
+        link: &str,
+        joint: Option<usize>,
+        placement: &Transform<f64>,
+        mass: f64,
+        com: Vector3<f64>,
+        inertia: Matrix3<f64>,
+    ) -> Result<(), Problem> {
+        if let Some(w) = check::inertia(link, mass, &com, &inertia)? {
+            self.model.warnings.push(w);
+        }
+        if let Some(j) = joint {
+            let body = Inertia::from_com(mass, com, inertia).transformed(placement);
+            self.model.joints[j].inertia += body;
+        }
+        Ok(())
+    }
+
+    /// Adds a named frame at `placement` in the frame of `joint`.
+    pub fn add_frame(&mut self, name: &str, joint: Option<usize>, placement: Transform<f64>) -> Result<usize, Problem> {
+        if self.model.frames.iter().any(|f| f.name == name) {
+            return Err(Problem::Duplicate { what: "frame", name: name.into() });
+        }
+        check::transform(&format!("pose of frame `{name}`"), &placement)?;
+        self.model.frames.push(Frame { name: name.into(), joint, placement });
+        Ok(self.model.frames.len() - 1)
+    }
+
+    /// Records a warning.
+    pub fn warn(&mut self, w: Warning) {
+        self.model.warnings.push(w);
+    }
+
+    /// Chooses the tip frame by name.
+    pub fn set_tip(&mut self, name: &str) -> Result<(), Problem> {
+        self.model.tip = self
+            .model
+            .frame_id(name)
+            .ok_or_else(|| Problem::UnknownFrame { role: "tip", name: name.into() })?;
+        Ok(())
+    }
+
+    /// Validates and returns the model.
+    pub fn build(mut self) -> Result<Model, Problem> {
+        let m = &mut self.model;
+        if m.joints.is_empty() {
+            return Err(Problem::NoDof);
+        }
+        if !m.gravity.iter().all(|g| g.is_finite()) {
+            return Err(Problem::NonFinite { what: "gravity".into() });
+        }
+        if m.tip == 0 {
+            m.tip = m.frames.len() - 1;
+        }
+        Ok(self.model)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_model_without_joints_is_an_error() {
+        let b = ModelBuilder::new("empty", "base", Vector3::zeros());
+        assert_eq!(b.build().unwrap_err().to_string(), "the robot has no moving joint (zero degrees of freedom)");
+    }
+
+    #[test]
+    fn lumped_bodies_add_up() {
+        let mut b = ModelBuilder::new("r", "base", Vector3::zeros());
+        let j = b.add_joint("j", JointKind::Continuous, Vector3::z(), None, Transform::identity(), None).unwrap();
+        let offset = Transform::translation(Vector3::new(1.0, 0.0, 0.0));
+        b.add_body("a", Some(j), &Transform::identity(), 1.0, Vector3::zeros(), Matrix3::identity() * 0.1).unwrap();
+        b.add_body("b", Some(j), &offset, 1.0, Vector3::zeros(), Matrix3::identity() * 0.1).unwrap();
+        let m = b.build().unwrap();
+        let i = &m.joints[0].inertia;
+        assert_eq!(i.mass, 2.0);
+        assert!((i.com() - Vector3::new(0.5, 0.0, 0.0)).norm() < 1e-15);
+        // about the common COM: each point mass 0.5 m away adds m d² = 0.25 about y and z
+        let expected = Matrix3::from_diagonal(&Vector3::new(0.2, 0.7, 0.7));
+        assert!((i.inertia_com() - expected).norm() < 1e-14);
+    }
+}

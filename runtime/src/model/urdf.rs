@@ -1,0 +1,252 @@
+//! URDF files, read with `urdf-rs`.
+//!
+//! As Pinocchio reads them: the root link is the fixed base; `fixed` joints are
+//! rigid, their child links' inertia lumped into the moving parent; `revolute`,
+//! `continuous` and `prismatic` joints are degrees of freedom, in depth-first
+//! order of the tree (children in file order); `<mimic>` is ignored (a warning);
+//! `floating`, `planar` and `spherical` joints are an error. Meshes are never read.
+//! Joints can be locked at a value (they become rigid), and a chain can be
+//! chosen by its root and tip links: moving joints off that chain are locked
+//! at 0 (a warning) while everything rigidly attached to the chain keeps its mass.
+
+use super::{Error, JointKind, Limits, Model, ModelBuilder, Problem, Warning};
+use crate::spatial::Transform;
+use nalgebra::{Matrix3, Vector3};
+use std::collections::{HashMap, HashSet};
+use std::path::Path;
+
+/// Which part of the URDF becomes the model.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct UrdfOptions {
+    /// The base link (default: the URDF's root link).
+    pub root: Option<String>,
+    /// The tip link; with it, only the chain root → tip moves (default: the
+    /// whole tree, the tip being its last leaf link in depth-first order).
+    pub tip: Option<String>,
+    /// Joints held fixed at a value.
+    pub lock: Vec<(String, f64)>,
+}
+
+impl UrdfOptions {
+    pub fn chain(root: &str, tip: &str) -> Self {
+        UrdfOptions { root: Some(root.into()), tip: Some(tip.into()), lock: vec![] }
+    }
+
+    pub fn tip(tip: &str) -> Self {
+        UrdfOptions { tip: Some(tip.into()), ..Default::default() }
+    }
+
+    pub fn lock(mut self, joint: &str, q: f64) -> Self {
+        self.lock.push((joint.into(), q));
+        self
+    }
+}
+
+/// Reads a URDF file into a model.
+pub fn load_file(path: &Path, options: &UrdfOptions) -> Result<Model, Error> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Error::new(Problem::Io { path: path.display().to_string(), message: e.to_string() }))?;
+    load_str(&text, options).map_err(|e| e.in_file(path))
+}
+
+/// Reads a URDF text into a model.
+pub fn load_str(text: &str, options: &UrdfOptions) -> Result<Model, Error> {
+    let robot = urdf_rs::read_from_string(text).map_err(|e| Problem::Parse(format!("malformed URDF: {e}")))?;
+    Ok(Tree::new(&robot)?.model(options)?)
+}
+
+/// The URDF's links and joints, indexed, checked to form one tree.
+struct Tree<'a> {
+    robot: &'a urdf_rs::Robot,
+    links: HashMap<&'a str, &'a urdf_rs::Link>,
+    parent_joint: HashMap<&'a str, &'a urdf_rs::Joint>,
+    children: HashMap<&'a str, Vec<&'a urdf_rs::Joint>>,
+}
+
+impl<'a> Tree<'a> {
+    fn new(robot: &'a urdf_rs::Robot) -> Result<Self, Problem> {
+        let mut links = HashMap::new();
+        for l in &robot.links {
+            if links.insert(l.name.as_str(), l).is_some() {
+                return Err(Problem::Duplicate { what: "link", name: l.name.clone() });
+            }
+        }
+        let mut names = HashSet::new();
+        let mut parent_joint: HashMap<&str, &urdf_rs::Joint> = HashMap::new();
+        let mut children: HashMap<&str, Vec<&urdf_rs::Joint>> = HashMap::new();
+        for j in &robot.joints {
+            if !names.insert(j.name.as_str()) {
+                return Err(Problem::Duplicate { what: "joint", name: j.name.clone() });
+            }
+            for (role, link) in [("parent", &j.parent.link), ("child", &j.child.link)] {
+                if !links.contains_key(link.as_str()) {
+                    return Err(Problem::UnknownLink { role: format!("{role} of joint `{}`", j.name), name: link.clone() });
+                }
+            }
+            if let Some(first) = parent_joint.insert(j.child.link.as_str(), j) {
+                return Err(Problem::TwoParents { link: j.child.link.clone(), first: first.name.clone(), second: j.name.clone() });
+            }
+            children.entry(j.parent.link.as_str()).or_default().push(j);
+        }
+        let tree = Tree { robot, links, parent_joint, children };
+        for l in &robot.links {
+            tree.ancestors(&l.name)?;
+        }
+        let roots: Vec<String> =
+            robot.links.iter().filter(|l| !tree.parent_joint.contains_key(l.name.as_str())).map(|l| l.name.clone()).collect();
+        if roots.len() > 1 {
+            return Err(Problem::SeveralRoots { roots });
+        }
+        Ok(tree)
+    }
+
+    /// The joints from `link` up to the root; an error if they loop.
+    fn ancestors(&self, link: &str) -> Result<Vec<&'a urdf_rs::Joint>, Problem> {
+        let mut path = vec![];
+        let mut at = link;
+        while let Some(j) = self.parent_joint.get(at) {
+            if path.len() > self.robot.joints.len() {
+                return Err(Problem::Cycle { link: link.into() });
+            }
+            path.push(*j);
+            at = j.parent.link.as_str();
+        }
+        Ok(path)
+    }
+
+    fn root(&self) -> Result<&'a str, Problem> {
+        match self.robot.links.iter().find(|l| !self.parent_joint.contains_key(l.name.as_str())) {
+            Some(l) => Ok(&l.name),
+            None => Err(Problem::Cycle { link: self.robot.links.first().map_or(String::new(), |l| l.name.clone()) }),
+        }
+    }
+
+    fn model(&self, options: &UrdfOptions) -> Result<Model, Problem> {
+        let root = match &options.root {
+            Some(r) if self.links.contains_key(r.as_str()) => r.as_str(),
+            Some(r) => return Err(Problem::UnknownLink { role: "root".into(), name: r.clone() }),
+            None => self.root()?,
+        };
+        let mut locks = HashMap::new();
+        for (name, q) in &options.lock {
+            if !self.robot.joints.iter().any(|j| &j.name == name) {
+                return Err(Problem::UnknownJoint { role: "lock", name: name.clone() });
+            }
+            if !q.is_finite() {
+                return Err(Problem::NonFinite { what: format!("the lock value of joint `{name}`") });
+            }
+            locks.insert(name.as_str(), *q);
+        }
+        let chain = match &options.tip {
+            Some(tip) => Some(self.chain(root, tip)?),
+            None => None,
+        };
+        let mut walk = Walk { tree: self, builder: ModelBuilder::new(&self.robot.name, root, Vector3::new(0.0, 0.0, -9.81)), locks, chain, leaf: None };
+        walk.builder.add_body(root, None, &Transform::identity(), 0.0, Vector3::zeros(), Matrix3::zeros())?;
+        walk.children(root, None, Transform::identity())?;
+        let tip = match &options.tip {
+            Some(t) => t.clone(),
+            None => walk.leaf.clone().unwrap_or_else(|| root.to_string()),
+        };
+        let mut b = walk.builder;
+        b.set_tip(&tip)?;
+        b.build()
+    }
+
+    /// The names of the joints on the path from `root` down to `tip`.
+    fn chain(&self, root: &str, tip: &str) -> Result<HashSet<&'a str>, Problem> {
+        if !self.links.contains_key(tip) {
+            return Err(Problem::UnknownLink { role: "tip".into(), name: tip.into() });
+        }
+        let mut chain = HashSet::new();
+        let mut at = tip;
+        for j in self.ancestors(tip)? {
+            if at == root {
+                break;
+            }
+            chain.insert(j.name.as_str());
+            at = j.parent.link.as_str();
+        }
+        if at != root {
+            return Err(Problem::TipNotBelowRoot { tip: tip.into(), root: root.into() });
+        }
+        Ok(chain)
+    }
+}
+
+/// The depth-first walk that builds the model.
+struct Walk<'t, 'a> {
+    tree: &'t Tree<'a>,
+    builder: ModelBuilder,
+    locks: HashMap<&'a str, f64>,
+    chain: Option<HashSet<&'a str>>,
+    leaf: Option<String>,
+}
+
+impl Walk<'_, '_> {
+    /// Visits `link`, at `placement` in the frame of `joint`.
+    fn link(&mut self, name: &str, joint: Option<usize>, placement: Transform<f64>) -> Result<(), Problem> {
+        let link = self.tree.links[name];
+        let inertial = &link.inertial;
+        let origin = Transform::from_xyz_rpy(inertial.origin.xyz.0, inertial.origin.rpy.0);
+        let i = &inertial.inertia;
+        let tensor = Matrix3::new(i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz);
+        let in_link = origin.rot * tensor * origin.rot.transpose();
+        self.builder.add_body(name, joint, &placement, inertial.mass.value, origin.trans, in_link)?;
+        self.builder.add_frame(name, joint, placement)?;
+        self.children(name, joint, placement)
+    }
+
+    fn children(&mut self, name: &str, joint: Option<usize>, placement: Transform<f64>) -> Result<(), Problem> {
+        let children = self.tree.children.get(name).cloned().unwrap_or_default();
+        if children.is_empty() {
+            self.leaf = Some(name.into());
+        }
+        for j in children {
+            let origin = Transform::from_xyz_rpy(j.origin.xyz.0, j.origin.rpy.0);
+            let at = placement.compose(&origin);
+            let kind = match &j.joint_type {
+                urdf_rs::JointType::Fixed => {
+                    self.link(&j.child.link, joint, at)?;
+                    continue;
+                }
+                urdf_rs::JointType::Revolute => JointKind::Revolute,
+                urdf_rs::JointType::Continuous => JointKind::Continuous,
+                urdf_rs::JointType::Prismatic => JointKind::Prismatic,
+                other => {
+                    let kind = format!("{other:?}").to_lowercase();
+                    return Err(Problem::UnsupportedJoint { joint: j.name.clone(), kind });
+                }
+            };
+            let axis = Vector3::from(j.axis.xyz.0);
+            let off_chain = self.chain.as_ref().is_some_and(|c| !c.contains(j.name.as_str()));
+            let lock = self.locks.get(j.name.as_str()).copied().or_else(|| off_chain.then_some(0.0));
+            if off_chain && !self.locks.contains_key(j.name.as_str()) {
+                self.builder.warn(Warning::OffChain { joint: j.name.clone() });
+            }
+            if let Some(q) = lock {
+                super::check::axis(&j.name, &axis)?;
+                let motion = kind.motion(&axis.normalize(), q);
+                self.link(&j.child.link, joint, at.compose(&motion))?;
+                continue;
+            }
+            if let Some(m) = &j.mimic {
+                self.builder.warn(Warning::MimicIgnored { joint: j.name.clone(), mimics: m.joint.clone() });
+            }
+            let l = &j.limit;
+            let limited = l.lower.is_finite() && l.upper.is_finite() && l.lower < l.upper;
+            let positive = |x: f64| (x.is_finite() && x > 0.0).then_some(x);
+            let limits = limited.then(|| Limits { lower: l.lower, upper: l.upper, velocity: positive(l.velocity), effort: positive(l.effort) });
+            let kind = if kind == JointKind::Revolute && limits.is_none() {
+                self.builder.warn(Warning::NoLimits { joint: j.name.clone() });
+                JointKind::Continuous
+            } else {
+                kind
+            };
+            let limits = if kind == JointKind::Continuous { None } else { limits };
+            let id = self.builder.add_joint(&j.name, kind, axis, joint, at, limits)?;
+            self.link(&j.child.link, Some(id), Transform::identity())?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,109 @@
+//! The scalar the algorithms are written over.
+//!
+//! Every algorithm is generic over [`Real`]: run with `f64` or `f32` it is the
+//! generic engine; run with a symbolic scalar it records an expression graph.
+//! The model's constants are `f64` and enter through [`Real::from_f64`], so an
+//! exact zero in the model stays an exact zero in the computation.
+
+use core::fmt::Debug;
+use core::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
+
+/// A real number type the kinematics and dynamics algorithms can run on.
+pub trait Real:
+    Copy
+    + PartialEq
+    + Debug
+    + 'static
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+    + AddAssign
+    + SubAssign
+    + MulAssign
+    + DivAssign
+    + num_traits::Zero
+    + num_traits::One
+{
+    /// The model constant `x` in this scalar.
+    fn from_f64(x: f64) -> Self;
+    /// `(sin x, cos x)`, computed together.
+    fn sin_cos(self) -> (Self, Self);
+    /// The square root.
+    fn sqrt(self) -> Self;
+
+    /// `Σ kᵢ xᵢ + k₀` for model constants `kᵢ`: zero terms are skipped and unit
+    /// coefficients do not multiply, so structure known from the model costs nothing.
+    fn combination(terms: &[(f64, Self)], constant: f64) -> Self {
+        let mut sum: Option<Self> = None;
+        for &(k, x) in terms {
+            let term = if k == 0.0 {
+                continue;
+            } else if k == 1.0 {
+                x
+            } else if k == -1.0 {
+                -x
+            } else {
+                Self::from_f64(k) * x
+            };
+            sum = Some(match sum {
+                None => term,
+                Some(s) => s + term,
+            });
+        }
+        match sum {
+            None => Self::from_f64(constant),
+            Some(s) if constant == 0.0 => s,
+            Some(s) => s + Self::from_f64(constant),
+        }
+    }
+}
+
+macro_rules! impl_real_float {
+    ($t:ty, $sin_cos:path, $sqrt:path) => {
+        impl Real for $t {
+            #[inline(always)]
+            fn from_f64(x: f64) -> Self {
+                x as $t
+            }
+            #[inline(always)]
+            fn sin_cos(self) -> (Self, Self) {
+                #[cfg(feature = "std")]
+                {
+                    <$t>::sin_cos(self)
+                }
+                #[cfg(not(feature = "std"))]
+                {
+                    $sin_cos(self)
+                }
+            }
+            #[inline(always)]
+            fn sqrt(self) -> Self {
+                #[cfg(feature = "std")]
+                {
+                    <$t>::sqrt(self)
+                }
+                #[cfg(not(feature = "std"))]
+                {
+                    $sqrt(self)
+                }
+            }
+        }
+    };
+}
+
+impl_real_float!(f64, libm::sincos, libm::sqrt);
+impl_real_float!(f32, libm::sincosf, libm::sqrtf);
+
+#[cfg(test)]
+mod tests {
+    use super::Real;
+
+    #[test]
+    fn combination_skips_zero_terms_and_unit_coefficients() {
+        assert_eq!(f64::combination(&[(0.0, 5.0), (1.0, 2.0), (-1.0, 3.0)], 0.0), -1.0);
+        assert_eq!(f64::combination(&[(2.0, 5.0)], 1.5), 11.5);
+        assert_eq!(f64::combination(&[(0.0, 5.0)], 1.0), 1.0);
+    }
+}

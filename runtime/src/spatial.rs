@@ -1,0 +1,365 @@
+//! Spatial algebra (Featherstone) on nalgebra types.
+//!
+//! Inside the algorithms, spatial vectors are ordered `[angular; linear]`:
+//! a motion `v = [ω; v_O]` (angular velocity and the velocity of the frame's
+//! origin) and a force `f = [n_O; f]` (moment about the origin and force).
+//! A [`Transform`] `X = (R, p)` is the pose of a child frame in a parent frame:
+//! `x_parent = R x_child + p`.
+
+use crate::Real;
+use nalgebra::{Matrix3, Matrix4, Matrix6, Vector3, Vector6};
+
+/// A model constant `x` in the scalar `T`.
+#[inline(always)]
+pub fn constant<T: Real>(x: f64) -> T {
+    T::from_f64(x)
+}
+
+/// The vector `v` of model constants in the scalar `T`.
+#[inline(always)]
+pub fn vector<T: Real>(v: &Vector3<f64>) -> Vector3<T> {
+    v.map(T::from_f64)
+}
+
+/// The skew matrix `[v]×` with `[v]× u = v × u`.
+pub fn skew<T: Real>(v: &Vector3<T>) -> Matrix3<T> {
+    let z = T::zero();
+    Matrix3::new(z, -v.z, v.y, v.z, z, -v.x, -v.y, v.x, z)
+}
+
+/// Rotation by `θ` about the unit axis `k`, given `(sin θ, cos θ)`:
+/// `R = cos θ (I − k kᵀ) + k kᵀ + sin θ [k]×` (Rodrigues), built entry by entry
+/// from the model's constant `k` so that an axis-aligned `k` gives the plain
+/// `Rx`, `Ry` or `Rz` with no wasted operation.
+pub fn axis_rotation<T: Real>(k: &Vector3<f64>, s: T, c: T) -> Matrix3<T> {
+    let kx = skew(k);
+    Matrix3::from_fn(|i, j| {
+        let kk = k[i] * k[j];
+        let delta = if i == j { 1.0 } else { 0.0 };
+        T::combination(&[(delta - kk, c), (kx[(i, j)], s)], kk)
+    })
+}
+
+/// A rigid transform: the pose `(R, p)` of a frame in another.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Transform<T: Real> {
+    pub rot: Matrix3<T>,
+    pub trans: Vector3<T>,
+}
+
+impl<T: Real> Transform<T> {
+    pub fn identity() -> Self {
+        Transform { rot: Matrix3::identity(), trans: Vector3::zeros() }
+    }
+
+    pub fn new(rot: Matrix3<T>, trans: Vector3<T>) -> Self {
+        Transform { rot, trans }
+    }
+
+    /// The transform of model constants in `T`.
+    pub fn from_f64(x: &Transform<f64>) -> Self {
+        Transform { rot: x.rot.map(T::from_f64), trans: vector(&x.trans) }
+    }
+
+    /// `self · other`: `(R₁R₂, R₁p₂ + p₁)`.
+    pub fn compose(&self, other: &Transform<T>) -> Transform<T> {
+        Transform { rot: self.rot * other.rot, trans: self.rot * other.trans + self.trans }
+    }
+
+    /// `X⁻¹ = (Rᵀ, −Rᵀp)`.
+    pub fn inverse(&self) -> Transform<T> {
+        let rt = self.rot.transpose();
+        Transform { trans: -(rt * self.trans), rot: rt }
+    }
+
+    /// A point of the child frame in the parent frame: `R x + p`.
+    pub fn act_point(&self, x: &Vector3<T>) -> Vector3<T> {
+        self.rot * x + self.trans
+    }
+
+    /// A motion from child to parent coordinates: `[Rω; Rv + p × Rω]`.
+    pub fn act_motion(&self, m: &Motion<T>) -> Motion<T> {
+        let ang = self.rot * m.ang;
+        Motion { lin: self.rot * m.lin + self.trans.cross(&ang), ang }
+    }
+
+    /// A motion from parent to child coordinates: `[Rᵀω; Rᵀ(v − p × ω)]`.
+    pub fn inv_act_motion(&self, m: &Motion<T>) -> Motion<T> {
+        let rt = self.rot.transpose();
+        Motion { ang: rt * m.ang, lin: rt * (m.lin - self.trans.cross(&m.ang)) }
+    }
+
+    /// A force from child to parent coordinates: `[Rn + p × Rf; Rf]`.
+    pub fn act_force(&self, f: &Force<T>) -> Force<T> {
+        let lin = self.rot * f.lin;
+        Force { ang: self.rot * f.ang + self.trans.cross(&lin), lin }
+    }
+
+    /// A force from parent to child coordinates: `[Rᵀ(n − p × f); Rᵀf]`.
+    pub fn inv_act_force(&self, f: &Force<T>) -> Force<T> {
+        let rt = self.rot.transpose();
+        Force { ang: rt * (f.ang - self.trans.cross(&f.lin)), lin: rt * f.lin }
+    }
+
+    /// The 6×6 matrix that maps child forces to parent forces:
+    /// `X* = [[R, [p]× R], [0, R]]`; its transpose maps parent motions to child motions.
+    pub fn force_matrix(&self) -> Matrix6<T> {
+        let mut x = Matrix6::zeros();
+        let pr = skew(&self.trans) * self.rot;
+        x.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.rot);
+        x.fixed_view_mut::<3, 3>(0, 3).copy_from(&pr);
+        x.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.rot);
+        x
+    }
+
+    /// The homogeneous 4×4 matrix `[[R, p], [0, 1]]`.
+    pub fn to_homogeneous(&self) -> Matrix4<T> {
+        let mut m = Matrix4::identity();
+        m.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.rot);
+        m.fixed_view_mut::<3, 1>(0, 3).copy_from(&self.trans);
+        m
+    }
+}
+
+impl Transform<f64> {
+    /// `Trans(xyz) · Rz(yaw) · Ry(pitch) · Rx(roll)`, as a URDF `<origin>`.
+    pub fn from_xyz_rpy(xyz: [f64; 3], rpy: [f64; 3]) -> Self {
+        let rot = nalgebra::Rotation3::from_euler_angles(rpy[0], rpy[1], rpy[2]);
+        Transform { rot: *rot.matrix(), trans: Vector3::from(xyz) }
+    }
+
+    /// Rotation about x by `a`.
+    pub fn rot_x(a: f64) -> Self {
+        Self::new(axis_rotation(&Vector3::x(), a.sin(), a.cos()), Vector3::zeros())
+    }
+
+    /// Rotation about z by `a`.
+    pub fn rot_z(a: f64) -> Self {
+        Self::new(axis_rotation(&Vector3::z(), a.sin(), a.cos()), Vector3::zeros())
+    }
+
+    /// Translation by `p`.
+    pub fn translation(p: Vector3<f64>) -> Self {
+        Self::new(Matrix3::identity(), p)
+    }
+
+    /// As an `Isometry3` (the rotation re-orthonormalised into a quaternion).
+    pub fn to_isometry(&self) -> nalgebra::Isometry3<f64> {
+        let rot = nalgebra::Rotation3::from_matrix_unchecked(self.rot);
+        nalgebra::Isometry3::from_parts(self.trans.into(), nalgebra::UnitQuaternion::from_rotation_matrix(&rot))
+    }
+}
+
+/// A spatial motion vector `[ω; v]` (velocity or acceleration).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Motion<T: Real> {
+    pub ang: Vector3<T>,
+    pub lin: Vector3<T>,
+}
+
+impl<T: Real> Motion<T> {
+    pub fn zero() -> Self {
+        Motion { ang: Vector3::zeros(), lin: Vector3::zeros() }
+    }
+
+    /// `v × m = [ω × ω_m; ω × v_m + v × ω_m]`.
+    pub fn cross(&self, m: &Motion<T>) -> Motion<T> {
+        Motion { ang: self.ang.cross(&m.ang), lin: self.ang.cross(&m.lin) + self.lin.cross(&m.ang) }
+    }
+
+    /// `v ×* f = [ω × n + v × f; ω × f]`.
+    pub fn cross_force(&self, f: &Force<T>) -> Force<T> {
+        Force { ang: self.ang.cross(&f.ang) + self.lin.cross(&f.lin), lin: self.ang.cross(&f.lin) }
+    }
+
+    /// The power `vᵀ f`.
+    pub fn dot(&self, f: &Force<T>) -> T {
+        self.ang.dot(&f.ang) + self.lin.dot(&f.lin)
+    }
+
+    pub fn to_vector(&self) -> Vector6<T> {
+        Vector6::new(self.ang.x, self.ang.y, self.ang.z, self.lin.x, self.lin.y, self.lin.z)
+    }
+
+    pub fn from_vector(v: &Vector6<T>) -> Self {
+        Motion { ang: Vector3::new(v[0], v[1], v[2]), lin: Vector3::new(v[3], v[4], v[5]) }
+    }
+}
+
+impl<T: Real> core::ops::Add for Motion<T> {
+    type Output = Motion<T>;
+    fn add(self, m: Motion<T>) -> Motion<T> {
+        Motion { ang: self.ang + m.ang, lin: self.lin + m.lin }
+    }
+}
+
+/// A spatial force vector `[n; f]` (moment about the origin, force).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Force<T: Real> {
+    pub ang: Vector3<T>,
+    pub lin: Vector3<T>,
+}
+
+impl<T: Real> Force<T> {
+    pub fn zero() -> Self {
+        Force { ang: Vector3::zeros(), lin: Vector3::zeros() }
+    }
+
+    pub fn to_vector(&self) -> Vector6<T> {
+        Vector6::new(self.ang.x, self.ang.y, self.ang.z, self.lin.x, self.lin.y, self.lin.z)
+    }
+
+    pub fn from_vector(v: &Vector6<T>) -> Self {
+        Force { ang: Vector3::new(v[0], v[1], v[2]), lin: Vector3::new(v[3], v[4], v[5]) }
+    }
+}
+
+impl<T: Real> core::ops::Add for Force<T> {
+    type Output = Force<T>;
+    fn add(self, f: Force<T>) -> Force<T> {
+        Force { ang: self.ang + f.ang, lin: self.lin + f.lin }
+    }
+}
+
+impl<T: Real> core::ops::AddAssign for Force<T> {
+    fn add_assign(&mut self, f: Force<T>) {
+        self.ang += f.ang;
+        self.lin += f.lin;
+    }
+}
+
+/// The spatial inertia of a rigid body about a frame's origin, in the linear
+/// parametrisation `(m, h = m c, Ī = I_c + m [c]×ᵀ[c]×)`:
+/// `I = [[Ī, [h]×], [[h]×ᵀ, m 1]]`. Sums of bodies are sums of parameters.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Inertia<T: Real> {
+    pub mass: T,
+    /// First moment of mass `h = m c`.
+    pub first_moment: Vector3<T>,
+    /// Rotational inertia about the frame's origin.
+    pub rot: Matrix3<T>,
+}
+
+impl<T: Real> Inertia<T> {
+    pub fn zero() -> Self {
+        Inertia { mass: T::zero(), first_moment: Vector3::zeros(), rot: Matrix3::zeros() }
+    }
+
+    /// The inertia of model constants in `T`.
+    pub fn from_f64(i: &Inertia<f64>) -> Self {
+        Inertia { mass: T::from_f64(i.mass), first_moment: vector(&i.first_moment), rot: i.rot.map(T::from_f64) }
+    }
+
+    /// The body of mass `m`, centre of mass `c` and inertia `I_c` about it.
+    pub fn from_com(mass: T, com: Vector3<T>, inertia_com: Matrix3<T>) -> Self {
+        let cx = skew(&com);
+        Inertia { mass, first_moment: com * mass, rot: inertia_com + cx.transpose() * cx * mass }
+    }
+
+    /// The momentum `I v = [Ī ω + h × v; m v − h × ω]`.
+    pub fn mul_motion(&self, v: &Motion<T>) -> Force<T> {
+        Force {
+            ang: self.rot * v.ang + self.first_moment.cross(&v.lin),
+            lin: v.lin * self.mass - self.first_moment.cross(&v.ang),
+        }
+    }
+
+    /// The same body's inertia expressed in the parent frame of `x`:
+    /// `h' = R h + m p`, `Ī' = R Ī Rᵀ + m(|p|² 1 − p pᵀ) + 2 (Rh·p) 1 − (Rh pᵀ + p (Rh)ᵀ)`.
+    pub fn transformed(&self, x: &Transform<T>) -> Inertia<T> {
+        let p = &x.trans;
+        let rh = x.rot * self.first_moment;
+        let rot = x.rot * self.rot * x.rot.transpose();
+        let pp = p * p.transpose();
+        let cross = rh * p.transpose() + p * rh.transpose();
+        let diag = (p.dot(p) * self.mass) + (rh.dot(p) + rh.dot(p));
+        let rot = rot - (pp * self.mass) - cross + Matrix3::from_diagonal_element(diag);
+        Inertia { mass: self.mass, first_moment: rh + p * self.mass, rot }
+    }
+
+    /// The 6×6 matrix `[[Ī, [h]×], [[h]×ᵀ, m 1]]`.
+    pub fn to_matrix(&self) -> Matrix6<T> {
+        let hx = skew(&self.first_moment);
+        let mut m = Matrix6::zeros();
+        m.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.rot);
+        m.fixed_view_mut::<3, 3>(0, 3).copy_from(&hx);
+        m.fixed_view_mut::<3, 3>(3, 0).copy_from(&hx.transpose());
+        m.fixed_view_mut::<3, 3>(3, 3).copy_from(&Matrix3::from_diagonal_element(self.mass));
+        m
+    }
+}
+
+impl<T: Real> core::ops::Add for Inertia<T> {
+    type Output = Inertia<T>;
+    fn add(self, o: Inertia<T>) -> Inertia<T> {
+        Inertia { mass: self.mass + o.mass, first_moment: self.first_moment + o.first_moment, rot: self.rot + o.rot }
+    }
+}
+
+impl<T: Real> core::ops::AddAssign for Inertia<T> {
+    fn add_assign(&mut self, o: Inertia<T>) {
+        self.mass += o.mass;
+        self.first_moment += o.first_moment;
+        self.rot += o.rot;
+    }
+}
+
+impl Inertia<f64> {
+    /// The centre of mass `c = h / m` (the origin for a massless body).
+    pub fn com(&self) -> Vector3<f64> {
+        if self.mass > 0.0 {
+            self.first_moment / self.mass
+        } else {
+            Vector3::zeros()
+        }
+    }
+
+    /// The rotational inertia about the centre of mass, `I_c = Ī − m [c]×ᵀ[c]×`.
+    pub fn inertia_com(&self) -> Matrix3<f64> {
+        let cx = skew(&self.com());
+        self.rot - cx.transpose() * cx * self.mass
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample_transform() -> Transform<f64> {
+        Transform::from_xyz_rpy([0.3, -0.2, 0.5], [0.4, -1.1, 2.0])
+    }
+
+    #[test]
+    fn axis_rotation_matches_nalgebra() {
+        let k = Vector3::new(1.0, -2.0, 0.5).normalize();
+        let r = axis_rotation(&k, 0.7f64.sin(), 0.7f64.cos());
+        let expected = nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(k), 0.7);
+        assert!((r - expected.matrix()).norm() < 1e-15);
+    }
+
+    #[test]
+    fn motion_and_force_transforms_are_consistent() {
+        let x = sample_transform();
+        let v = Motion { ang: Vector3::new(0.1, 0.2, -0.3), lin: Vector3::new(1.0, -0.5, 0.25) };
+        let f = Force { ang: Vector3::new(-0.7, 0.2, 0.9), lin: Vector3::new(0.3, 0.1, -0.4) };
+        // power is frame independent
+        assert!((x.act_motion(&v).dot(&x.act_force(&f)) - v.dot(&f)).abs() < 1e-14);
+        assert!((x.inv_act_motion(&x.act_motion(&v)).to_vector() - v.to_vector()).norm() < 1e-14);
+        assert!((x.inv_act_force(&x.act_force(&f)).to_vector() - f.to_vector()).norm() < 1e-14);
+        let xf = x.force_matrix();
+        assert!((xf * f.to_vector() - x.act_force(&f).to_vector()).norm() < 1e-14);
+        assert!((xf.transpose() * x.act_motion(&v).to_vector() - v.to_vector()).norm() < 1e-14);
+    }
+
+    #[test]
+    fn inertia_transform_matches_matrix_form() {
+        let x = sample_transform();
+        let i = Inertia::from_com(2.5, Vector3::new(0.1, -0.2, 0.3), Matrix3::new(0.3, 0.01, 0.02, 0.01, 0.2, -0.03, 0.02, -0.03, 0.25));
+        let xf = x.force_matrix();
+        let expected = xf * i.to_matrix() * xf.transpose();
+        assert!((i.transformed(&x).to_matrix() - expected).norm() < 1e-13);
+        let v = Motion { ang: Vector3::new(0.1, 0.2, -0.3), lin: Vector3::new(1.0, -0.5, 0.25) };
+        assert!((i.mul_motion(&v).to_vector() - i.to_matrix() * v.to_vector()).norm() < 1e-14);
+        assert!((i.com() - Vector3::new(0.1, -0.2, 0.3)).norm() < 1e-15);
+    }
+}

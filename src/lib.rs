@@ -1,0 +1,1 @@
+pub use articulate_runtime as runtime;

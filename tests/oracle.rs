@@ -1,0 +1,148 @@
+//! The generic engine against Pinocchio 4.1 (`tests/oracle/`, see its README):
+//! every robot, every sample, every quantity, at 1e-9 (absolute on poses and
+//! Jacobians, relative to max(1, |value|) on dynamics).
+
+use articulate::runtime::algorithms::*;
+use articulate::runtime::model::urdf::UrdfOptions;
+use articulate::runtime::Model;
+use nalgebra::{DMatrix, Matrix4};
+use serde_json::Value;
+
+const TOL: f64 = 1e-9;
+
+fn descriptions(file: &str) -> String {
+    format!("{}/robots/descriptions/{file}", env!("CARGO_MANIFEST_DIR"))
+}
+
+fn oracle(robot: &str) -> Value {
+    let path = format!("{}/tests/oracle/{robot}.json", env!("CARGO_MANIFEST_DIR"));
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+fn vector(v: &Value) -> Vec<f64> {
+    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
+}
+
+fn matrix(v: &Value) -> DMatrix<f64> {
+    let rows: Vec<Vec<f64>> = v.as_array().unwrap().iter().map(vector).collect();
+    DMatrix::from_fn(rows.len(), rows[0].len(), |i, j| rows[i][j])
+}
+
+fn pose(v: &Value) -> Matrix4<f64> {
+    let m = matrix(v);
+    Matrix4::from_fn(|i, j| m[(i, j)])
+}
+
+/// Largest error relative to max(1, |expected|).
+fn max_error(got: &[f64], expected: &[f64], relative: bool) -> f64 {
+    assert_eq!(got.len(), expected.len());
+    got.iter()
+        .zip(expected)
+        .map(|(g, e)| (g - e).abs() / if relative { e.abs().max(1.0) } else { 1.0 })
+        .fold(0.0, f64::max)
+}
+
+fn assert_close(what: &str, robot: &str, sample: usize, got: &[f64], expected: &[f64], relative: bool) {
+    let err = max_error(got, expected, relative);
+    assert!(err <= TOL, "{robot} sample {sample}: {what} off by {err:e}\n got {got:?}\n expected {expected:?}");
+}
+
+fn row_major(m: &DMatrix<f64>) -> Vec<f64> {
+    m.transpose().as_slice().to_vec()
+}
+
+fn check(robot: &str, model: &Model) {
+    let o = oracle(robot);
+    let names: Vec<&str> = model.joint_names().collect();
+    let expected: Vec<&str> = o["joint_names"].as_array().unwrap().iter().map(|n| n.as_str().unwrap()).collect();
+    assert_eq!(names, expected, "{robot}: joint order");
+    assert!((model.total_mass() - o["total_mass"].as_f64().unwrap()).abs() < 1e-12, "{robot}: total mass");
+    assert_eq!(model.tip_frame().name, o["tip_frame"].as_str().unwrap());
+    assert_eq!(vector(&o["gravity"]), model.gravity.as_slice());
+    let dh_frames: Option<Vec<usize>> =
+        o.get("dh_frame_names").map(|n| n.as_array().unwrap().iter().map(|n| model.frame_id(n.as_str().unwrap()).unwrap()).collect());
+    let mut data = model.data();
+    for (k, s) in o["samples"].as_array().unwrap().iter().enumerate() {
+        let (q, qd, qdd) = (vector(&s["q"]), vector(&s["qd"]), vector(&s["qdd"]));
+        forward_kinematics(model, &mut data, &q).unwrap();
+        for (i, p) in s["joint_poses"].as_array().unwrap().iter().enumerate() {
+            let got = data.joint_poses[i].to_homogeneous();
+            assert_close(&format!("pose of joint {i}"), robot, k, got.as_slice(), pose(p).as_slice(), false);
+        }
+        if let Some(ids) = &dh_frames {
+            for (p, &f) in s["dh_frame_poses"].as_array().unwrap().iter().zip(ids) {
+                let got = data.frame_poses[f].to_homogeneous();
+                assert_close(&format!("pose of frame {f}"), robot, k, got.as_slice(), pose(p).as_slice(), false);
+            }
+        }
+        let tip = data.frame_poses[model.tip].to_homogeneous();
+        assert_close("tip pose", robot, k, tip.as_slice(), pose(&s["tip_pose"]).as_slice(), false);
+        let j = frame_jacobian(model, &mut data, &q, model.tip).unwrap();
+        let j = DMatrix::from_fn(6, model.dof(), |r, c| j[(r, c)]);
+        assert_close("Jacobian", robot, k, &row_major(&j), &row_major(&matrix(&s["jacobian"])), false);
+        let m = crba(model, &mut data, &q).unwrap().clone();
+        assert_close("mass matrix", robot, k, &row_major(&m), &row_major(&matrix(&s["mass_matrix"])), true);
+        let tau = rnea(model, &mut data, &q, &qd, &qdd).unwrap();
+        assert_close("RNEA", robot, k, tau.as_slice(), &vector(&s["rnea_tau"]), true);
+        let g = gravity(model, &mut data, &q).unwrap().clone();
+        assert_close("gravity", robot, k, g.as_slice(), &vector(&s["gravity_tau"]), true);
+        let c = coriolis_matrix(model, &mut data, &q, &qd).unwrap().clone();
+        assert_close("Coriolis matrix", robot, k, &row_major(&c), &row_major(&matrix(&s["coriolis_matrix"])), true);
+        let cqd = nonlinear_effects(model, &mut data, &q, &qd).unwrap() - &g;
+        assert_close("C q̇", robot, k, cqd.as_slice(), &vector(&s["coriolis_times_qd"]), true);
+        let cqd_from_c = &c * nalgebra::DVector::from_row_slice(&qd);
+        assert_close("C q̇ from C", robot, k, cqd_from_c.as_slice(), &vector(&s["coriolis_times_qd"]), true);
+        let aba_tau = vector(&s["aba_tau"]);
+        let qdd_aba = aba(model, &mut data, &q, &qd, &aba_tau).unwrap();
+        assert_close("ABA", robot, k, qdd_aba.as_slice(), &vector(&s["aba_qdd"]), true);
+        let rhs: Vec<f64> = aba_tau.iter().zip(nonlinear_effects(model, &mut data, &q, &qd).unwrap().iter()).map(|(t, h)| t - h).collect();
+        let qdd_ldlt = solve_mass_matrix(model, &mut data, &q, &rhs).unwrap();
+        assert_close("M⁻¹ (τ − h)", robot, k, qdd_ldlt.as_slice(), &vector(&s["aba_qdd"]), true);
+    }
+}
+
+fn urdf(robot: &str, file: &str, options: UrdfOptions) {
+    let model = Model::from_urdf_file(descriptions(file), &options).unwrap();
+    check(robot, &model);
+}
+
+fn dh(robot: &str) {
+    let model = Model::from_dh_file(descriptions(&format!("{robot}.toml"))).unwrap();
+    check(robot, &model);
+}
+
+#[test]
+fn panda() {
+    let options = UrdfOptions::chain("panda_link0", "panda_hand_tcp").lock("panda_finger_joint1", 0.0).lock("panda_finger_joint2", 0.0);
+    urdf("panda", "panda.urdf", options);
+}
+
+#[test]
+fn ur5() {
+    urdf("ur5", "ur5.urdf", UrdfOptions::tip("tool0"));
+}
+
+#[test]
+fn iiwa() {
+    urdf("iiwa", "iiwa.urdf", UrdfOptions::tip("lbr_iiwa_link_7"));
+}
+
+#[test]
+fn puma560() {
+    dh("puma560");
+}
+
+#[test]
+fn planar2r() {
+    dh("planar2r");
+}
+
+#[test]
+fn planar3r() {
+    dh("planar3r");
+}
+
+#[test]
+fn panda_mdh() {
+    dh("panda_mdh");
+}
