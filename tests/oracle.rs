@@ -59,8 +59,9 @@ fn check(robot: &str, model: &Model) {
     assert!((model.total_mass() - o["total_mass"].as_f64().unwrap()).abs() < 1e-12, "{robot}: total mass");
     assert_eq!(model.tip_frame().name, o["tip_frame"].as_str().unwrap());
     assert_eq!(vector(&o["gravity"]), model.gravity.as_slice());
-    let dh_frames: Option<Vec<usize>> =
-        o.get("dh_frame_names").map(|n| n.as_array().unwrap().iter().map(|n| model.frame_id(n.as_str().unwrap()).unwrap()).collect());
+    let dh_frames: Option<Vec<usize>> = o
+        .get("dh_frame_names")
+        .map(|n| n.as_array().unwrap().iter().map(|n| model.frame_id(n.as_str().unwrap()).unwrap()).collect());
     let mut data = model.data();
     for (k, s) in o["samples"].as_array().unwrap().iter().enumerate() {
         let (q, qd, qdd) = (vector(&s["q"]), vector(&s["qd"]), vector(&s["qdd"]));
@@ -95,7 +96,11 @@ fn check(robot: &str, model: &Model) {
         let aba_tau = vector(&s["aba_tau"]);
         let qdd_aba = aba(model, &mut data, &q, &qd, &aba_tau).unwrap();
         assert_close("ABA", robot, k, qdd_aba.as_slice(), &vector(&s["aba_qdd"]), true);
-        let rhs: Vec<f64> = aba_tau.iter().zip(nonlinear_effects(model, &mut data, &q, &qd).unwrap().iter()).map(|(t, h)| t - h).collect();
+        let rhs: Vec<f64> = aba_tau
+            .iter()
+            .zip(nonlinear_effects(model, &mut data, &q, &qd).unwrap().iter())
+            .map(|(t, h)| t - h)
+            .collect();
         let qdd_ldlt = solve_mass_matrix(model, &mut data, &q, &rhs).unwrap();
         assert_close("M⁻¹ (τ − h)", robot, k, qdd_ldlt.as_slice(), &vector(&s["aba_qdd"]), true);
     }
@@ -113,7 +118,9 @@ fn dh(robot: &str) {
 
 #[test]
 fn panda() {
-    let options = UrdfOptions::chain("panda_link0", "panda_hand_tcp").lock("panda_finger_joint1", 0.0).lock("panda_finger_joint2", 0.0);
+    let options = UrdfOptions::chain("panda_link0", "panda_hand_tcp")
+        .lock("panda_finger_joint1", 0.0)
+        .lock("panda_finger_joint2", 0.0);
     urdf("panda", "panda.urdf", options);
 }
 

@@ -354,7 +354,11 @@ mod tests {
     #[test]
     fn inertia_transform_matches_matrix_form() {
         let x = sample_transform();
-        let i = Inertia::from_com(2.5, Vector3::new(0.1, -0.2, 0.3), Matrix3::new(0.3, 0.01, 0.02, 0.01, 0.2, -0.03, 0.02, -0.03, 0.25));
+        let i = Inertia::from_com(
+            2.5,
+            Vector3::new(0.1, -0.2, 0.3),
+            Matrix3::new(0.3, 0.01, 0.02, 0.01, 0.2, -0.03, 0.02, -0.03, 0.25),
+        );
         let xf = x.force_matrix();
         let expected = xf * i.to_matrix() * xf.transpose();
         assert!((i.transformed(&x).to_matrix() - expected).norm() < 1e-13);

@@ -13,7 +13,13 @@ use crate::{Data, Real};
 use nalgebra::DVector;
 
 /// Joint accelerations under torques `tau` at `(q, qd)`.
-pub fn aba<'d, T: Real>(model: &Model, data: &'d mut Data<T>, q: &[T], qd: &[T], tau: &[T]) -> Result<&'d DVector<T>, Error> {
+pub fn aba<'d, T: Real>(
+    model: &Model,
+    data: &'d mut Data<T>,
+    q: &[T],
+    qd: &[T],
+    tau: &[T],
+) -> Result<&'d DVector<T>, Error> {
     placements(model, data, q)?;
     check(model, "qd", qd)?;
     check(model, "tau", tau)?;

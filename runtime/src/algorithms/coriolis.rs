@@ -15,7 +15,12 @@ use crate::{Data, Real};
 use nalgebra::{DMatrix, Matrix3, Matrix6, Vector6};
 
 /// The Coriolis matrix at `(q, qd)`.
-pub fn coriolis_matrix<'d, T: Real>(model: &Model, data: &'d mut Data<T>, q: &[T], qd: &[T]) -> Result<&'d DMatrix<T>, Error> {
+pub fn coriolis_matrix<'d, T: Real>(
+    model: &Model,
+    data: &'d mut Data<T>,
+    q: &[T],
+    qd: &[T],
+) -> Result<&'d DMatrix<T>, Error> {
     placements(model, data, q)?;
     motions(model, data, Some(qd), None, Motion::zero())?;
     for (i, joint) in model.joints.iter().enumerate() {

@@ -13,7 +13,12 @@ use crate::{Data, Real};
 use nalgebra::{Matrix6xX, Vector3, Vector6};
 
 /// The Jacobian of frame `frame` at `q` (6 × dof).
-pub fn frame_jacobian<'d, T: Real>(model: &Model, data: &'d mut Data<T>, q: &[T], frame: usize) -> Result<&'d Matrix6xX<T>, Error> {
+pub fn frame_jacobian<'d, T: Real>(
+    model: &Model,
+    data: &'d mut Data<T>,
+    q: &[T],
+    frame: usize,
+) -> Result<&'d Matrix6xX<T>, Error> {
     placements(model, data, q)?;
     let pose = super::frame_pose(model, data, frame);
     data.jacobian.fill(T::zero());
@@ -38,7 +43,13 @@ pub fn frame_jacobian<'d, T: Real>(model: &Model, data: &'d mut Data<T>, q: &[T]
 /// classical acceleration at `q̈ = 0` without gravity,
 /// `[a_lin + ω × v; ω̇]` with `(v, ω)` its velocity and `(a_lin, ω̇)` its spatial
 /// acceleration at its origin.
-pub fn frame_jacobian_dot_times_qd<T: Real>(model: &Model, data: &mut Data<T>, q: &[T], qd: &[T], frame: usize) -> Result<Vector6<T>, Error> {
+pub fn frame_jacobian_dot_times_qd<T: Real>(
+    model: &Model,
+    data: &mut Data<T>,
+    q: &[T],
+    qd: &[T],
+    frame: usize,
+) -> Result<Vector6<T>, Error> {
     placements(model, data, q)?;
     motions(model, data, Some(qd), None, Motion::zero())?;
     let f = &model.frames[frame];

@@ -7,7 +7,11 @@ use crate::{Data, Real};
 
 /// Poses of every joint frame and every named frame in the base frame, at `q`;
 /// returns the frame poses (indexed like `model.frames`).
-pub fn forward_kinematics<'d, T: Real>(model: &Model, data: &'d mut Data<T>, q: &[T]) -> Result<&'d [Transform<T>], Error> {
+pub fn forward_kinematics<'d, T: Real>(
+    model: &Model,
+    data: &'d mut Data<T>,
+    q: &[T],
+) -> Result<&'d [Transform<T>], Error> {
     placements(model, data, q)?;
     for k in 0..model.frames.len() {
         data.frame_poses[k] = frame_pose(model, data, k);

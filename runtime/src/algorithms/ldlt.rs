@@ -37,7 +37,7 @@ fn solve_in_place<T: Real>(f: &DMatrix<T>, x: &mut [T]) {
         }
     }
     for i in 0..n {
-        x[i] = x[i] / f[(i, i)];
+        x[i] /= f[(i, i)];
     }
     for i in (0..n).rev() {
         for k in i + 1..n {
@@ -48,7 +48,11 @@ fn solve_in_place<T: Real>(f: &DMatrix<T>, x: &mut [T]) {
 }
 
 /// `M(q)⁻¹`.
-pub fn mass_matrix_inverse<'d, T: Real>(model: &Model, data: &'d mut Data<T>, q: &[T]) -> Result<&'d DMatrix<T>, Error> {
+pub fn mass_matrix_inverse<'d, T: Real>(
+    model: &Model,
+    data: &'d mut Data<T>,
+    q: &[T],
+) -> Result<&'d DMatrix<T>, Error> {
     crba(model, data, q)?;
     factor(data);
     let n = model.dof();
@@ -62,7 +66,12 @@ pub fn mass_matrix_inverse<'d, T: Real>(model: &Model, data: &'d mut Data<T>, q:
 }
 
 /// `M(q)⁻¹ b`, into `data.qdd`.
-pub fn solve_mass_matrix<'d, T: Real>(model: &Model, data: &'d mut Data<T>, q: &[T], b: &[T]) -> Result<&'d DVector<T>, Error> {
+pub fn solve_mass_matrix<'d, T: Real>(
+    model: &Model,
+    data: &'d mut Data<T>,
+    q: &[T],
+    b: &[T],
+) -> Result<&'d DVector<T>, Error> {
     check(model, "b", b)?;
     crba(model, data, q)?;
     factor(data);

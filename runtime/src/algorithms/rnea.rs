@@ -12,7 +12,13 @@ use crate::{Data, Real};
 use nalgebra::DVector;
 
 /// Joint torques that produce `qdd` at `(q, qd)` under gravity.
-pub fn rnea<'d, T: Real>(model: &Model, data: &'d mut Data<T>, q: &[T], qd: &[T], qdd: &[T]) -> Result<&'d DVector<T>, Error> {
+pub fn rnea<'d, T: Real>(
+    model: &Model,
+    data: &'d mut Data<T>,
+    q: &[T],
+    qd: &[T],
+    qdd: &[T],
+) -> Result<&'d DVector<T>, Error> {
     placements(model, data, q)?;
     motions(model, data, Some(qd), Some(qdd), gravity_acceleration(model))?;
     backward(model, data);
@@ -28,7 +34,12 @@ pub fn gravity<'d, T: Real>(model: &Model, data: &'d mut Data<T>, q: &[T]) -> Re
 }
 
 /// `C(q, q̇) q̇ + g(q)`: RNEA at `q̈ = 0`.
-pub fn nonlinear_effects<'d, T: Real>(model: &Model, data: &'d mut Data<T>, q: &[T], qd: &[T]) -> Result<&'d DVector<T>, Error> {
+pub fn nonlinear_effects<'d, T: Real>(
+    model: &Model,
+    data: &'d mut Data<T>,
+    q: &[T],
+    qd: &[T],
+) -> Result<&'d DVector<T>, Error> {
     placements(model, data, q)?;
     motions(model, data, Some(qd), None, gravity_acceleration(model))?;
     backward(model, data);

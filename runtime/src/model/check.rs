@@ -54,7 +54,10 @@ pub(super) fn inertia(link: &str, mass: f64, com: &Vector3<f64>, i: &Matrix3<f64
         )));
     }
     if moments[0] + moments[1] < moments[2] - tol {
-        return Ok(Some(Warning::TriangleInequality { link: link.into(), moments: [moments[0], moments[1], moments[2]] }));
+        return Ok(Some(Warning::TriangleInequality {
+            link: link.into(),
+            moments: [moments[0], moments[1], moments[2]],
+        }));
     }
     Ok(None)
 }
@@ -74,11 +77,20 @@ mod tests {
         let w = inertia("puma1", 0.0, &com, &diag(0.0, 0.35, 0.0)).unwrap().unwrap();
         assert!(w.to_string().contains("triangle inequality"), "{w}");
         let e = inertia("l", 1.0, &com, &diag(1.0, -1.0, 1.0)).unwrap_err();
-        assert!(e.to_string().starts_with("link `l` has an invalid inertia tensor: it is not positive semi-definite"), "{e}");
+        assert!(
+            e.to_string().starts_with("link `l` has an invalid inertia tensor: it is not positive semi-definite"),
+            "{e}"
+        );
         let mut asym = diag(1.0, 1.0, 1.0);
         asym[(0, 1)] = 0.1;
-        assert_eq!(inertia("l", 1.0, &com, &asym).unwrap_err().to_string(), "link `l` has an invalid inertia tensor: it is not symmetric");
-        assert_eq!(inertia("l", -2.0, &com, &diag(1.0, 1.0, 1.0)).unwrap_err().to_string(), "link `l` has negative mass -2");
+        assert_eq!(
+            inertia("l", 1.0, &com, &asym).unwrap_err().to_string(),
+            "link `l` has an invalid inertia tensor: it is not symmetric"
+        );
+        assert_eq!(
+            inertia("l", -2.0, &com, &diag(1.0, 1.0, 1.0)).unwrap_err().to_string(),
+            "link `l` has negative mass -2"
+        );
         assert_eq!(
             inertia("l", f64::NAN, &com, &diag(1.0, 1.0, 1.0)).unwrap_err().to_string(),
             "the mass of link `l` is not a finite number"

@@ -147,7 +147,13 @@ pub struct DhTable {
 impl DhTable {
     /// An empty standard-DH table, gravity `(0, 0, −9.81)`.
     pub fn standard(name: &str) -> Self {
-        DhTable { name: name.into(), convention: Convention::Standard, gravity: [0.0, 0.0, -9.81], joints: vec![], tool: None }
+        DhTable {
+            name: name.into(),
+            convention: Convention::Standard,
+            gravity: [0.0, 0.0, -9.81],
+            joints: vec![],
+            tool: None,
+        }
     }
 
     /// An empty modified-DH table, gravity `(0, 0, −9.81)`.
@@ -185,7 +191,8 @@ impl DhTable {
                     Err(Problem::NonFinite { what: format!("`{what}` of DH row {n} (joint `{name}`)") })
                 }
             };
-            let (a, alpha, d, offset) = (at("a", row.a)?, at("alpha", row.alpha)?, at("d", row.d)?, at("theta_offset", row.theta_offset)?);
+            let (a, alpha, d, offset) =
+                (at("a", row.a)?, at("alpha", row.alpha)?, at("d", row.d)?, at("theta_offset", row.theta_offset)?);
             let prismatic = match row.kind {
                 JointKind::Prismatic => true,
                 JointKind::Revolute | JointKind::Continuous => false,
@@ -211,7 +218,9 @@ impl DhTable {
                     at("qlim", lower)?;
                     at("qlim", upper)?;
                     if lower > upper {
-                        return Err(Problem::Dh(format!("DH row {n} (joint `{name}`): qlim [{lower}, {upper}] has lower > upper")));
+                        return Err(Problem::Dh(format!(
+                            "DH row {n} (joint `{name}`): qlim [{lower}, {upper}] has lower > upper"
+                        )));
                     }
                     Some(Limits { lower, upper, velocity: None, effort: None })
                 }
@@ -308,7 +317,10 @@ pub fn parse_toml(text: &str) -> Result<DhTable, Problem> {
         }
         None if t.tip_frame == last => None,
         None => {
-            return Err(Problem::Dh(format!("tip_frame `{}` must be `{last}` (DH frame {{{n}}}) when there is no tool", t.tip_frame)))
+            return Err(Problem::Dh(format!(
+                "tip_frame `{}` must be `{last}` (DH frame {{{n}}}) when there is no tool",
+                t.tip_frame
+            )))
         }
     };
     let joints = t

@@ -136,12 +136,17 @@ impl fmt::Display for Warning {
                 f,
                 "link `{link}`: principal moments ({a}, {b}, {c}) break the triangle inequality (no real body has them)"
             ),
-            Warning::NoLimits { joint } => write!(f, "joint `{joint}` is revolute without limits: treated as continuous"),
+            Warning::NoLimits { joint } => {
+                write!(f, "joint `{joint}` is revolute without limits: treated as continuous")
+            }
             Warning::MimicIgnored { joint, mimics } => {
                 write!(f, "joint `{joint}`: <mimic joint=\"{mimics}\"> ignored, the joint is an independent degree of freedom")
             }
             Warning::OffChain { joint } => {
-                write!(f, "joint `{joint}` is off the chain from root to tip: locked at 0 (use `lock` to choose the value)")
+                write!(
+                    f,
+                    "joint `{joint}` is off the chain from root to tip: locked at 0 (use `lock` to choose the value)"
+                )
             }
         }
     }

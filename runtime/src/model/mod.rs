@@ -178,7 +178,9 @@ impl Model {
         match path.extension().and_then(|e| e.to_str()) {
             Some("toml") => {
                 if options.root.is_some() || options.tip.is_some() || !options.lock.is_empty() {
-                    return Err(Error::new(Problem::Option("root, tip and lock apply to URDF files only".into())).in_file(path));
+                    return Err(
+                        Error::new(Problem::Option("root, tip and lock apply to URDF files only".into())).in_file(path)
+                    );
                 }
                 Self::from_dh_file(path)
             }
@@ -268,10 +270,8 @@ impl ModelBuilder {
 
     /// Chooses the tip frame by name.
     pub fn set_tip(&mut self, name: &str) -> Result<(), Problem> {
-        self.model.tip = self
-            .model
-            .frame_id(name)
-            .ok_or_else(|| Problem::UnknownFrame { role: "tip", name: name.into() })?;
+        self.model.tip =
+            self.model.frame_id(name).ok_or_else(|| Problem::UnknownFrame { role: "tip", name: name.into() })?;
         Ok(())
     }
 

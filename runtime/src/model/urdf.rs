@@ -80,11 +80,18 @@ impl<'a> Tree<'a> {
             }
             for (role, link) in [("parent", &j.parent.link), ("child", &j.child.link)] {
                 if !links.contains_key(link.as_str()) {
-                    return Err(Problem::UnknownLink { role: format!("{role} of joint `{}`", j.name), name: link.clone() });
+                    return Err(Problem::UnknownLink {
+                        role: format!("{role} of joint `{}`", j.name),
+                        name: link.clone(),
+                    });
                 }
             }
             if let Some(first) = parent_joint.insert(j.child.link.as_str(), j) {
-                return Err(Problem::TwoParents { link: j.child.link.clone(), first: first.name.clone(), second: j.name.clone() });
+                return Err(Problem::TwoParents {
+                    link: j.child.link.clone(),
+                    first: first.name.clone(),
+                    second: j.name.clone(),
+                });
             }
             children.entry(j.parent.link.as_str()).or_default().push(j);
         }
@@ -92,8 +99,12 @@ impl<'a> Tree<'a> {
         for l in &robot.links {
             tree.ancestors(&l.name)?;
         }
-        let roots: Vec<String> =
-            robot.links.iter().filter(|l| !tree.parent_joint.contains_key(l.name.as_str())).map(|l| l.name.clone()).collect();
+        let roots: Vec<String> = robot
+            .links
+            .iter()
+            .filter(|l| !tree.parent_joint.contains_key(l.name.as_str()))
+            .map(|l| l.name.clone())
+            .collect();
         if roots.len() > 1 {
             return Err(Problem::SeveralRoots { roots });
         }
@@ -141,7 +152,13 @@ impl<'a> Tree<'a> {
             Some(tip) => Some(self.chain(root, tip)?),
             None => None,
         };
-        let mut walk = Walk { tree: self, builder: ModelBuilder::new(&self.robot.name, root, Vector3::new(0.0, 0.0, -9.81)), locks, chain, leaf: None };
+        let mut walk = Walk {
+            tree: self,
+            builder: ModelBuilder::new(&self.robot.name, root, Vector3::new(0.0, 0.0, -9.81)),
+            locks,
+            chain,
+            leaf: None,
+        };
         walk.builder.add_body(root, None, &Transform::identity(), 0.0, Vector3::zeros(), Matrix3::zeros())?;
         walk.children(root, None, Transform::identity())?;
         let tip = match &options.tip {
@@ -236,7 +253,12 @@ impl Walk<'_, '_> {
             let l = &j.limit;
             let limited = l.lower.is_finite() && l.upper.is_finite() && l.lower < l.upper;
             let positive = |x: f64| (x.is_finite() && x > 0.0).then_some(x);
-            let limits = limited.then(|| Limits { lower: l.lower, upper: l.upper, velocity: positive(l.velocity), effort: positive(l.effort) });
+            let limits = limited.then(|| Limits {
+                lower: l.lower,
+                upper: l.upper,
+                velocity: positive(l.velocity),
+                effort: positive(l.effort),
+            });
             let kind = if kind == JointKind::Revolute && limits.is_none() {
                 self.builder.warn(Warning::NoLimits { joint: j.name.clone() });
                 JointKind::Continuous
