@@ -1,1 +1,22 @@
+//! articulate: kinematics, dynamics and controllers for a robot, in Rust.
+//!
+//! Today: the robot model (URDF, DH tables) and the generic engine
+//! ([`runtime::algorithms`]), checked against Pinocchio; the bundled robots
+//! ([`robots`]).
+//!
+//! ```
+//! use articulate::runtime::algorithms::{crba, forward_kinematics, rnea};
+//! let model = articulate::robots::models::puma560();
+//! let mut data = model.data();
+//! let q = [0.0, 0.5, -0.3, 0.0, 0.4, 0.0];
+//! let tip = forward_kinematics(&model, &mut data, &q)?[model.tip];
+//! println!("tip at {}", tip.trans);
+//! let m = crba(&model, &mut data, &q)?;
+//! assert!(m[(0, 0)] > 0.0);
+//! let tau = rnea(&model, &mut data, &q, &[0.0; 6], &[0.0; 6])?;
+//! assert_eq!(tau.len(), 6);
+//! # Ok::<(), articulate::runtime::Error>(())
+//! ```
+
+pub use articulate_robots as robots;
 pub use articulate_runtime as runtime;

@@ -1,1 +1,90 @@
+//! Ready robots: the bundled descriptions (`descriptions/`, with their licence
+//! notes) and their models for the generic engine.
+//!
+//! ```
+//! let panda = articulate_robots::models::panda();
+//! assert_eq!(panda.dof(), 7);
+//! assert_eq!(panda.tip_frame().name, "panda_hand_tcp");
+//! ```
 
+/// The description files, embedded.
+pub mod descriptions {
+    pub const PANDA_URDF: &str = include_str!("../descriptions/panda.urdf");
+    pub const UR5_URDF: &str = include_str!("../descriptions/ur5.urdf");
+    pub const IIWA_URDF: &str = include_str!("../descriptions/iiwa.urdf");
+    pub const PUMA560_TOML: &str = include_str!("../descriptions/puma560.toml");
+    pub const PLANAR2R_TOML: &str = include_str!("../descriptions/planar2r.toml");
+    pub const PLANAR3R_TOML: &str = include_str!("../descriptions/planar3r.toml");
+    pub const PANDA_MDH_TOML: &str = include_str!("../descriptions/panda_mdh.toml");
+
+    /// The folder of the description files, for tools that want paths.
+    pub fn dir() -> std::path::PathBuf {
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("descriptions")
+    }
+}
+
+/// The bundled robots as [`Model`]s, as the reference values (Pinocchio) see them.
+pub mod models {
+    use super::descriptions::*;
+    use articulate_runtime::model::{dh, urdf, urdf::UrdfOptions};
+    use articulate_runtime::Model;
+
+    fn urdf(text: &str, options: UrdfOptions) -> Model {
+        urdf::load_str(text, &options).expect("bundled URDF loads")
+    }
+
+    fn dh(text: &str) -> Model {
+        dh::load_str(text).expect("bundled DH table loads")
+    }
+
+    /// Franka Emika Panda, 7 DoF, fingers locked at 0, tip `panda_hand_tcp`.
+    pub fn panda() -> Model {
+        let options = UrdfOptions::chain("panda_link0", "panda_hand_tcp")
+            .lock("panda_finger_joint1", 0.0)
+            .lock("panda_finger_joint2", 0.0);
+        urdf(PANDA_URDF, options)
+    }
+
+    /// Universal Robots UR5, 6 DoF, tip `tool0`.
+    pub fn ur5() -> Model {
+        urdf(UR5_URDF, UrdfOptions::tip("tool0"))
+    }
+
+    /// KUKA LBR iiwa 7 (simplified inertias), 7 DoF, tip `lbr_iiwa_link_7`.
+    pub fn iiwa() -> Model {
+        urdf(IIWA_URDF, UrdfOptions::tip("lbr_iiwa_link_7"))
+    }
+
+    /// PUMA 560 in standard DH (Corke's parameters), 6 DoF, tip `link6`.
+    pub fn puma560() -> Model {
+        dh(PUMA560_TOML)
+    }
+
+    /// Planar 2R arm (standard DH), gravity along −y.
+    pub fn planar2r() -> Model {
+        dh(PLANAR2R_TOML)
+    }
+
+    /// Planar 3R arm (standard DH), gravity along −y.
+    pub fn planar3r() -> Model {
+        dh(PLANAR3R_TOML)
+    }
+
+    /// Franka Emika Panda arm in modified DH (no hand), tip `flange`.
+    pub fn panda_mdh() -> Model {
+        dh(PANDA_MDH_TOML)
+    }
+
+    /// Every bundled robot with its name.
+    pub fn all() -> Vec<(&'static str, Model)> {
+        vec![
+            ("panda", panda()),
+            ("ur5", ur5()),
+            ("iiwa", iiwa()),
+            ("puma560", puma560()),
+            ("planar2r", planar2r()),
+            ("planar3r", planar3r()),
+            ("panda_mdh", panda_mdh()),
+        ]
+    }
+}

@@ -1,0 +1,89 @@
+//! After `Data` exists, the hot-path algorithms allocate nothing: a counting
+//! global allocator watches every call.
+
+use articulate::runtime::algorithms::*;
+use articulate::runtime::model::urdf::UrdfOptions;
+use articulate::runtime::Model;
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// How many allocations `f` makes.
+fn allocations(f: impl FnOnce()) -> usize {
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    f();
+    ALLOCATIONS.load(Ordering::SeqCst) - before
+}
+
+#[test]
+fn the_engine_does_not_allocate() {
+    let path = format!("{}/robots/descriptions/panda.urdf", env!("CARGO_MANIFEST_DIR"));
+    let options = UrdfOptions::tip("panda_hand_tcp").lock("panda_finger_joint1", 0.0).lock("panda_finger_joint2", 0.0);
+    let model = Model::from_urdf_file(path, &options).unwrap();
+    let mut data = model.data();
+    let q = [0.1, -0.4, 0.3, -1.8, 0.2, 1.4, 0.5];
+    let qd = [0.5, -0.2, 0.1, 0.3, -0.6, 0.2, 0.9];
+    let qdd = [1.0, 0.5, -0.5, 0.2, 0.1, -0.3, 0.4];
+    let tip = model.tip;
+    let calls: [(&str, &mut dyn FnMut(&mut articulate::runtime::Data<f64>)); 11] = [
+        ("forward_kinematics", &mut |d| {
+            let _ = forward_kinematics(&model, d, &q).unwrap();
+        }),
+        ("frame_jacobian", &mut |d| {
+            let _ = frame_jacobian(&model, d, &q, tip).unwrap();
+        }),
+        ("frame_jacobian_dot_times_qd", &mut |d| {
+            let _ = frame_jacobian_dot_times_qd(&model, d, &q, &qd, tip).unwrap();
+        }),
+        ("crba", &mut |d| {
+            let _ = crba(&model, d, &q).unwrap();
+        }),
+        ("rnea", &mut |d| {
+            let _ = rnea(&model, d, &q, &qd, &qdd).unwrap();
+        }),
+        ("gravity", &mut |d| {
+            let _ = gravity(&model, d, &q).unwrap();
+        }),
+        ("coriolis_matrix", &mut |d| {
+            let _ = coriolis_matrix(&model, d, &q, &qd).unwrap();
+        }),
+        ("aba", &mut |d| {
+            let _ = aba(&model, d, &q, &qd, &qdd).unwrap();
+        }),
+        ("mass_matrix_inverse", &mut |d| {
+            let _ = mass_matrix_inverse(&model, d, &q).unwrap();
+        }),
+        ("solve_mass_matrix", &mut |d| {
+            let _ = solve_mass_matrix(&model, d, &q, &qdd).unwrap();
+        }),
+        ("energies", &mut |d| {
+            kinetic_energy(&model, d, &q, &qd).unwrap();
+            potential_energy(&model, d, &q).unwrap();
+        }),
+    ];
+    for (name, call) in calls {
+        assert_eq!(allocations(|| call(&mut data)), 0, "{name} allocated");
+    }
+    // the counter does count: making a new Data allocates
+    assert!(allocations(|| drop(model.data())) > 0);
+}

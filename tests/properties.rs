@@ -1,0 +1,210 @@
+//! Identities of rigid-body dynamics on random kinematic trees (1–12 joints,
+//! random axes, origins and inertias), for the generic engine.
+
+use articulate::runtime::algorithms::*;
+use articulate::runtime::model::{JointKind, Limits, ModelBuilder};
+use articulate::runtime::spatial::Transform;
+use articulate::runtime::Model;
+use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, Vector3};
+use proptest::prelude::*;
+
+#[derive(Clone, Debug)]
+struct JointSpec {
+    parent: usize, // 0 = base, else joint parent - 1 (clamped below the joint's index)
+    kind: u8,
+    axis: [f64; 3],
+    aligned: Option<usize>,
+    xyz: [f64; 3],
+    rpy: [f64; 3],
+    mass: f64,
+    com: [f64; 3],
+    moments: [f64; 3],
+    inertia_rpy: [f64; 3],
+}
+
+fn coords(r: f64) -> impl Strategy<Value = [f64; 3]> {
+    [-r..r, -r..r, -r..r]
+}
+
+fn joint_spec() -> impl Strategy<Value = JointSpec> {
+    (
+        0usize..12,
+        0u8..3,
+        coords(1.0).prop_filter("non-zero axis", |a| a.iter().map(|x| x * x).sum::<f64>() > 0.01),
+        prop::option::of(0usize..3),
+        coords(0.5),
+        coords(3.2),
+        (0.1..5.0, coords(0.3)),
+        ([0.01..0.5, 0.01..0.5], coords(3.2)),
+    )
+        .prop_map(|(parent, kind, axis, aligned, xyz, rpy, (mass, com), ([a, b], inertia_rpy))| JointSpec {
+            parent,
+            kind,
+            axis,
+            aligned,
+            xyz,
+            rpy,
+            mass,
+            com,
+            // principal moments a, b and a third between |a − b| and a + b: a real body
+            moments: [a, b, (a - b).abs() + 0.5 * (a + b - (a - b).abs())],
+            inertia_rpy,
+        })
+}
+
+fn build(specs: &[JointSpec]) -> Model {
+    let mut b = ModelBuilder::new("random", "base", Vector3::new(0.3, -1.0, -9.81));
+    for (i, s) in specs.iter().enumerate() {
+        let parent = if i == 0 { None } else { Some(s.parent % (i + 1)).and_then(|p| p.checked_sub(1)) };
+        let axis = match s.aligned {
+            Some(k) => Vector3::ith(k, if s.axis[k] < 0.0 { -1.0 } else { 1.0 }),
+            None => Vector3::from(s.axis),
+        };
+        let kind = [JointKind::Revolute, JointKind::Continuous, JointKind::Prismatic][s.kind as usize];
+        let limits =
+            (kind != JointKind::Continuous).then_some(Limits { lower: -1.0, upper: 1.0, velocity: None, effort: None });
+        let name = format!("j{i}");
+        let j = b.add_joint(&name, kind, axis, parent, Transform::from_xyz_rpy(s.xyz, s.rpy), limits).unwrap();
+        let r = Rotation3::from_euler_angles(s.inertia_rpy[0], s.inertia_rpy[1], s.inertia_rpy[2]);
+        let inertia = r.matrix() * Matrix3::from_diagonal(&Vector3::from(s.moments)) * r.matrix().transpose();
+        b.add_body(&name, Some(j), &Transform::identity(), s.mass, Vector3::from(s.com), inertia).unwrap();
+        b.add_frame(&format!("f{i}"), Some(j), Transform::from_xyz_rpy(s.com, s.rpy)).unwrap();
+    }
+    b.build().unwrap()
+}
+
+fn model_and_state() -> impl Strategy<Value = (Model, Vec<f64>, Vec<f64>, Vec<f64>)> {
+    prop::collection::vec(joint_spec(), 1..=12).prop_flat_map(|specs| {
+        let n = specs.len();
+        let v = |r: f64| prop::collection::vec(-r..r, n);
+        (Just(build(&specs)), v(3.0), v(2.0), v(2.0))
+    })
+}
+
+fn rel_err(a: &DMatrix<f64>, b: &DMatrix<f64>) -> f64 {
+    (a - b).amax() / b.amax().max(1.0)
+}
+
+fn dv(x: &[f64]) -> DVector<f64> {
+    DVector::from_row_slice(x)
+}
+
+fn shifted(q: &[f64], d: &[f64], h: f64) -> Vec<f64> {
+    q.iter().zip(d).map(|(q, d)| q + h * d).collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 200, ..ProptestConfig::default() })]
+
+    #[test]
+    fn mass_matrix_is_symmetric_positive_definite((model, q, _qd, _qdd) in model_and_state()) {
+        let mut data = model.data();
+        let m = crba(&model, &mut data, &q).unwrap().clone();
+        prop_assert!(rel_err(&m, &m.transpose()) == 0.0);
+        prop_assert!(m.clone().cholesky().is_some(), "M not positive definite: {m}");
+        let minv = mass_matrix_inverse(&model, &mut data, &q).unwrap();
+        let n = model.dof();
+        prop_assert!(rel_err(&(minv * &m), &DMatrix::identity(n, n)) < 1e-8);
+    }
+
+    #[test]
+    fn rnea_is_m_qdd_plus_c_qd_plus_g((model, q, qd, qdd) in model_and_state()) {
+        let mut data = model.data();
+        let m = crba(&model, &mut data, &q).unwrap().clone();
+        let c = coriolis_matrix(&model, &mut data, &q, &qd).unwrap().clone();
+        let g = gravity(&model, &mut data, &q).unwrap().clone();
+        let tau = rnea(&model, &mut data, &q, &qd, &qdd).unwrap().clone();
+        let expected = &m * dv(&qdd) + &c * dv(&qd) + &g;
+        prop_assert!(rel_err(&DMatrix::from_column_slice(tau.len(), 1, tau.as_slice()), &DMatrix::from_column_slice(tau.len(), 1, expected.as_slice())) < 1e-9,
+            "tau {tau} expected {expected}");
+    }
+
+    #[test]
+    fn aba_inverts_rnea((model, q, qd, qdd) in model_and_state()) {
+        let mut data = model.data();
+        let tau = rnea(&model, &mut data, &q, &qd, &qdd).unwrap().clone();
+        let back = aba(&model, &mut data, &q, &qd, tau.as_slice()).unwrap().clone();
+        let rhs = &tau - nonlinear_effects(&model, &mut data, &q, &qd).unwrap();
+        let solved = solve_mass_matrix(&model, &mut data, &q, rhs.as_slice()).unwrap().clone();
+        let scale = qdd.iter().fold(1.0f64, |a, x| a.max(x.abs()));
+        prop_assert!((back - dv(&qdd)).amax() / scale < 1e-8);
+        prop_assert!((solved - dv(&qdd)).amax() / scale < 1e-8);
+    }
+
+    #[test]
+    fn jacobian_is_the_derivative_of_forward_kinematics((model, q, qd, _qdd) in model_and_state()) {
+        let mut data = model.data();
+        let h = 1e-6;
+        for frame in 0..model.frames.len() {
+            let j = frame_jacobian(&model, &mut data, &q, frame).unwrap().clone();
+            let plus = forward_kinematics(&model, &mut data, &shifted(&q, &qd, h)).unwrap()[frame];
+            let minus = forward_kinematics(&model, &mut data, &shifted(&q, &qd, -h)).unwrap()[frame];
+            let lin = (plus.trans - minus.trans) / (2.0 * h);
+            // the small rotation R₊R₋ᵀ ≈ I + [2h ω]×
+            let r = plus.rot * minus.rot.transpose();
+            let w = Vector3::new(r[(2, 1)] - r[(1, 2)], r[(0, 2)] - r[(2, 0)], r[(1, 0)] - r[(0, 1)]) / (4.0 * h);
+            let twist = &j * dv(&qd);
+            let expected = nalgebra::Vector6::new(lin.x, lin.y, lin.z, w.x, w.y, w.z);
+            prop_assert!((twist.fixed_rows::<6>(0) - expected).amax() < 1e-6 * expected.amax().max(1.0), "frame {frame}: J q̇ {twist} vs {expected}");
+        }
+    }
+
+    #[test]
+    fn jacobian_dot_times_qd_is_the_derivative_of_j_qd((model, q, qd, _qdd) in model_and_state()) {
+        let mut data = model.data();
+        let h = 1e-6;
+        let tip = model.tip;
+        let jp = frame_jacobian(&model, &mut data, &shifted(&q, &qd, h), tip).unwrap() * dv(&qd);
+        let jm = frame_jacobian(&model, &mut data, &shifted(&q, &qd, -h), tip).unwrap() * dv(&qd);
+        let expected = (jp - jm) / (2.0 * h);
+        let got = frame_jacobian_dot_times_qd(&model, &mut data, &q, &qd, tip).unwrap();
+        prop_assert!((got - expected.fixed_rows::<6>(0)).amax() < 1e-5 * expected.amax().max(1.0), "{got} vs {expected}");
+    }
+
+    #[test]
+    fn m_dot_is_c_plus_c_transpose((model, q, qd, _qdd) in model_and_state()) {
+        let mut data = model.data();
+        let h = 1e-6;
+        let mp = crba(&model, &mut data, &shifted(&q, &qd, h)).unwrap().clone();
+        let mm = crba(&model, &mut data, &shifted(&q, &qd, -h)).unwrap().clone();
+        let m_dot = (mp - mm) / (2.0 * h);
+        let c = coriolis_matrix(&model, &mut data, &q, &qd).unwrap().clone();
+        prop_assert!(rel_err(&(&c + c.transpose()), &m_dot) < 1e-6, "Ṁ {m_dot} C + Cᵀ {}", &c + c.transpose());
+    }
+
+    #[test]
+    fn energies_match_the_mass_matrix_and_gravity((model, q, qd, _qdd) in model_and_state()) {
+        let mut data = model.data();
+        let m = crba(&model, &mut data, &q).unwrap().clone();
+        let t = kinetic_energy(&model, &mut data, &q, &qd).unwrap();
+        let expected = 0.5 * dv(&qd).dot(&(&m * dv(&qd)));
+        prop_assert!((t - expected).abs() < 1e-10 * expected.abs().max(1.0));
+        // g(q) = ∂V/∂q, checked along q̇
+        let h = 1e-6;
+        let dv_dt = (potential_energy(&model, &mut data, &shifted(&q, &qd, h)).unwrap()
+            - potential_energy(&model, &mut data, &shifted(&q, &qd, -h)).unwrap()) / (2.0 * h);
+        let g = gravity(&model, &mut data, &q).unwrap();
+        prop_assert!((g.dot(&dv(&qd)) - dv_dt).abs() < 1e-6 * dv_dt.abs().max(1.0));
+    }
+}
+
+#[test]
+fn wrong_sizes_are_errors() {
+    let model = build(&[JointSpec {
+        parent: 0,
+        kind: 0,
+        axis: [0.0, 0.0, 1.0],
+        aligned: None,
+        xyz: [0.0; 3],
+        rpy: [0.0; 3],
+        mass: 1.0,
+        com: [0.1, 0.0, 0.0],
+        moments: [0.1, 0.1, 0.1],
+        inertia_rpy: [0.0; 3],
+    }]);
+    let mut data = model.data();
+    let e = rnea(&model, &mut data, &[0.0], &[0.0, 1.0], &[0.0]).unwrap_err();
+    assert_eq!(e.to_string(), "qd has 2 entries, the robot needs 1");
+    assert_eq!(crba(&model, &mut data, &[]).unwrap_err().to_string(), "q has 0 entries, the robot needs 1");
+    assert!(aba(&model, &mut data, &[0.0], &[0.0], &[1.0, 2.0]).is_err());
+}
