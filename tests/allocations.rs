@@ -35,6 +35,9 @@ fn allocations(f: impl FnOnce()) -> usize {
     ALLOCATIONS.load(Ordering::SeqCst) - before
 }
 
+/// One algorithm call on the scratch.
+type Call<'a> = dyn FnMut(&mut articulate::runtime::Data<f64>) + 'a;
+
 #[test]
 fn the_engine_does_not_allocate() {
     let path = format!("{}/robots/descriptions/panda.urdf", env!("CARGO_MANIFEST_DIR"));
@@ -45,7 +48,7 @@ fn the_engine_does_not_allocate() {
     let qd = [0.5, -0.2, 0.1, 0.3, -0.6, 0.2, 0.9];
     let qdd = [1.0, 0.5, -0.5, 0.2, 0.1, -0.3, 0.4];
     let tip = model.tip;
-    let calls: [(&str, &mut dyn FnMut(&mut articulate::runtime::Data<f64>)); 11] = [
+    let calls: [(&str, &mut Call); 11] = [
         ("forward_kinematics", &mut |d| {
             let _ = forward_kinematics(&model, d, &q).unwrap();
         }),

@@ -1,0 +1,96 @@
+//! `articulate inspect`: the model, for people.
+
+use crate::args::ModelArgs;
+use crate::format::{list, num};
+use crate::Output;
+use articulate::runtime::model::{Joint, JointKind};
+use articulate::runtime::Model;
+use std::fmt::Write;
+
+pub fn run(args: &ModelArgs) -> Result<Output, String> {
+    let model = crate::load(args)?;
+    Ok(Output { stdout: describe(&model, args), notes: vec![] })
+}
+
+/// The report `inspect` prints.
+pub fn describe(model: &Model, args: &ModelArgs) -> String {
+    let mut out = String::new();
+    let tip = model.tip_frame();
+    let _ = writeln!(out, "robot: {}", model.name);
+    let _ = writeln!(out, "file: {}", args.file.display());
+    let _ = writeln!(out, "base frame: {}", model.base_frame().name);
+    let _ = writeln!(out, "tip frame: {} ({})", tip.name, rides_on(model, tip.joint));
+    let _ = writeln!(out, "DoF: {}", model.dof());
+    if !args.options.lock.is_empty() {
+        let locks: Vec<String> = args.options.lock.iter().map(|(j, q)| format!("{j} = {}", num(*q))).collect();
+        let _ = writeln!(out, "locked joints: {}", locks.join(", "));
+    }
+
+    let _ = writeln!(out, "\nkinematic tree (q[i]: index in joint vectors; mass carried, COM in the joint frame):");
+    let _ = writeln!(out, "  {} (base)", model.base_frame().name);
+    for (i, joint) in model.joints.iter().enumerate() {
+        let depth = ancestors(model, i);
+        let _ = writeln!(out, "  {}{}", "  ".repeat(depth + 1), joint_line(i, joint));
+    }
+
+    let _ = writeln!(out, "\nframes ({}), each with the joint it rides on:", model.frames.len());
+    let width = model.frames.iter().map(|f| f.name.chars().count()).max().unwrap_or(0);
+    for (k, frame) in model.frames.iter().enumerate() {
+        let role = match k {
+            0 => " (base)",
+            _ if k == model.tip => " (tip)",
+            _ => "",
+        };
+        let _ = writeln!(out, "  {:<width$}  {}{role}", frame.name, rides_on(model, frame.joint));
+    }
+
+    let _ = writeln!(out, "\ntotal mass: {} kg (moved by the joints, the base excluded)", num(model.total_mass()));
+    let _ = writeln!(out, "gravity: {} m/s² (base frame)", list(model.gravity.as_slice()));
+    for w in &model.warnings {
+        let _ = writeln!(out, "warning: {w}");
+    }
+    out
+}
+
+fn rides_on(model: &Model, joint: Option<usize>) -> String {
+    match joint {
+        Some(j) => format!("on {}", model.joints[j].name),
+        None => "fixed to the base".into(),
+    }
+}
+
+/// How many moving joints are above joint `i`.
+fn ancestors(model: &Model, i: usize) -> usize {
+    let mut depth = 0;
+    let mut at = model.joints[i].parent;
+    while let Some(p) = at {
+        depth += 1;
+        at = model.joints[p].parent;
+    }
+    depth
+}
+
+fn joint_line(i: usize, joint: &Joint) -> String {
+    let (unit, rate, effort) = if joint.kind.is_rotational() { ("rad", "rad/s", "N m") } else { ("m", "m/s", "N") };
+    let mut line = format!("{} (q[{i}]): {}, axis {}", joint.name, joint.kind.name(), list(joint.axis.as_slice()));
+    match (&joint.limits, joint.kind) {
+        (Some(l), _) => {
+            let _ = write!(line, ", limits [{}, {}] {unit}", num(l.lower), num(l.upper));
+            if let Some(v) = l.velocity {
+                let _ = write!(line, ", max speed {} {rate}", num(v));
+            }
+            if let Some(e) = l.effort {
+                let _ = write!(line, ", max effort {} {effort}", num(e));
+            }
+        }
+        (None, JointKind::Continuous) => {}
+        (None, _) => line.push_str(", no limits"),
+    }
+    let inertia = &joint.inertia;
+    if inertia.mass > 0.0 {
+        let _ = write!(line, "; carries {} kg, COM {} m", num(inertia.mass), list(inertia.com().as_slice()));
+    } else {
+        line.push_str("; carries 0 kg");
+    }
+    line
+}

@@ -1,0 +1,231 @@
+//! The `articulate` binary, run as a user would: `inspect` reports the model,
+//! `eval --json` reproduces the Pinocchio oracle (`tests/oracle/`), and bad
+//! arguments exit with code 2 and a message.
+
+use serde_json::Value;
+use std::process::{Command, Output};
+
+const TOL: f64 = 1e-9;
+
+fn root(path: &str) -> String {
+    format!("{}/{path}", env!("CARGO_MANIFEST_DIR"))
+}
+
+const PANDA_OPTIONS: [&str; 6] =
+    ["--tip", "panda_hand_tcp", "--lock", "panda_finger_joint1=0", "--lock", "panda_finger_joint2=0"];
+
+fn articulate(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_articulate")).args(args).output().expect("the binary runs")
+}
+
+fn stdout(out: &Output) -> String {
+    String::from_utf8(out.stdout.clone()).unwrap()
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8(out.stderr.clone()).unwrap()
+}
+
+/// Runs and expects success; returns stdout.
+fn ok(args: &[&str]) -> String {
+    let out = articulate(args);
+    assert_eq!(out.status.code(), Some(0), "articulate {args:?} failed:\n{}", stderr(&out));
+    stdout(&out)
+}
+
+/// Runs and expects exit code 2 with `error: ` on stderr; returns stderr.
+fn fails(args: &[&str]) -> String {
+    let out = articulate(args);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "articulate {args:?}: stdout {} stderr {err}", stdout(&out));
+    assert!(err.starts_with("error: "), "articulate {args:?}: {err}");
+    assert!(!err.contains("panicked"), "articulate {args:?}: {err}");
+    assert!(out.stdout.is_empty(), "articulate {args:?} printed on stdout: {}", stdout(&out));
+    err
+}
+
+fn oracle(robot: &str) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(root(&format!("tests/oracle/{robot}.json"))).unwrap()).unwrap()
+}
+
+/// A JSON number, list or list of lists, flattened row by row.
+fn flat(v: &Value) -> Vec<f64> {
+    match v {
+        Value::Array(items) => items.iter().flat_map(flat).collect(),
+        x => vec![x.as_f64().unwrap_or_else(|| panic!("not a number: {x}"))],
+    }
+}
+
+fn shape(v: &Value) -> Vec<usize> {
+    match v {
+        Value::Array(items) => {
+            let mut s = vec![items.len()];
+            s.extend(items.first().map(shape).unwrap_or_default());
+            s
+        }
+        _ => vec![],
+    }
+}
+
+/// `1,2,3` with every digit of every number (Rust prints f64 so that it reads back exactly).
+fn arg(v: &Value) -> String {
+    flat(v).iter().map(|x| x.to_string()).collect::<Vec<_>>().join(",")
+}
+
+fn names(v: &Value) -> Vec<String> {
+    v.as_array().unwrap().iter().map(|n| n.as_str().unwrap().to_string()).collect()
+}
+
+/// `eval --json` at the first oracle sample equals the oracle to `TOL`.
+fn eval_matches_oracle(robot: &str, file: &str, options: &[&str]) {
+    let o = oracle(robot);
+    let s = &o["samples"][0];
+    let (q, qd, qdd) = (arg(&s["q"]), arg(&s["qd"]), arg(&s["qdd"]));
+    let mut args = vec!["eval", file, "--q", &q, "--qd", &qd, "--qdd", &qdd, "--json"];
+    args.extend(options);
+    let out: Value = serde_json::from_str(&ok(&args)).expect("--json prints one JSON object");
+    assert_eq!(names(&out["joint_names"]), names(&o["joint_names"]), "{robot}: joint order");
+    assert_eq!(out["frame"], o["tip_frame"], "{robot}: frame");
+    for key in ["q", "qd", "qdd"] {
+        assert_eq!(flat(&out[key]), flat(&s[key]), "{robot}: {key} is echoed exactly");
+    }
+    let n = flat(&s["q"]).len();
+    for (key, expected, dims) in [
+        ("pose", "tip_pose", vec![4, 4]),
+        ("jacobian", "jacobian", vec![6, n]),
+        ("mass_matrix", "mass_matrix", vec![n, n]),
+        ("rnea", "rnea_tau", vec![n]),
+        ("gravity", "gravity_tau", vec![n]),
+    ] {
+        assert_eq!(shape(&out[key]), dims, "{robot}: shape of {key}");
+        let (got, want) = (flat(&out[key]), flat(&s[expected]));
+        let err = got.iter().zip(&want).map(|(g, e)| (g - e).abs()).fold(0.0, f64::max);
+        assert!(err <= TOL, "{robot}: {key} off by {err:e}\n got {got:?}\n expected {want:?}");
+    }
+    // qd and qdd default to zeros: RNEA is then the gravity torque.
+    let mut args = vec!["eval", file, "--q", &q, "--json"];
+    args.extend(options);
+    let out: Value = serde_json::from_str(&ok(&args)).unwrap();
+    assert_eq!(flat(&out["qd"]), vec![0.0; n]);
+    let err = flat(&out["rnea"]).iter().zip(flat(&s["gravity_tau"])).map(|(g, e)| (g - e).abs()).fold(0.0, f64::max);
+    assert!(err <= TOL, "{robot}: rnea at rest is not gravity (off by {err:e})");
+}
+
+/// The number after `label` on its line.
+fn number_after(text: &str, label: &str) -> f64 {
+    let line = text.lines().find(|l| l.starts_with(label)).unwrap_or_else(|| panic!("no `{label}` in\n{text}"));
+    line[label.len()..].split_whitespace().next().unwrap().parse().unwrap()
+}
+
+#[test]
+fn inspect_puma560() {
+    let file = root("robots/descriptions/puma560.toml");
+    let out = ok(&["inspect", &file]);
+    let o = oracle("puma560");
+    assert!(out.contains("robot: puma560"), "{out}");
+    assert!(out.lines().any(|l| l == "DoF: 6"), "{out}");
+    assert!(out.contains("tip frame: link6"), "{out}");
+    for name in names(&o["joint_names"]) {
+        assert!(out.contains(&format!("{name} (q[")), "joint {name} missing:\n{out}");
+    }
+    assert!(out.contains("joint2 (q[1]): revolute, axis [0, 0, 1], limits [-0.785398, 3.92699] rad"), "{out}");
+    assert!(out.contains("carries 17.4 kg"), "{out}");
+    assert!((number_after(&out, "total mass: ") - o["total_mass"].as_f64().unwrap()).abs() < 1e-9, "{out}");
+    assert!(out.contains("gravity: [0, 0, -9.81]"), "{out}");
+    let warning = out.lines().find(|l| l.starts_with("warning: ") && l.contains("link1")).unwrap_or("");
+    assert!(warning.contains("triangle inequality"), "no triangle-inequality warning for link1:\n{out}");
+    // each joint is indented one step deeper than its parent (a chain)
+    let indent = |name: &str| {
+        let line = out.lines().find(|l| l.trim_start().starts_with(&format!("{name} (q["))).unwrap();
+        line.len() - line.trim_start().len()
+    };
+    assert!(indent("joint1") < indent("joint2") && indent("joint2") < indent("joint6"));
+}
+
+#[test]
+fn inspect_panda() {
+    let file = root("robots/descriptions/panda.urdf");
+    let mut args = vec!["inspect", &file];
+    args.extend(PANDA_OPTIONS);
+    let out = ok(&args);
+    let o = oracle("panda");
+    assert!(out.lines().any(|l| l == "DoF: 7"), "{out}");
+    assert!(out.contains("base frame: panda_link0"), "{out}");
+    assert!(out.contains("tip frame: panda_hand_tcp (on panda_joint7)"), "{out}");
+    for name in names(&o["joint_names"]) {
+        assert!(out.contains(&format!("{name} (q[")), "joint {name} missing:\n{out}");
+    }
+    assert!(!out.contains("panda_finger_joint1 (q["), "a locked joint is not a DoF:\n{out}");
+    assert!(out.contains("locked joints: panda_finger_joint1 = 0, panda_finger_joint2 = 0"), "{out}");
+    let mass = number_after(&out, "total mass: ");
+    assert!((mass - o["total_mass"].as_f64().unwrap()).abs() < 1e-4, "{out}");
+    let finger = out.lines().map(str::trim).find(|l| l.starts_with("panda_leftfinger ")).unwrap_or("");
+    assert!(finger.ends_with(" on panda_joint7"), "frames and their joints:\n{out}");
+    assert!(!out.contains("warning: "), "{out}");
+}
+
+#[test]
+fn eval_puma560_matches_the_oracle() {
+    eval_matches_oracle("puma560", &root("robots/descriptions/puma560.toml"), &[]);
+}
+
+#[test]
+fn eval_panda_matches_the_oracle() {
+    eval_matches_oracle("panda", &root("robots/descriptions/panda.urdf"), &PANDA_OPTIONS);
+}
+
+#[test]
+fn eval_text_and_other_frames() {
+    let file = root("robots/descriptions/puma560.toml");
+    let out = ok(&["eval", &file, "--q", "0.1,0.2,0.3,0.4,0.5,0.6"]);
+    for part in ["pose of `link6`", "Jacobian of `link6`", "mass matrix M(q)", "rnea", "gravity"] {
+        assert!(out.contains(part), "no {part}:\n{out}");
+    }
+    // --frame: the base frame never moves; `=` works as a separator
+    let out: Value =
+        serde_json::from_str(&ok(&["eval", &file, "--q=0.1,0.2,0.3,0.4,0.5,0.6", "--frame=link0", "--json"])).unwrap();
+    assert_eq!(out["frame"], "link0");
+    assert_eq!(flat(&out["pose"]), flat(&serde_json::json!([[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])));
+    assert!(flat(&out["jacobian"]).iter().all(|&x| x == 0.0));
+}
+
+#[test]
+fn help() {
+    for args in [&[][..], &["--help"], &["eval", "--help"]] {
+        let out = ok(args);
+        assert!(out.contains("usage:") && out.contains("articulate eval FILE --q"), "{out}");
+    }
+}
+
+#[test]
+fn errors_exit_with_code_2_and_say_why() {
+    let puma = root("robots/descriptions/puma560.toml");
+    let panda = root("robots/descriptions/panda.urdf");
+    let err = fails(&["eval", &puma, "--q", "0.1,0.2,0.3"]);
+    assert!(err.contains("`--q` has 3 values, but the robot has 6 degrees of freedom"), "{err}");
+    let err = fails(&["eval", &puma, "--q", "0,0,0,0,0,0", "--qd", "1"]);
+    assert!(err.contains("`--qd` has 1 value,"), "{err}");
+    let err = fails(&["eval", &puma, "--q", "0,0,0,0,0,0", "--speed", "3"]);
+    assert!(err.contains("unknown option `--speed`"), "{err}");
+    let err = fails(&["inspect", &puma, "--json"]);
+    assert!(err.contains("unknown option `--json` for `inspect`"), "{err}");
+    let err = fails(&["eval", &puma, "--q", "0,0,zero,0,0,0"]);
+    assert!(err.contains("`zero` is not a number"), "{err}");
+    let err = fails(&["eval", &puma]);
+    assert!(err.contains("--q"), "{err}");
+    let err = fails(&["eval", &puma, "--q", "0,0,0,0,0,0", "--frame", "flange"]);
+    assert!(err.contains("unknown frame `flange`"), "{err}");
+    let missing = root("robots/descriptions/no_such_robot.urdf");
+    let err = fails(&["inspect", &missing]);
+    assert!(err.contains("no_such_robot.urdf") && err.contains("cannot read"), "{err}");
+    let err = fails(&["eval", &missing, "--q", "0"]);
+    assert!(err.contains("no_such_robot.urdf"), "{err}");
+    let err = fails(&["inspect", &panda, "--lock", "panda_finger_joint9=0"]);
+    assert!(err.contains("panda.urdf") && err.contains("panda_finger_joint9"), "{err}");
+    let err = fails(&["inspect", &puma, "--tip", "link6"]);
+    assert!(err.contains("puma560.toml") && err.contains("URDF files only"), "{err}");
+    let err = fails(&["inspect"]);
+    assert!(err.contains("needs a FILE"), "{err}");
+    let err = fails(&["simulate", &puma]);
+    assert!(err.contains("unknown command `simulate`"), "{err}");
+}
