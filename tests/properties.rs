@@ -208,3 +208,22 @@ fn wrong_sizes_are_errors() {
     assert_eq!(crba(&model, &mut data, &[]).unwrap_err().to_string(), "q has 0 entries, the robot needs 1");
     assert!(aba(&model, &mut data, &[0.0], &[0.0], &[1.0, 2.0]).is_err());
 }
+
+#[test]
+fn the_engine_runs_in_f32() {
+    let model = articulate::robots::models::panda();
+    let q = [0.1, -0.4, 0.3, -1.8, 0.2, 1.4, 0.5];
+    let qd = [0.5, -0.2, 0.1, 0.3, -0.6, 0.2, 0.9];
+    let qdd = [1.0, 0.5, -0.5, 0.2, 0.1, -0.3, 0.4];
+    let single = |x: &[f64]| x.iter().map(|&v| v as f32).collect::<Vec<f32>>();
+    let mut d64 = model.data();
+    let mut d32 = articulate::runtime::Data::<f32>::new(&model);
+    let tau = rnea(&model, &mut d64, &q, &qd, &qdd).unwrap().clone();
+    let tau32 = rnea(&model, &mut d32, &single(&q), &single(&qd), &single(&qdd)).unwrap();
+    for (a, b) in tau.iter().zip(tau32.iter()) {
+        assert!((a - *b as f64).abs() < 1e-4 * a.abs().max(1.0), "{a} vs {b}");
+    }
+    let m = crba(&model, &mut d64, &q).unwrap().clone();
+    let m32 = crba(&model, &mut d32, &single(&q)).unwrap();
+    assert!(m.iter().zip(m32.iter()).all(|(a, b)| (a - *b as f64).abs() < 1e-5));
+}

@@ -130,12 +130,14 @@ impl Transform<f64> {
 
     /// Rotation about x by `a`.
     pub fn rot_x(a: f64) -> Self {
-        Self::new(axis_rotation(&Vector3::x(), a.sin(), a.cos()), Vector3::zeros())
+        let (s, c) = Real::sin_cos(a);
+        Self::new(axis_rotation(&Vector3::x(), s, c), Vector3::zeros())
     }
 
     /// Rotation about z by `a`.
     pub fn rot_z(a: f64) -> Self {
-        Self::new(axis_rotation(&Vector3::z(), a.sin(), a.cos()), Vector3::zeros())
+        let (s, c) = Real::sin_cos(a);
+        Self::new(axis_rotation(&Vector3::z(), s, c), Vector3::zeros())
     }
 
     /// Translation by `p`.
