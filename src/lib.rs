@@ -18,5 +18,9 @@
 //! # Ok::<(), articulate::runtime::Error>(())
 //! ```
 
+#[doc = include_str!("../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;
+
 pub use articulate_robots as robots;
 pub use articulate_runtime as runtime;

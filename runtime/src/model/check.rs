@@ -10,7 +10,8 @@ use nalgebra::{Matrix3, Vector3};
 /// `Iᵢ + Iⱼ ≥ Iₖ − tol · trace(I)` for its principal moments.
 pub const INERTIA_TOLERANCE: f64 = 1e-9;
 
-fn finite(what: impl FnOnce() -> String, values: &[f64]) -> Result<(), Problem> {
+/// An error naming `what` unless all `values` are finite.
+pub(super) fn finite(what: impl FnOnce() -> String, values: &[f64]) -> Result<(), Problem> {
     if values.iter().all(|x| x.is_finite()) {
         Ok(())
     } else {
@@ -44,8 +45,7 @@ pub(super) fn inertia(link: &str, mass: f64, com: &Vector3<f64>, i: &Matrix3<f64
     if (i - i.transpose()).amax() > INERTIA_TOLERANCE * scale {
         return Err(invalid("it is not symmetric".into()));
     }
-    let mut moments = i.symmetric_eigenvalues();
-    moments.as_mut_slice().sort_by(f64::total_cmp);
+    let moments = principal_moments(i);
     let tol = INERTIA_TOLERANCE * i.trace();
     if moments[0] < -tol {
         return Err(invalid(format!(
@@ -54,12 +54,18 @@ pub(super) fn inertia(link: &str, mass: f64, com: &Vector3<f64>, i: &Matrix3<f64
         )));
     }
     if moments[0] + moments[1] < moments[2] - tol {
-        return Ok(Some(Warning::TriangleInequality {
-            link: link.into(),
-            moments: [moments[0], moments[1], moments[2]],
-        }));
+        return Ok(Some(Warning::TriangleInequality { link: link.into(), moments }));
     }
     Ok(None)
+}
+
+/// The eigenvalues of the symmetric `i`, ascending; exactly its diagonal when
+/// it is diagonal (so that messages show the numbers of the file).
+fn principal_moments(i: &Matrix3<f64>) -> [f64; 3] {
+    let diagonal = i[(0, 1)] == 0.0 && i[(0, 2)] == 0.0 && i[(1, 2)] == 0.0;
+    let mut moments = if diagonal { i.diagonal() } else { i.symmetric_eigenvalues() };
+    moments.as_mut_slice().sort_by(f64::total_cmp);
+    [moments[0], moments[1], moments[2]]
 }
 
 #[cfg(test)]

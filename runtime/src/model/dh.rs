@@ -256,6 +256,8 @@ struct TomlTable {
     gravity: [f64; 3],
     tip_frame: String,
     tool: Option<TomlTool>,
+    /// No `[[joint]]` at all is the zero-DoF error, not a missing key.
+    #[serde(default)]
     joint: Vec<TomlJoint>,
 }
 
@@ -302,12 +304,16 @@ struct TomlInertia {
 
 /// The table in a TOML text.
 pub fn parse_toml(text: &str) -> Result<DhTable, Problem> {
-    let t: TomlTable = toml::from_str(text).map_err(|e| Problem::Parse(format!("invalid DH table: {e}")))?;
+    let t: TomlTable =
+        toml::from_str(text).map_err(|e| Problem::Parse(format!("invalid DH table: {}", e.to_string().trim_end())))?;
     let n = t.joint.len();
+    if n == 0 {
+        return Err(Problem::NoDof);
+    }
     let last = format!("link{n}");
     let tool = match t.tool {
         Some(tool) => {
-            if (1..=n).any(|i| t.tip_frame == format!("link{i}")) {
+            if (0..=n).any(|i| t.tip_frame == format!("link{i}")) {
                 return Err(Problem::Dh(format!(
                     "tip_frame `{}` names a DH frame, but a tool is given: name the tool frame",
                     t.tip_frame

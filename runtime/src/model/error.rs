@@ -33,6 +33,8 @@ pub enum Problem {
     InvalidInertia { link: String, reason: String },
     /// A joint axis is zero or not finite.
     BadAxis { joint: String, axis: [f64; 3] },
+    /// A joint's lower limit is above its upper limit.
+    BadLimits { joint: String, lower: f64, upper: f64 },
     /// A joint type the model does not support.
     UnsupportedJoint { joint: String, kind: String },
     /// The robot has no moving joint.
@@ -67,6 +69,9 @@ impl fmt::Display for Problem {
             Problem::InvalidInertia { link, reason } => write!(f, "link `{link}` has an invalid inertia tensor: {reason}"),
             Problem::BadAxis { joint, axis } => {
                 write!(f, "joint `{joint}` has axis [{}, {}, {}]: it must be a non-zero finite vector", axis[0], axis[1], axis[2])
+            }
+            Problem::BadLimits { joint, lower, upper } => {
+                write!(f, "joint `{joint}` has limits [{lower}, {upper}]: lower > upper")
             }
             Problem::UnsupportedJoint { joint, kind } => write!(
                 f,
@@ -145,7 +150,7 @@ impl fmt::Display for Warning {
             Warning::OffChain { joint } => {
                 write!(
                     f,
-                    "joint `{joint}` is off the chain from root to tip: locked at 0 (use `lock` to choose the value)"
+                    "joint `{joint}` is off the chain from root to tip: locked at 0 (lock it to choose the value)"
                 )
             }
         }

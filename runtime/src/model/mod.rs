@@ -215,7 +215,7 @@ impl ModelBuilder {
         limits: Option<Limits>,
     ) -> Result<usize, Problem> {
         check::axis(name, &axis)?;
-        check::transform(&format!("origin of joint `{name}`"), &placement)?;
+        check::transform(&format!("the origin of joint `{name}`"), &placement)?;
         if self.model.joints.iter().any(|j| j.name == name) {
             return Err(Problem::Duplicate { what: "joint", name: name.into() });
         }
@@ -258,7 +258,7 @@ impl ModelBuilder {
         if self.model.frames.iter().any(|f| f.name == name) {
             return Err(Problem::Duplicate { what: "frame", name: name.into() });
         }
-        check::transform(&format!("pose of frame `{name}`"), &placement)?;
+        check::transform(&format!("the pose of frame `{name}`"), &placement)?;
         self.model.frames.push(Frame { name: name.into(), joint, placement });
         Ok(self.model.frames.len() - 1)
     }

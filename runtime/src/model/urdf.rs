@@ -5,6 +5,8 @@
 //! `continuous` and `prismatic` joints are degrees of freedom, in depth-first
 //! order of the tree (children in file order); `<mimic>` is ignored (a warning);
 //! `floating`, `planar` and `spherical` joints are an error. Meshes are never read.
+//! A revolute joint without a range (no `<limit>`, or lower = upper) is
+//! continuous (a warning); a NaN limit or lower > upper is an error.
 //! Joints can be locked at a value (they become rigid), and a chain can be
 //! chosen by its root and tip links: moving joints off that chain are locked
 //! at 0 (a warning) while everything rigidly attached to the chain keeps its mass.
@@ -21,7 +23,8 @@ pub struct UrdfOptions {
     /// The base link (default: the URDF's root link).
     pub root: Option<String>,
     /// The tip link; with it, only the chain root → tip moves (default: the
-    /// whole tree, the tip being its last leaf link in depth-first order).
+    /// whole tree, the tip being its last leaf link in depth-first order that
+    /// moves with a joint).
     pub tip: Option<String>,
     /// Joints held fixed at a value.
     pub lock: Vec<(String, f64)>,
@@ -51,7 +54,10 @@ pub fn load_file(path: &Path, options: &UrdfOptions) -> Result<Model, Error> {
 
 /// Reads a URDF text into a model.
 pub fn load_str(text: &str, options: &UrdfOptions) -> Result<Model, Error> {
-    let robot = urdf_rs::read_from_string(text).map_err(|e| Problem::Parse(format!("malformed URDF: {e}")))?;
+    let robot = urdf_rs::read_from_string(text).map_err(|e| {
+        // serde-xml-rs prefixes its own messages (missing field, bad number) with "custom: "
+        Problem::Parse(format!("malformed URDF: {}", e.to_string().trim_start_matches("custom: ")))
+    })?;
     Ok(Tree::new(&robot)?.model(options)?)
 }
 
@@ -111,13 +117,14 @@ impl<'a> Tree<'a> {
         Ok(tree)
     }
 
-    /// The joints from `link` up to the root; an error if they loop.
+    /// The joints from `link` up to the root; an error naming a link of the
+    /// loop if they loop (after more steps than joints, the walk is in it).
     fn ancestors(&self, link: &str) -> Result<Vec<&'a urdf_rs::Joint>, Problem> {
         let mut path = vec![];
         let mut at = link;
         while let Some(j) = self.parent_joint.get(at) {
             if path.len() > self.robot.joints.len() {
-                return Err(Problem::Cycle { link: link.into() });
+                return Err(Problem::Cycle { link: at.into() });
             }
             path.push(*j);
             at = j.parent.link.as_str();
@@ -125,10 +132,12 @@ impl<'a> Tree<'a> {
         Ok(path)
     }
 
+    /// The link without a parent (`Tree::new` made sure there is one unless
+    /// there is no link at all).
     fn root(&self) -> Result<&'a str, Problem> {
         match self.robot.links.iter().find(|l| !self.parent_joint.contains_key(l.name.as_str())) {
             Some(l) => Ok(&l.name),
-            None => Err(Problem::Cycle { link: self.robot.links.first().map_or(String::new(), |l| l.name.clone()) }),
+            None => Err(Problem::NoDof),
         }
     }
 
@@ -163,7 +172,7 @@ impl<'a> Tree<'a> {
         walk.children(root, None, Transform::identity())?;
         let tip = match &options.tip {
             Some(t) => t.clone(),
-            None => walk.leaf.clone().unwrap_or_else(|| root.to_string()),
+            None => walk.leaf.map_or_else(|| root.to_string(), |(name, _)| name),
         };
         let mut b = walk.builder;
         b.set_tip(&tip)?;
@@ -191,13 +200,42 @@ impl<'a> Tree<'a> {
     }
 }
 
+/// The transform of a URDF `<origin>`, checked to be finite; `what` names it.
+fn pose(what: impl FnOnce() -> String, origin: &urdf_rs::Pose) -> Result<Transform<f64>, Problem> {
+    super::check::finite(what, &[origin.xyz.0, origin.rpy.0].concat())?;
+    Ok(Transform::from_xyz_rpy(origin.xyz.0, origin.rpy.0))
+}
+
+/// The position limits of a revolute or prismatic joint: `None` unless it has
+/// a range (finite, lower < upper); an error if a bound is NaN or lower > upper.
+fn position_limits(j: &urdf_rs::Joint) -> Result<Option<Limits>, Problem> {
+    let l = &j.limit;
+    for (what, x) in [("lower", l.lower), ("upper", l.upper)] {
+        if x.is_nan() {
+            return Err(Problem::NonFinite { what: format!("the {what} limit of joint `{}`", j.name) });
+        }
+    }
+    if l.lower > l.upper {
+        return Err(Problem::BadLimits { joint: j.name.clone(), lower: l.lower, upper: l.upper });
+    }
+    let limited = l.lower.is_finite() && l.upper.is_finite() && l.lower < l.upper;
+    let positive = |x: f64| (x.is_finite() && x > 0.0).then_some(x);
+    Ok(limited.then(|| Limits {
+        lower: l.lower,
+        upper: l.upper,
+        velocity: positive(l.velocity),
+        effort: positive(l.effort),
+    }))
+}
+
 /// The depth-first walk that builds the model.
 struct Walk<'t, 'a> {
     tree: &'t Tree<'a>,
     builder: ModelBuilder,
     locks: HashMap<&'a str, f64>,
     chain: Option<HashSet<&'a str>>,
-    leaf: Option<String>,
+    /// The default tip so far, and whether it moves.
+    leaf: Option<(String, bool)>,
 }
 
 impl Walk<'_, '_> {
@@ -205,7 +243,7 @@ impl Walk<'_, '_> {
     fn link(&mut self, name: &str, joint: Option<usize>, placement: Transform<f64>) -> Result<(), Problem> {
         let link = self.tree.links[name];
         let inertial = &link.inertial;
-        let origin = Transform::from_xyz_rpy(inertial.origin.xyz.0, inertial.origin.rpy.0);
+        let origin = pose(|| format!("the inertial origin of link `{name}`"), &inertial.origin)?;
         let i = &inertial.inertia;
         let tensor = Matrix3::new(i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz);
         let in_link = origin.rot * tensor * origin.rot.transpose();
@@ -217,10 +255,13 @@ impl Walk<'_, '_> {
     fn children(&mut self, name: &str, joint: Option<usize>, placement: Transform<f64>) -> Result<(), Problem> {
         let children = self.tree.children.get(name).cloned().unwrap_or_default();
         if children.is_empty() {
-            self.leaf = Some(name.into());
+            let moves = joint.is_some();
+            if moves || !self.leaf.as_ref().is_some_and(|(_, m)| *m) {
+                self.leaf = Some((name.into(), moves));
+            }
         }
         for j in children {
-            let origin = Transform::from_xyz_rpy(j.origin.xyz.0, j.origin.rpy.0);
+            let origin = pose(|| format!("the origin of joint `{}`", j.name), &j.origin)?;
             let at = placement.compose(&origin);
             let kind = match &j.joint_type {
                 urdf_rs::JointType::Fixed => {
@@ -250,22 +291,13 @@ impl Walk<'_, '_> {
             if let Some(m) = &j.mimic {
                 self.builder.warn(Warning::MimicIgnored { joint: j.name.clone(), mimics: m.joint.clone() });
             }
-            let l = &j.limit;
-            let limited = l.lower.is_finite() && l.upper.is_finite() && l.lower < l.upper;
-            let positive = |x: f64| (x.is_finite() && x > 0.0).then_some(x);
-            let limits = limited.then(|| Limits {
-                lower: l.lower,
-                upper: l.upper,
-                velocity: positive(l.velocity),
-                effort: positive(l.effort),
-            });
+            let limits = if kind == JointKind::Continuous { None } else { position_limits(j)? };
             let kind = if kind == JointKind::Revolute && limits.is_none() {
                 self.builder.warn(Warning::NoLimits { joint: j.name.clone() });
                 JointKind::Continuous
             } else {
                 kind
             };
-            let limits = if kind == JointKind::Continuous { None } else { limits };
             let id = self.builder.add_joint(&j.name, kind, axis, joint, at, limits)?;
             self.link(&j.child.link, Some(id), Transform::identity())?;
         }
