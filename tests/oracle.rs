@@ -1,9 +1,11 @@
 //! The generic engine against Pinocchio 4.1 (`tests/oracle/`, see its README):
 //! every robot, every sample, every quantity, at 1e-9 (absolute on poses and
-//! Jacobians, relative to max(1, |value|) on dynamics).
+//! Jacobians, relative to max(1, |value|) on dynamics), as loaded and with
+//! angles snapped (what the code generator compiles).
 
 use articulate::runtime::algorithms::*;
 use articulate::runtime::model::urdf::UrdfOptions;
+use articulate::runtime::model::SNAP_TOLERANCE;
 use articulate::runtime::Model;
 use nalgebra::{DMatrix, Matrix4};
 use serde_json::Value;
@@ -109,11 +111,13 @@ fn check(robot: &str, model: &Model) {
 fn urdf(robot: &str, file: &str, options: UrdfOptions) {
     let model = Model::from_urdf_file(descriptions(file), &options).unwrap();
     check(robot, &model);
+    check(robot, &model.snapped(SNAP_TOLERANCE));
 }
 
 fn dh(robot: &str) {
     let model = Model::from_dh_file(descriptions(&format!("{robot}.toml"))).unwrap();
     check(robot, &model);
+    check(robot, &model.snapped(SNAP_TOLERANCE));
 }
 
 #[test]

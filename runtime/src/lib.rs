@@ -2,6 +2,7 @@
 //! generic (interpreted) kinematics and dynamics engine.
 #![cfg_attr(not(feature = "std"), no_std)]
 
+mod robot;
 pub mod scalar;
 pub mod spatial;
 
@@ -10,10 +11,15 @@ pub mod algorithms;
 #[cfg(feature = "std")]
 mod data;
 #[cfg(feature = "std")]
+mod generic;
+#[cfg(feature = "std")]
 pub mod model;
 
 #[cfg(feature = "std")]
 pub use data::Data;
 #[cfg(feature = "std")]
 pub use model::{Error, Model};
+#[cfg(feature = "std")]
+pub use generic::GenericRobot;
+pub use robot::Robot;
 pub use scalar::Real;

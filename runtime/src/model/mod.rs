@@ -9,10 +9,12 @@
 mod check;
 pub mod dh;
 mod error;
+mod snap;
 pub mod urdf;
 
 pub use check::INERTIA_TOLERANCE;
 pub use error::{Error, Problem, Warning};
+pub use snap::SNAP_TOLERANCE;
 
 use crate::spatial::{axis_rotation, vector, Inertia, Transform};
 use crate::Real;
