@@ -18,8 +18,8 @@ pub mod model;
 #[cfg(feature = "std")]
 pub use data::Data;
 #[cfg(feature = "std")]
-pub use model::{Error, Model};
-#[cfg(feature = "std")]
 pub use generic::GenericRobot;
+#[cfg(feature = "std")]
+pub use model::{Error, Model};
 pub use robot::Robot;
 pub use scalar::Real;

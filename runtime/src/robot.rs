@@ -34,8 +34,7 @@ pub trait Robot<const N: usize> {
     fn mass_matrix(&self, q: &[Self::Scalar; N]) -> SMatrix<Self::Scalar, N, N>;
 
     /// Inverse dynamics `τ = M(q) q̈ + C(q, q̇) q̇ + g(q)`.
-    fn rnea(&self, q: &[Self::Scalar; N], qd: &[Self::Scalar; N], qdd: &[Self::Scalar; N])
-        -> SVector<Self::Scalar, N>;
+    fn rnea(&self, q: &[Self::Scalar; N], qd: &[Self::Scalar; N], qdd: &[Self::Scalar; N]) -> SVector<Self::Scalar, N>;
 
     /// Gravity torques `g(q)`.
     fn gravity(&self, q: &[Self::Scalar; N]) -> SVector<Self::Scalar, N>;
@@ -44,8 +43,12 @@ pub trait Robot<const N: usize> {
     fn coriolis(&self, q: &[Self::Scalar; N], qd: &[Self::Scalar; N]) -> SMatrix<Self::Scalar, N, N>;
 
     /// Forward dynamics `q̈ = M⁻¹ (τ − C q̇ − g)`.
-    fn forward_dynamics(&self, q: &[Self::Scalar; N], qd: &[Self::Scalar; N], tau: &[Self::Scalar; N])
-        -> SVector<Self::Scalar, N>;
+    fn forward_dynamics(
+        &self,
+        q: &[Self::Scalar; N],
+        qd: &[Self::Scalar; N],
+        tau: &[Self::Scalar; N],
+    ) -> SVector<Self::Scalar, N>;
 
     /// Kinetic energy `½ q̇ᵀ M q̇`.
     fn kinetic_energy(&self, q: &[Self::Scalar; N], qd: &[Self::Scalar; N]) -> Self::Scalar;
