@@ -21,5 +21,6 @@ pub use data::Data;
 pub use generic::GenericRobot;
 #[cfg(feature = "std")]
 pub use model::{Error, Model};
+pub use nalgebra;
 pub use robot::Robot;
 pub use scalar::Real;

@@ -1,0 +1,204 @@
+//! Emission: a [`Function`] becomes straight-line Rust — one `let` per node in
+//! graph order (a topological order), constants inline, one `sin_cos` call per
+//! angle, the outputs packed into nalgebra types.
+
+use crate::expr::{Expr, Node};
+use crate::function::{Function, Shape};
+use proc_macro2::{Ident, Literal, Span, TokenStream};
+use quote::{format_ident, quote};
+use std::collections::HashMap;
+
+/// The scalar the generated code computes in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Scalar {
+    F32,
+    F64,
+}
+
+impl Scalar {
+    pub fn tokens(self) -> TokenStream {
+        match self {
+            Scalar::F32 => quote!(f32),
+            Scalar::F64 => quote!(f64),
+        }
+    }
+
+    /// The constant `x` as a literal of this scalar (negative ones parenthesised).
+    pub fn literal(self, x: f64) -> TokenStream {
+        let lit = match self {
+            Scalar::F32 => Literal::f32_suffixed(x.abs() as f32),
+            Scalar::F64 => Literal::f64_suffixed(x.abs()),
+        };
+        if x < 0.0 {
+            quote!((-#lit))
+        } else {
+            quote!(#lit)
+        }
+    }
+}
+
+/// What the emitted code refers to: the scalar and the runtime crate's path.
+pub struct Target {
+    pub scalar: Scalar,
+    pub krate: TokenStream,
+}
+
+fn var(e: Expr) -> Ident {
+    format_ident!("x{}", e.0)
+}
+
+impl Target {
+    fn operand(&self, f: &Function, e: Expr) -> TokenStream {
+        match f.graph.node(e) {
+            Node::Const(bits) => self.scalar.literal(f64::from_bits(bits)),
+            _ => {
+                let v = var(e);
+                quote!(#v)
+            }
+        }
+    }
+
+    /// The `let` statements of `f`'s graph.
+    fn statements(&self, f: &Function) -> TokenStream {
+        let (t, krate) = (self.scalar.tokens(), &self.krate);
+        let nodes = f.graph.nodes();
+        let mut trig: HashMap<Expr, (Option<Expr>, Option<Expr>)> = HashMap::new();
+        for (i, n) in nodes.iter().enumerate() {
+            match n {
+                Node::Sin(a) => trig.entry(*a).or_default().0 = Some(Expr(i as u32)),
+                Node::Cos(a) => trig.entry(*a).or_default().1 = Some(Expr(i as u32)),
+                _ => {}
+            }
+        }
+        let args: Vec<Ident> = f.kind.args().iter().map(|a| format_ident!("{}", a)).collect();
+        let mut out = TokenStream::new();
+        for (i, n) in nodes.iter().enumerate() {
+            let v = var(Expr(i as u32));
+            let o = |e: &Expr| self.operand(f, *e);
+            let stmt = match n {
+                Node::Const(_) => continue,
+                Node::Input { arg, index } => {
+                    let (a, k) = (&args[*arg as usize], *index as usize);
+                    quote!(let #v = #a[#k];)
+                }
+                Node::Add(a, b) => {
+                    let (a, b) = (o(a), o(b));
+                    quote!(let #v = #a + #b;)
+                }
+                Node::Sub(a, b) => {
+                    let (a, b) = (o(a), o(b));
+                    quote!(let #v = #a - #b;)
+                }
+                Node::Mul(a, b) => {
+                    let (a, b) = (o(a), o(b));
+                    quote!(let #v = #a * #b;)
+                }
+                Node::Div(a, b) => {
+                    let (a, b) = (o(a), o(b));
+                    quote!(let #v = #a / #b;)
+                }
+                Node::Neg(a) => {
+                    let a = o(a);
+                    quote!(let #v = -#a;)
+                }
+                Node::Sqrt(a) => {
+                    let a = o(a);
+                    quote!(let #v = <#t as #krate::Real>::sqrt(#a);)
+                }
+                Node::Sin(a) | Node::Cos(a) => {
+                    let (s, c) = trig[a];
+                    if s.into_iter().chain(c).min() != Some(Expr(i as u32)) {
+                        continue; // the pair was bound at its first node
+                    }
+                    let name = |e: Option<Expr>| {
+                        e.map_or_else(
+                            || quote!(_),
+                            |e| {
+                                let v = var(e);
+                                quote!(#v)
+                            },
+                        )
+                    };
+                    let (s, c, a) = (name(s), name(c), o(a));
+                    quote!(let (#s, #c) = <#t as #krate::Real>::sin_cos(#a);)
+                }
+            };
+            out.extend(stmt);
+        }
+        out
+    }
+
+    /// The expression that packs the outputs.
+    fn result(&self, f: &Function) -> TokenStream {
+        let (t, krate) = (self.scalar.tokens(), &self.krate);
+        let outs: Vec<TokenStream> = f.outputs.iter().map(|e| self.operand(f, *e)).collect();
+        match f.shape {
+            Shape::Scalar => outs[0].clone(),
+            Shape::Vector(n) => quote!(#krate::nalgebra::SVector::<#t, #n>::from_column_slice(&[#(#outs),*])),
+            Shape::Matrix(r, c) => quote!(#krate::nalgebra::SMatrix::<#t, #r, #c>::from_column_slice(&[#(#outs),*])),
+            Shape::Poses(k) => {
+                let poses: Vec<TokenStream> = outs
+                    .chunks(12)
+                    .map(|p| {
+                        let (r, x) = (&p[..9], &p[9..]);
+                        quote!(#krate::spatial::Transform::new(
+                            #krate::nalgebra::Matrix3::new(#(#r),*),
+                            #krate::nalgebra::Vector3::new(#(#x),*)
+                        ))
+                    })
+                    .collect();
+                if f.kind == crate::function::Kind::Fk {
+                    poses[0].clone()
+                } else {
+                    debug_assert_eq!(poses.len(), k);
+                    quote!([#(#poses),*])
+                }
+            }
+        }
+    }
+
+    /// The return type of `f`.
+    pub fn return_type(&self, f: &Function) -> TokenStream {
+        let (t, krate) = (self.scalar.tokens(), &self.krate);
+        match f.shape {
+            Shape::Scalar => t,
+            Shape::Vector(n) => quote!(#krate::nalgebra::SVector<#t, #n>),
+            Shape::Matrix(r, c) => quote!(#krate::nalgebra::SMatrix<#t, #r, #c>),
+            Shape::Poses(k) if f.kind == crate::function::Kind::Fk => {
+                let _ = k;
+                quote!(#krate::spatial::Transform<#t>)
+            }
+            Shape::Poses(k) => quote!([#krate::spatial::Transform<#t>; #k]),
+        }
+    }
+
+    /// `pub fn name(q: &[T; N], ...) -> R { ... }` with its doc comment.
+    pub fn function(&self, f: &Function) -> TokenStream {
+        let (t, n) = (self.scalar.tokens(), f.dof);
+        let name = Ident::new(f.kind.name(), Span::call_site());
+        let args = f.kind.args().iter().map(|a| {
+            let a = format_ident!("{}", a);
+            quote!(#a: &[#t; #n])
+        });
+        let c = f.counts();
+        let doc = format!(
+            " {}\n\n Generated: {} multiplications, {} additions/subtractions, {} negations, {} divisions, {} sin/cos pairs{}.",
+            f.kind.doc(),
+            c.mul,
+            c.add,
+            c.neg,
+            c.div,
+            c.sin_cos,
+            if c.sqrt > 0 { format!(", {} square roots", c.sqrt) } else { String::new() }
+        );
+        let (body, result, ret) = (self.statements(f), self.result(f), self.return_type(f));
+        quote! {
+            #[doc = #doc]
+            #[allow(unused_variables, clippy::all)]
+            pub fn #name(#(#args),*) -> #ret {
+                #body
+                #result
+            }
+        }
+    }
+}

@@ -1,0 +1,279 @@
+//! Symbolic evaluation: each algorithm of the generic engine, run over [`Expr`]
+//! on one model, becomes a [`Function`] — its arguments, the recorded graph and
+//! the outputs. Only the nodes the outputs need are kept (dead values dropped).
+
+use crate::expr::{record, Expr, Graph, Node};
+use articulate_runtime::algorithms as alg;
+use articulate_runtime::model::Model;
+use articulate_runtime::spatial::Transform;
+use articulate_runtime::Data;
+
+/// What a function computes; also its name in generated code.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Kind {
+    Fk,
+    FramePoses,
+    Jacobian,
+    JacobianDotTimesQd,
+    MassMatrix,
+    Rnea,
+    Gravity,
+    Coriolis,
+    ForwardDynamics,
+    KineticEnergy,
+    PotentialEnergy,
+}
+
+impl Kind {
+    pub const ALL: [Kind; 11] = [
+        Kind::Fk,
+        Kind::FramePoses,
+        Kind::Jacobian,
+        Kind::JacobianDotTimesQd,
+        Kind::MassMatrix,
+        Kind::Rnea,
+        Kind::Gravity,
+        Kind::Coriolis,
+        Kind::ForwardDynamics,
+        Kind::KineticEnergy,
+        Kind::PotentialEnergy,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Kind::Fk => "fk",
+            Kind::FramePoses => "frame_poses",
+            Kind::Jacobian => "jacobian",
+            Kind::JacobianDotTimesQd => "jacobian_dot_times_qd",
+            Kind::MassMatrix => "mass_matrix",
+            Kind::Rnea => "rnea",
+            Kind::Gravity => "gravity",
+            Kind::Coriolis => "coriolis",
+            Kind::ForwardDynamics => "forward_dynamics",
+            Kind::KineticEnergy => "kinetic_energy",
+            Kind::PotentialEnergy => "potential_energy",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<Kind> {
+        Kind::ALL.into_iter().find(|k| k.name() == name)
+    }
+
+    /// The joint-space arguments, in order.
+    pub fn args(self) -> &'static [&'static str] {
+        match self {
+            Kind::Fk | Kind::FramePoses | Kind::Jacobian | Kind::MassMatrix | Kind::Gravity | Kind::PotentialEnergy => {
+                &["q"]
+            }
+            Kind::JacobianDotTimesQd | Kind::Coriolis | Kind::KineticEnergy => &["q", "qd"],
+            Kind::Rnea => &["q", "qd", "qdd"],
+            Kind::ForwardDynamics => &["q", "qd", "tau"],
+        }
+    }
+
+    /// The equation, for the doc comment.
+    pub fn doc(self) -> &'static str {
+        match self {
+            Kind::Fk => "Pose of the tip frame in the base frame, `⁰T_tip(q)`.",
+            Kind::FramePoses => "Poses of every frame in the base frame, in the model's frame order.",
+            Kind::Jacobian => {
+                "Geometric Jacobian of the tip, `[v; ω] = J(q) q̇` (linear velocity of the tip's origin, then angular velocity, in the base frame)."
+            }
+            Kind::JacobianDotTimesQd => "`J̇(q, q̇) q̇`: the tip's acceleration `[a; ω̇]` at `q̈ = 0`.",
+            Kind::MassMatrix => "Joint-space inertia matrix `M(q)` (composite-rigid-body algorithm).",
+            Kind::Rnea => "Inverse dynamics `τ = M(q) q̈ + C(q, q̇) q̇ + g(q)` (recursive Newton–Euler).",
+            Kind::Gravity => "Gravity torques `g(q)`.",
+            Kind::Coriolis => "Coriolis matrix `C(q, q̇)` of the Christoffel symbols, with `Ṁ = C + Cᵀ`.",
+            Kind::ForwardDynamics => "Forward dynamics `q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − g(q))` (articulated-body algorithm).",
+            Kind::KineticEnergy => "Kinetic energy `½ q̇ᵀ M(q) q̇`.",
+            Kind::PotentialEnergy => "Potential energy `−Σᵢ mᵢ gᵀ cᵢ(q)`.",
+        }
+    }
+}
+
+/// How the outputs are laid out.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Shape {
+    Scalar,
+    /// A column vector of this length.
+    Vector(usize),
+    /// A matrix, outputs in column-major order.
+    Matrix(usize, usize),
+    /// Poses: per pose, the rotation row-major then the translation.
+    Poses(usize),
+}
+
+/// One algorithm on one model, as an expression graph.
+#[derive(Clone, Debug)]
+pub struct Function {
+    pub kind: Kind,
+    pub dof: usize,
+    pub graph: Graph,
+    pub outputs: Vec<Expr>,
+    pub shape: Shape,
+}
+
+fn pose_entries(x: &Transform<Expr>, out: &mut Vec<Expr>) {
+    for r in 0..3 {
+        for c in 0..3 {
+            out.push(x.rot[(r, c)]);
+        }
+    }
+    out.extend(x.trans.iter().copied());
+}
+
+/// Traces `kind` on `model`.
+pub fn trace(model: &Model, kind: Kind) -> Function {
+    let n = model.dof();
+    let (graph, (outputs, shape)) = record(|| {
+        let args: Vec<Vec<Expr>> =
+            (0..kind.args().len()).map(|a| (0..n).map(|i| Expr::input(a, i)).collect()).collect();
+        let mut data = Data::<Expr>::new(model);
+        evaluate(model, kind, &mut data, &args)
+    });
+    let mut f = Function { kind, dof: n, graph, outputs, shape };
+    f.graph = live(&f.graph, &mut f.outputs);
+    f
+}
+
+/// The outputs of `kind`; sizes are right by construction, so the engine's
+/// checks cannot fail.
+fn evaluate(model: &Model, kind: Kind, data: &mut Data<Expr>, args: &[Vec<Expr>]) -> (Vec<Expr>, Shape) {
+    let n = model.dof();
+    let sized = |r: Result<(), articulate_runtime::Error>| r.expect("arguments sized from the model");
+    let mut out = vec![];
+    let shape = match kind {
+        Kind::Fk | Kind::FramePoses => {
+            sized(alg::forward_kinematics(model, data, &args[0]).map(|_| ()));
+            if kind == Kind::Fk {
+                pose_entries(&data.frame_poses[model.tip], &mut out);
+                Shape::Poses(1)
+            } else {
+                data.frame_poses.iter().for_each(|x| pose_entries(x, &mut out));
+                Shape::Poses(model.frames.len())
+            }
+        }
+        Kind::Jacobian => {
+            sized(alg::frame_jacobian(model, data, &args[0], model.tip).map(|_| ()));
+            out.extend(data.jacobian.iter().copied());
+            Shape::Matrix(6, n)
+        }
+        Kind::JacobianDotTimesQd => {
+            let a = alg::frame_jacobian_dot_times_qd(model, data, &args[0], &args[1], model.tip);
+            out.extend(a.expect("arguments sized from the model").iter().copied());
+            Shape::Vector(6)
+        }
+        Kind::MassMatrix => {
+            sized(alg::crba(model, data, &args[0]).map(|_| ()));
+            out.extend(data.mass_matrix.iter().copied());
+            Shape::Matrix(n, n)
+        }
+        Kind::Rnea | Kind::Gravity | Kind::ForwardDynamics => {
+            let r = match kind {
+                Kind::Rnea => alg::rnea(model, data, &args[0], &args[1], &args[2]),
+                Kind::Gravity => alg::gravity(model, data, &args[0]),
+                _ => alg::aba(model, data, &args[0], &args[1], &args[2]),
+            };
+            out.extend(r.expect("arguments sized from the model").iter().copied());
+            Shape::Vector(n)
+        }
+        Kind::Coriolis => {
+            sized(alg::coriolis_matrix(model, data, &args[0], &args[1]).map(|_| ()));
+            out.extend(data.coriolis.iter().copied());
+            Shape::Matrix(n, n)
+        }
+        Kind::KineticEnergy => {
+            out.push(alg::kinetic_energy(model, data, &args[0], &args[1]).expect("arguments sized from the model"));
+            Shape::Scalar
+        }
+        Kind::PotentialEnergy => {
+            out.push(alg::potential_energy(model, data, &args[0]).expect("arguments sized from the model"));
+            Shape::Scalar
+        }
+    };
+    (out, shape)
+}
+
+/// The part of `graph` the outputs read, renumbered in the same order;
+/// `outputs` are renumbered too.
+fn live(graph: &Graph, outputs: &mut [Expr]) -> Graph {
+    let nodes = graph.nodes();
+    let mut needed = vec![false; nodes.len()];
+    for o in outputs.iter() {
+        needed[o.0 as usize] = true;
+    }
+    for i in (0..nodes.len()).rev() {
+        if needed[i] {
+            nodes[i].operands().for_each(|e| needed[e.0 as usize] = true);
+        }
+    }
+    let mut renumber = vec![Expr(u32::MAX); nodes.len()];
+    let (kept, ()) = record(|| {
+        for (i, node) in nodes.iter().enumerate() {
+            if needed[i] {
+                renumber[i] = crate::expr::rebuild(node, &renumber);
+            }
+        }
+    });
+    for o in outputs.iter_mut() {
+        *o = renumber[o.0 as usize];
+    }
+    kept
+}
+
+/// Operation counts of a function, as emitted.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Counts {
+    pub add: usize,
+    pub mul: usize,
+    pub div: usize,
+    pub neg: usize,
+    /// sin/cos pairs (one call each).
+    pub sin_cos: usize,
+    pub sqrt: usize,
+}
+
+impl Function {
+    pub fn counts(&self) -> Counts {
+        let mut c = Counts::default();
+        let mut trig = std::collections::HashSet::new();
+        for node in self.graph.nodes() {
+            match node {
+                Node::Add(..) | Node::Sub(..) => c.add += 1,
+                Node::Mul(..) => c.mul += 1,
+                Node::Div(..) => c.div += 1,
+                Node::Neg(_) => c.neg += 1,
+                Node::Sin(x) | Node::Cos(x) => {
+                    trig.insert(*x);
+                }
+                Node::Sqrt(_) => c.sqrt += 1,
+                Node::Const(_) | Node::Input { .. } => {}
+            }
+        }
+        c.sin_cos = trig.len();
+        c
+    }
+
+    /// Evaluates the graph on numbers: the interpreter the tests check
+    /// generated code and the engine against.
+    pub fn eval(&self, args: &[&[f64]]) -> Vec<f64> {
+        let mut v: Vec<f64> = Vec::with_capacity(self.graph.len());
+        for node in self.graph.nodes() {
+            let x = |e: &Expr| v[e.0 as usize];
+            let r = match node {
+                Node::Const(bits) => f64::from_bits(*bits),
+                Node::Input { arg, index } => args[*arg as usize][*index as usize],
+                Node::Add(a, b) => x(a) + x(b),
+                Node::Sub(a, b) => x(a) - x(b),
+                Node::Mul(a, b) => x(a) * x(b),
+                Node::Div(a, b) => x(a) / x(b),
+                Node::Neg(a) => -x(a),
+                Node::Sin(a) => x(a).sin(),
+                Node::Cos(a) => x(a).cos(),
+                Node::Sqrt(a) => x(a).sqrt(),
+            };
+            v.push(r);
+        }
+        self.outputs.iter().map(|o| v[o.0 as usize]).collect()
+    }
+}

@@ -1,0 +1,177 @@
+//! The compiler behind `robot!`: from a [`Model`] to straight-line Rust.
+//!
+//! Its stages, each testable on its own:
+//! 1. the model (loaded and validated by the runtime, the same types the
+//!    generic engine reads), snapped ([`Model::snapped`]);
+//! 2. symbolic evaluation ([`function::trace`]): the engine's algorithms run
+//!    over the symbolic scalar [`expr::Expr`], recording a hash-consed,
+//!    constant-folded expression graph;
+//! 3. simplification: folding and sharing as nodes are made, then dead values
+//!    dropped;
+//! 4. emission ([`emit`]): `let` statements in dependency order, packed into
+//!    nalgebra types, inside a type that implements the runtime's `Robot` trait.
+//!
+//! [`function::Function::eval`] interprets a graph, so tests can check the
+//! compiler on thousands of random models without compiling each.
+
+pub mod emit;
+pub mod expr;
+pub mod function;
+
+use articulate_runtime::model::Model;
+pub use emit::{Scalar, Target};
+pub use function::{trace, Counts, Function, Kind};
+use proc_macro2::{Ident, Span, TokenStream};
+use quote::quote;
+use std::path::PathBuf;
+
+/// What to generate.
+#[derive(Clone, Debug)]
+pub struct Spec {
+    /// The name of the generated type.
+    pub name: String,
+    pub scalar: Scalar,
+    /// The functions to emit (all by default); the `Robot` trait is
+    /// implemented when all are.
+    pub functions: Vec<Kind>,
+    /// The snapping tolerance ([`articulate_runtime::model::SNAP_TOLERANCE`] by default).
+    pub snap: f64,
+    /// The path of the runtime crate in the generated code.
+    pub krate: TokenStream,
+    /// Description files: the expansion includes them so that editing one recompiles.
+    pub tracked: Vec<PathBuf>,
+}
+
+impl Spec {
+    pub fn new(name: &str) -> Self {
+        Spec {
+            name: name.into(),
+            scalar: Scalar::F64,
+            functions: Kind::ALL.to_vec(),
+            snap: articulate_runtime::model::SNAP_TOLERANCE,
+            krate: quote!(::articulate::runtime),
+            tracked: vec![],
+        }
+    }
+}
+
+/// The traced functions of `spec` on the snapped `model`.
+pub fn functions(model: &Model, spec: &Spec) -> Vec<Function> {
+    let model = model.snapped(spec.snap);
+    spec.functions.iter().map(|&k| trace(&model, k)).collect()
+}
+
+/// The whole expansion: the type, its constants, its functions, the trait impl.
+pub fn expand(model: &Model, spec: &Spec) -> TokenStream {
+    let functions = functions(model, spec);
+    let target = Target { scalar: spec.scalar, krate: spec.krate.clone() };
+    let (name, t, krate) = (Ident::new(&spec.name, Span::call_site()), spec.scalar.tokens(), &spec.krate);
+    let n = model.dof();
+    let joint_names = model.joints.iter().map(|j| j.name.as_str());
+    let frame_names = model.frames.iter().map(|f| f.name.as_str());
+    let frames = model.frames.len();
+    let tip = model.tip;
+    let limits = model.joints.iter().map(|j| {
+        let (lo, hi) = j.limits.map_or((f64::NEG_INFINITY, f64::INFINITY), |l| (l.lower, l.upper));
+        let lit = |x: f64| {
+            if x.is_finite() {
+                spec.scalar.literal(x)
+            } else if x > 0.0 {
+                quote!(#t::INFINITY)
+            } else {
+                quote!(#t::NEG_INFINITY)
+            }
+        };
+        let (lo, hi) = (lit(lo), lit(hi));
+        quote!([#lo, #hi])
+    });
+    let gravity = model.gravity.iter().map(|g| spec.scalar.literal(*g));
+    let bodies = functions.iter().map(|f| target.function(f));
+    let tracked = spec.tracked.iter().map(|p| {
+        let p = p.display().to_string();
+        quote!(
+            const _: &[u8] = include_bytes!(#p);
+        )
+    });
+    let all = Kind::ALL.iter().all(|k| spec.functions.contains(k));
+    let robot_impl = all.then(|| robot_impl(&name, n, &t, krate));
+    let doc = format!(
+        " The robot `{}` ({} DoF, tip frame `{}`), compiled by `robot!`: every function is straight-line code for this model alone.",
+        model.name,
+        n,
+        model.tip_frame().name
+    );
+    quote! {
+        #[doc = #doc]
+        #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+        pub struct #name;
+
+        #(#tracked)*
+
+        impl #name {
+            /// Degrees of freedom.
+            pub const DOF: usize = #n;
+            /// Joint names, in joint order.
+            pub const JOINT_NAMES: [&'static str; #n] = [#(#joint_names),*];
+            /// Joint limits `[lower, upper]` (infinite for continuous joints).
+            pub const JOINT_LIMITS: [[#t; 2]; #n] = [#(#limits),*];
+            /// Frame names, in the order of `frame_poses`.
+            pub const FRAME_NAMES: [&'static str; #frames] = [#(#frame_names),*];
+            /// Index of the tip frame in `FRAME_NAMES`.
+            pub const TIP: usize = #tip;
+            /// Gravity in the base frame, m/s².
+            pub const GRAVITY: [#t; 3] = [#(#gravity),*];
+
+            #(#bodies)*
+        }
+
+        #robot_impl
+    }
+}
+
+fn robot_impl(name: &Ident, n: usize, t: &TokenStream, krate: &TokenStream) -> TokenStream {
+    let v = quote!(&[#t; #n]);
+    quote! {
+        impl #krate::Robot<#n> for #name {
+            type Scalar = #t;
+            fn joint_names(&self) -> [&str; #n] {
+                Self::JOINT_NAMES
+            }
+            fn fk(&self, q: #v) -> #krate::spatial::Transform<#t> {
+                Self::fk(q)
+            }
+            fn frame_poses(&self, q: #v, out: &mut [#krate::spatial::Transform<#t>]) {
+                for (o, p) in out.iter_mut().zip(Self::frame_poses(q)) {
+                    *o = p;
+                }
+            }
+            fn jacobian(&self, q: #v) -> #krate::nalgebra::SMatrix<#t, 6, #n> {
+                Self::jacobian(q)
+            }
+            fn jacobian_dot_times_qd(&self, q: #v, qd: #v) -> #krate::nalgebra::SVector<#t, 6> {
+                Self::jacobian_dot_times_qd(q, qd)
+            }
+            fn mass_matrix(&self, q: #v) -> #krate::nalgebra::SMatrix<#t, #n, #n> {
+                Self::mass_matrix(q)
+            }
+            fn rnea(&self, q: #v, qd: #v, qdd: #v) -> #krate::nalgebra::SVector<#t, #n> {
+                Self::rnea(q, qd, qdd)
+            }
+            fn gravity(&self, q: #v) -> #krate::nalgebra::SVector<#t, #n> {
+                Self::gravity(q)
+            }
+            fn coriolis(&self, q: #v, qd: #v) -> #krate::nalgebra::SMatrix<#t, #n, #n> {
+                Self::coriolis(q, qd)
+            }
+            fn forward_dynamics(&self, q: #v, qd: #v, tau: #v) -> #krate::nalgebra::SVector<#t, #n> {
+                Self::forward_dynamics(q, qd, tau)
+            }
+            fn kinetic_energy(&self, q: #v, qd: #v) -> #t {
+                Self::kinetic_energy(q, qd)
+            }
+            fn potential_energy(&self, q: #v) -> #t {
+                Self::potential_energy(q)
+            }
+        }
+    }
+}
