@@ -22,5 +22,6 @@
 #[cfg(doctest)]
 pub struct ReadmeDoctests;
 
+pub use articulate_macros::robot;
 pub use articulate_robots as robots;
 pub use articulate_runtime as runtime;

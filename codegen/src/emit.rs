@@ -58,70 +58,102 @@ impl Target {
         }
     }
 
-    /// The `let` statements of `f`'s graph.
-    fn statements(&self, f: &Function) -> TokenStream {
+    /// The value of node `i`, and the pattern that binds it (a sin/cos pair
+    /// binds both, at its first node; `None` when already bound or inline).
+    fn binding(
+        &self,
+        f: &Function,
+        i: usize,
+        trig: &HashMap<Expr, (Option<Expr>, Option<Expr>)>,
+    ) -> Option<(TokenStream, TokenStream)> {
         let (t, krate) = (self.scalar.tokens(), &self.krate);
+        let v = var(Expr(i as u32));
+        let o = |e: &Expr| self.operand(f, *e);
+        let value = match f.graph.nodes()[i] {
+            Node::Const(_) => return None,
+            Node::Input { arg, index } => {
+                let (a, k) = (format_ident!("{}", f.kind.args()[arg as usize]), index as usize);
+                quote!(#a[#k])
+            }
+            Node::Add(a, b) => {
+                let (a, b) = (o(&a), o(&b));
+                quote!(#a + #b)
+            }
+            Node::Sub(a, b) => {
+                let (a, b) = (o(&a), o(&b));
+                quote!(#a - #b)
+            }
+            Node::Mul(a, b) => {
+                let (a, b) = (o(&a), o(&b));
+                quote!(#a * #b)
+            }
+            Node::Div(a, b) => {
+                let (a, b) = (o(&a), o(&b));
+                quote!(#a / #b)
+            }
+            Node::Neg(a) => {
+                let a = o(&a);
+                quote!(-#a)
+            }
+            Node::Sqrt(a) => {
+                let a = o(&a);
+                quote!(<#t as #krate::Real>::sqrt(#a))
+            }
+            Node::Sin(a) | Node::Cos(a) => {
+                let (s, c) = trig[&a];
+                if s.into_iter().chain(c).min() != Some(Expr(i as u32)) {
+                    return None; // the pair was bound at its first node
+                }
+                let name = |e: Option<Expr>| {
+                    e.map_or_else(
+                        || quote!(_),
+                        |e| {
+                            let v = var(e);
+                            quote!(#v)
+                        },
+                    )
+                };
+                let (s, c, a) = (name(s), name(c), o(&a));
+                return Some((quote!((#s, #c)), quote!(<#t as #krate::Real>::sin_cos(#a))));
+            }
+        };
+        Some((quote!(#v), value))
+    }
+
+    /// The statements of `f`'s graph: nodes grouped by depth (a node's depth is
+    /// one more than its operands'), one tuple `let` per depth, so that the
+    /// number of nested scopes is the graph's depth, not its size (thousands of
+    /// sequential `let`s overflow rustc's stack).
+    fn statements(&self, f: &Function) -> TokenStream {
         let nodes = f.graph.nodes();
         let mut trig: HashMap<Expr, (Option<Expr>, Option<Expr>)> = HashMap::new();
+        let mut depth = vec![0usize; nodes.len()];
         for (i, n) in nodes.iter().enumerate() {
             match n {
                 Node::Sin(a) => trig.entry(*a).or_default().0 = Some(Expr(i as u32)),
                 Node::Cos(a) => trig.entry(*a).or_default().1 = Some(Expr(i as u32)),
                 _ => {}
             }
+            depth[i] = match n {
+                Node::Const(_) => 0,
+                _ => 1 + n.operands().map(|e| depth[e.0 as usize]).max().unwrap_or(0),
+            };
         }
-        let args: Vec<Ident> = f.kind.args().iter().map(|a| format_ident!("{}", a)).collect();
+        let levels = depth.iter().copied().max().unwrap_or(0);
+        let mut groups: Vec<Vec<(TokenStream, TokenStream)>> = vec![vec![]; levels + 1];
+        for i in 0..nodes.len() {
+            if let Some(b) = self.binding(f, i, &trig) {
+                groups[depth[i]].push(b);
+            }
+        }
         let mut out = TokenStream::new();
-        for (i, n) in nodes.iter().enumerate() {
-            let v = var(Expr(i as u32));
-            let o = |e: &Expr| self.operand(f, *e);
-            let stmt = match n {
-                Node::Const(_) => continue,
-                Node::Input { arg, index } => {
-                    let (a, k) = (&args[*arg as usize], *index as usize);
-                    quote!(let #v = #a[#k];)
-                }
-                Node::Add(a, b) => {
-                    let (a, b) = (o(a), o(b));
-                    quote!(let #v = #a + #b;)
-                }
-                Node::Sub(a, b) => {
-                    let (a, b) = (o(a), o(b));
-                    quote!(let #v = #a - #b;)
-                }
-                Node::Mul(a, b) => {
-                    let (a, b) = (o(a), o(b));
-                    quote!(let #v = #a * #b;)
-                }
-                Node::Div(a, b) => {
-                    let (a, b) = (o(a), o(b));
-                    quote!(let #v = #a / #b;)
-                }
-                Node::Neg(a) => {
-                    let a = o(a);
-                    quote!(let #v = -#a;)
-                }
-                Node::Sqrt(a) => {
-                    let a = o(a);
-                    quote!(let #v = <#t as #krate::Real>::sqrt(#a);)
-                }
-                Node::Sin(a) | Node::Cos(a) => {
-                    let (s, c) = trig[a];
-                    if s.into_iter().chain(c).min() != Some(Expr(i as u32)) {
-                        continue; // the pair was bound at its first node
-                    }
-                    let name = |e: Option<Expr>| {
-                        e.map_or_else(
-                            || quote!(_),
-                            |e| {
-                                let v = var(e);
-                                quote!(#v)
-                            },
-                        )
-                    };
-                    let (s, c, a) = (name(s), name(c), o(a));
-                    quote!(let (#s, #c) = <#t as #krate::Real>::sin_cos(#a);)
-                }
+        for group in groups.into_iter().filter(|g| !g.is_empty()) {
+            let stmt = if group.len() == 1 {
+                let (p, v) = &group[0];
+                quote!(let #p = #v;)
+            } else {
+                let (p, v): (Vec<_>, Vec<_>) = group.into_iter().unzip();
+                quote!(let (#(#p),*) = (#(#v),*);)
             };
             out.extend(stmt);
         }

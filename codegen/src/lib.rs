@@ -108,6 +108,7 @@ pub fn expand(model: &Model, spec: &Spec) -> TokenStream {
 
         #(#tracked)*
 
+        #[allow(clippy::all)]
         impl #name {
             /// Degrees of freedom.
             pub const DOF: usize = #n;

@@ -7,6 +7,28 @@
 //! assert_eq!(panda.tip_frame().name, "panda_hand_tcp");
 //! ```
 
+/// The bundled robots compiled by `robot!`: straight-line code for each.
+pub mod generated {
+    use articulate_macros::robot;
+
+    robot!(Planar2R, dh = "descriptions/planar2r.toml", runtime = ::articulate_runtime);
+    robot!(Planar3R, dh = "descriptions/planar3r.toml", runtime = ::articulate_runtime);
+    robot!(Puma560, dh = "descriptions/puma560.toml", runtime = ::articulate_runtime);
+    robot!(PandaMdh, dh = "descriptions/panda_mdh.toml", runtime = ::articulate_runtime);
+    robot!(Ur5, urdf = "descriptions/ur5.urdf", tip = "tool0", runtime = ::articulate_runtime);
+    robot!(Iiwa, urdf = "descriptions/iiwa.urdf", tip = "lbr_iiwa_link_7", runtime = ::articulate_runtime);
+    robot!(
+        Panda,
+        urdf = "descriptions/panda.urdf",
+        root = "panda_link0",
+        tip = "panda_hand_tcp",
+        lock = { panda_finger_joint1: 0.0, panda_finger_joint2: 0.0 },
+        runtime = ::articulate_runtime
+    );
+}
+
+pub use generated::*;
+
 /// The description files, embedded.
 pub mod descriptions {
     pub const PANDA_URDF: &str = include_str!("../descriptions/panda.urdf");

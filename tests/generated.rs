@@ -1,0 +1,134 @@
+//! The code `robot!` generated for the bundled robots equals the generic engine
+//! (on the same snapped model) to 1e-12 relative, on many random states, and
+//! matches the Pinocchio oracle to 1e-9.
+
+use articulate::robots::{self, models};
+use articulate::runtime::model::SNAP_TOLERANCE;
+use articulate::runtime::spatial::Transform;
+use articulate::runtime::{GenericRobot, Model, Robot};
+use nalgebra::DMatrix;
+use serde_json::Value;
+
+const TOL: f64 = 1e-12;
+
+/// Entries of every output of `r` at the state, in one flat list per output.
+fn outputs<const N: usize, R: Robot<N, Scalar = f64>>(
+    r: &R,
+    frames: usize,
+    q: &[f64; N],
+    qd: &[f64; N],
+    u: &[f64; N],
+) -> Vec<(&'static str, Vec<f64>)> {
+    let pose = |x: &Transform<f64>| x.to_homogeneous().as_slice().to_vec();
+    let mut poses = vec![Transform::identity(); frames];
+    r.frame_poses(q, &mut poses);
+    vec![
+        ("fk", pose(&r.fk(q))),
+        ("frame_poses", poses.iter().flat_map(pose).collect()),
+        ("jacobian", r.jacobian(q).as_slice().to_vec()),
+        ("jacobian_dot_times_qd", r.jacobian_dot_times_qd(q, qd).as_slice().to_vec()),
+        ("mass_matrix", r.mass_matrix(q).as_slice().to_vec()),
+        ("rnea", r.rnea(q, qd, u).as_slice().to_vec()),
+        ("gravity", r.gravity(q).as_slice().to_vec()),
+        ("coriolis", r.coriolis(q, qd).as_slice().to_vec()),
+        ("forward_dynamics", r.forward_dynamics(q, qd, u).as_slice().to_vec()),
+        ("kinetic_energy", vec![r.kinetic_energy(q, qd)]),
+        ("potential_energy", vec![r.potential_energy(q)]),
+    ]
+}
+
+/// A deterministic pseudo-random state in [-2, 2].
+fn state<const N: usize>(seed: u64, k: u64) -> [f64; N] {
+    let mut x = seed.wrapping_mul(6364136223846793005).wrapping_add(k.wrapping_mul(1442695040888963407));
+    core::array::from_fn(|_| {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        (x % 1_000_000) as f64 / 250_000.0 - 2.0
+    })
+}
+
+fn same_as_engine<const N: usize, R: Robot<N, Scalar = f64>>(name: &str, generated: &R, model: Model) {
+    assert_eq!(generated.joint_names(), core::array::from_fn::<&str, N, _>(|i| model.joints[i].name.as_str()));
+    let frames = model.frames.len();
+    let engine = GenericRobot::<N>::new(model.snapped(SNAP_TOLERANCE)).unwrap();
+    for k in 0..200 {
+        let (q, qd, u) = (state::<N>(k, 1), state::<N>(k, 2), state::<N>(k, 3));
+        for ((what, got), (_, expected)) in
+            outputs(generated, frames, &q, &qd, &u).into_iter().zip(outputs(&engine, frames, &q, &qd, &u))
+        {
+            let scale = expected.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+            for (g, e) in got.iter().zip(&expected) {
+                assert!((g - e).abs() <= TOL * scale, "{name} {what} at state {k}: {g} vs {e}");
+            }
+        }
+    }
+}
+
+#[test]
+fn generated_equals_engine() {
+    same_as_engine("planar2r", &robots::Planar2R, models::planar2r());
+    same_as_engine("planar3r", &robots::Planar3R, models::planar3r());
+    same_as_engine("puma560", &robots::Puma560, models::puma560());
+    same_as_engine("panda_mdh", &robots::PandaMdh, models::panda_mdh());
+    same_as_engine("ur5", &robots::Ur5, models::ur5());
+    same_as_engine("iiwa", &robots::Iiwa, models::iiwa());
+    same_as_engine("panda", &robots::Panda, models::panda());
+}
+
+fn oracle(robot: &str) -> Value {
+    let path = format!("{}/tests/oracle/{robot}.json", env!("CARGO_MANIFEST_DIR"));
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+fn flat(v: &Value) -> Vec<f64> {
+    match v {
+        Value::Array(a) => a.iter().flat_map(flat).collect(),
+        x => vec![x.as_f64().unwrap()],
+    }
+}
+
+/// Row-major entries of a column-major matrix.
+fn row_major(m: &[f64], rows: usize) -> Vec<f64> {
+    let cols = m.len() / rows;
+    DMatrix::from_column_slice(rows, cols, m).transpose().as_slice().to_vec()
+}
+
+fn check<const N: usize, R: Robot<N, Scalar = f64>>(robot: &str, r: &R) {
+    let o = oracle(robot);
+    let close = |what: &str, k: usize, got: &[f64], expected: &[f64], tol: f64| {
+        for (g, e) in got.iter().zip(expected) {
+            assert!((g - e).abs() <= tol * e.abs().max(1.0), "{robot} sample {k}: {what} {g} vs {e}");
+        }
+    };
+    for (k, s) in o["samples"].as_array().unwrap().iter().enumerate() {
+        let arr = |key: &str| -> [f64; N] { flat(&s[key]).try_into().unwrap() };
+        let (q, qd, qdd) = (arr("q"), arr("qd"), arr("qdd"));
+        let tip = r.fk(&q).to_homogeneous();
+        close("tip pose", k, &row_major(tip.as_slice(), 4), &flat(&s["tip_pose"]), 1e-9);
+        close("jacobian", k, &row_major(r.jacobian(&q).as_slice(), 6), &flat(&s["jacobian"]), 1e-9);
+        close("mass matrix", k, &row_major(r.mass_matrix(&q).as_slice(), N), &flat(&s["mass_matrix"]), 1e-9);
+        close("rnea", k, r.rnea(&q, &qd, &qdd).as_slice(), &flat(&s["rnea_tau"]), 1e-9);
+        close("gravity", k, r.gravity(&q).as_slice(), &flat(&s["gravity_tau"]), 1e-9);
+        close("coriolis", k, &row_major(r.coriolis(&q, &qd).as_slice(), N), &flat(&s["coriolis_matrix"]), 1e-9);
+        // snapping's ~5e-12 is amplified by cond(M) in forward dynamics (see tests/oracle.rs)
+        close(
+            "forward dynamics",
+            k,
+            r.forward_dynamics(&q, &qd, &arr("aba_tau")).as_slice(),
+            &flat(&s["aba_qdd"]),
+            1e-8,
+        );
+    }
+}
+
+#[test]
+fn generated_matches_oracle() {
+    check("planar2r", &robots::Planar2R);
+    check("planar3r", &robots::Planar3R);
+    check("puma560", &robots::Puma560);
+    check("panda_mdh", &robots::PandaMdh);
+    check("ur5", &robots::Ur5);
+    check("iiwa", &robots::Iiwa);
+    check("panda", &robots::Panda);
+}
