@@ -229,3 +229,30 @@ fn errors_exit_with_code_2_and_say_why() {
     let err = fails(&["simulate", &puma]);
     assert!(err.contains("unknown command `simulate`"), "{err}");
 }
+
+#[test]
+fn expand_prints_the_generated_code_and_its_operation_counts() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_articulate"))
+        .args(["expand", &format!("{}/robots/descriptions/planar2r.toml", env!("CARGO_MANIFEST_DIR")), "--name", "Arm"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let code = String::from_utf8(out.stdout).unwrap();
+    assert!(code.contains("pub struct Arm;"), "{code}");
+    assert!(code.contains("impl ::articulate::runtime::Robot<2usize> for Arm"), "{code}");
+    assert!(code.contains("pub fn mass_matrix("), "{code}");
+    assert!(code.contains("// mass_matrix"), "{code}");
+    assert!(code.contains("sin_cos(x0)"), "{code}");
+    let f32_code = std::process::Command::new(env!("CARGO_BIN_EXE_articulate"))
+        .args(["expand", &format!("{}/robots/descriptions/planar2r.toml", env!("CARGO_MANIFEST_DIR")), "--scalar", "f32", "--functions", "gravity"])
+        .output()
+        .unwrap();
+    let code = String::from_utf8(f32_code.stdout).unwrap();
+    assert!(code.contains("pub fn gravity(") && code.contains("q: &[f32; 2usize]") && !code.contains("fn rnea"), "{code}");
+    let bad = std::process::Command::new(env!("CARGO_BIN_EXE_articulate"))
+        .args(["expand", &format!("{}/robots/descriptions/planar2r.toml", env!("CARGO_MANIFEST_DIR")), "--functions", "fly"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("unknown function `fly`"));
+}

@@ -4,7 +4,7 @@
 //! subexpressions are computed once) and folded as they are made: constants
 //! are evaluated, `0·x = 0`, `1·x = x`, `−1·x = −x`, `x ± 0 = x`, `x − x = 0`,
 //! `c₁(c₂x) = (c₁c₂)x`, and negations are pushed into constants and
-//! subtractions. `sin` and `cos` of an argument are one node each, so a joint's
+//! subtractions (`−x − y = −(x + y)`, `x + (−y) = x − y`). `sin` and `cos` of an argument are one node each, so a joint's
 //! pair is computed once. The graph lives in a thread-local while an algorithm
 //! runs over [`Expr`] (see [`record`]); node ids are in creation order, which is
 //! a topological order.
@@ -188,8 +188,9 @@ impl Expr {
         if a == b {
             return Expr::constant(0.0);
         }
-        match node(b) {
-            Node::Neg(c) => Expr::add(a, c),
+        match (node(a), node(b)) {
+            (_, Node::Neg(c)) => Expr::add(a, c),
+            (Node::Neg(c), _) => Expr::neg(Expr::add(c, b)),
             _ => intern(Node::Sub(a, b)),
         }
     }
@@ -346,6 +347,7 @@ mod tests {
             assert_eq!(-(-x), x);
             assert_eq!(x + (-y), x - y);
             assert_eq!(-(x - y), y - x);
+            assert_eq!(-x - y, -(x + y), "a negated sum shares the sum");
             assert_eq!(c(2.0) * (c(3.0) * x), c(6.0) * x);
             assert_eq!(-(c(2.0) * x), c(-2.0) * x);
             assert_eq!((-x) * y, -(x * y));

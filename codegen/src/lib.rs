@@ -63,7 +63,11 @@ pub fn functions(model: &Model, spec: &Spec) -> Vec<Function> {
 
 /// The whole expansion: the type, its constants, its functions, the trait impl.
 pub fn expand(model: &Model, spec: &Spec) -> TokenStream {
-    let functions = functions(model, spec);
+    expand_functions(model, spec, &functions(model, spec))
+}
+
+/// The expansion of functions already traced from `model` by [`functions`].
+pub fn expand_functions(model: &Model, spec: &Spec, functions: &[Function]) -> TokenStream {
     let target = Target { scalar: spec.scalar, krate: spec.krate.clone() };
     let (name, t, krate) = (Ident::new(&spec.name, Span::call_site()), spec.scalar.tokens(), &spec.krate);
     let n = model.dof();

@@ -1,5 +1,6 @@
-//! The `articulate` command line: look at a robot model (`inspect`) and
-//! evaluate its kinematics and dynamics at one state (`eval`).
+//! The `articulate` command line: look at a robot model (`inspect`),
+//! evaluate its kinematics and dynamics at one state (`eval`), and print the
+//! code `robot!` generates for it (`expand`).
 //!
 //! Every failure (bad arguments, a model that does not load) prints
 //! `error: <message>` on stderr and exits with code 2.
@@ -8,6 +9,8 @@
 mod args;
 #[path = "articulate/eval.rs"]
 mod eval;
+#[path = "articulate/expand.rs"]
+mod expand;
 #[path = "articulate/format.rs"]
 mod format;
 #[path = "articulate/inspect.rs"]
@@ -23,6 +26,7 @@ articulate: kinematics and dynamics of a robot model
 usage:
   articulate inspect FILE [MODEL OPTIONS]
   articulate eval FILE --q Q1,Q2,... [--qd ...] [--qdd ...] [--frame NAME] [--json] [MODEL OPTIONS]
+  articulate expand FILE [--name NAME] [--scalar f32|f64] [--functions F1,F2,...] [--snap TOL] [MODEL OPTIONS]
   articulate --help
 
 FILE is a URDF (any extension but .toml) or a DH table (.toml).
@@ -35,6 +39,9 @@ eval      computes, at the state (q, qd, qdd): the pose of the tip frame (or of
           --frame) in the base frame, its geometric Jacobian (6 x n, rows linear
           then angular velocity, base frame), the mass matrix M(q), the inverse
           dynamics tau = M qdd + C qd + g (RNEA) and the gravity torques g(q).
+expand    prints the code `robot!` generates for the model (what
+          `robot!(NAME, urdf = FILE, ...)` expands to), formatted, after a
+          table of each function's operation counts.
 
 eval options:
   --q Q1,Q2,...     joint positions, one per degree of freedom, in joint order
@@ -45,6 +52,14 @@ eval options:
   --json            one JSON object, full precision, with the keys joint_names,
                     q, qd, qdd, frame, pose, jacobian, mass_matrix, rnea, gravity
                     (matrices as lists of rows, like tests/oracle/*.json)
+
+expand options:
+  --name NAME       the generated type's name (default: the robot's name in CamelCase)
+  --scalar f32|f64  the scalar of the generated code (default: f64)
+  --functions F,..  the functions to generate (default: all): fk, frame_poses,
+                    jacobian, jacobian_dot_times_qd, mass_matrix, rnea, gravity,
+                    coriolis, forward_dynamics, kinetic_energy, potential_energy
+  --snap TOL        the angle-snapping tolerance (default: 1e-9)
 
 model options (URDF files only):
   --root LINK       the base link (default: the URDF's root link)
@@ -73,6 +88,7 @@ fn run(args: &[String]) -> Result<Output, String> {
         Command::Help => Ok(Output { stdout: USAGE.to_string(), notes: vec![] }),
         Command::Inspect(a) => inspect::run(&a),
         Command::Eval(a) => eval::run(&a),
+        Command::Expand(a) => expand::run(&a),
     }
 }
 

@@ -9,6 +9,17 @@ pub enum Command {
     Help,
     Inspect(ModelArgs),
     Eval(EvalArgs),
+    Expand(ExpandArgs),
+}
+
+/// `expand`'s arguments.
+#[derive(Debug)]
+pub struct ExpandArgs {
+    pub model: ModelArgs,
+    pub name: Option<String>,
+    pub scalar: Option<String>,
+    pub functions: Option<Vec<String>>,
+    pub snap: Option<f64>,
 }
 
 /// Which model to load: the file and the URDF options.
@@ -55,8 +66,16 @@ pub fn parse(args: &[String]) -> Result<Command, String> {
             let json = p.json;
             Ok(Command::Eval(EvalArgs { model: p.model_args()?, q, qd, qdd, frame, json }))
         }
+        "expand" => {
+            let mut p = Parsed::new("expand", rest, &["--name", "--scalar", "--functions", "--snap"])?;
+            let name = p.take("--name");
+            let scalar = p.take("--scalar");
+            let functions = p.take("--functions").map(|f| f.split(',').map(|s| s.trim().to_string()).collect());
+            let snap = p.take("--snap").map(|s| number("--snap", &s)).transpose()?;
+            Ok(Command::Expand(ExpandArgs { model: p.model_args()?, name, scalar, functions, snap }))
+        }
         other if other.starts_with('-') => Err(format!("unknown option `{other}`: expected a command {HINT}")),
-        other => Err(format!("unknown command `{other}`: the commands are `inspect` and `eval` {HINT}")),
+        other => Err(format!("unknown command `{other}`: the commands are `inspect`, `eval` and `expand` {HINT}")),
     }
 }
 

@@ -1,0 +1,74 @@
+//! `articulate expand`: the code `robot!` generates, formatted, with the
+//! operation counts of each function.
+
+use crate::args::ExpandArgs;
+use crate::Output;
+use articulate_codegen::{functions, Kind, Scalar, Spec};
+use std::fmt::Write;
+
+/// `puma560` → `Puma560`, `lbr-iiwa_7` → `LbrIiwa7`.
+fn camel_case(name: &str) -> String {
+    let words = name.split(|c: char| !c.is_ascii_alphanumeric()).filter(|w| !w.is_empty());
+    let mut s: String = words.map(|w| w[..1].to_ascii_uppercase() + &w[1..]).collect();
+    if !s.starts_with(|c: char| c.is_ascii_alphabetic()) {
+        s.insert_str(0, "Robot");
+    }
+    s
+}
+
+fn spec(a: &ExpandArgs, model_name: &str) -> Result<Spec, String> {
+    let name = a.name.clone().unwrap_or_else(|| camel_case(model_name));
+    if syn::parse_str::<syn::Ident>(&name).is_err() {
+        return Err(format!("`--name {name}` is not a Rust identifier"));
+    }
+    let mut spec = Spec::new(&name);
+    spec.scalar = match a.scalar.as_deref() {
+        None | Some("f64") => Scalar::F64,
+        Some("f32") => Scalar::F32,
+        Some(other) => return Err(format!("`--scalar {other}`: expected f32 or f64")),
+    };
+    if let Some(names) = &a.functions {
+        let all: Vec<&str> = Kind::ALL.iter().map(|k| k.name()).collect();
+        spec.functions = names
+            .iter()
+            .map(|n| Kind::from_name(n).ok_or_else(|| format!("unknown function `{n}`: expected one of {}", all.join(", "))))
+            .collect::<Result<_, _>>()?;
+    }
+    if let Some(snap) = a.snap {
+        if snap < 0.0 {
+            return Err(format!("`--snap {snap}`: a tolerance must be ≥ 0"));
+        }
+        spec.snap = snap;
+    }
+    Ok(spec)
+}
+
+pub fn run(a: &ExpandArgs) -> Result<Output, String> {
+    let model = crate::load(&a.model)?;
+    let spec = spec(a, &model.name)?;
+    let traced = functions(&model, &spec);
+    let mut out = format!("// `robot!` expansion of {} ({} DoF)\n//\n", a.model.file.display(), model.dof());
+    let _ = writeln!(out, "// {:24} {:>7} {:>7} {:>5} {:>5} {:>8}", "function", "mul", "add", "neg", "div", "sin/cos");
+    for f in &traced {
+        let c = f.counts();
+        let _ = writeln!(out, "// {:24} {:>7} {:>7} {:>5} {:>5} {:>8}", f.kind.name(), c.mul, c.add, c.neg, c.div, c.sin_cos);
+    }
+    let tokens = articulate_codegen::expand_functions(&model, &spec, &traced);
+    let file: syn::File = syn::parse2(tokens).map_err(|e| format!("internal error: the expansion does not parse: {e}"))?;
+    out.push('\n');
+    out.push_str(&prettyplease::unparse(&file));
+    let notes = model.warnings.iter().map(|w| format!("warning: {w}")).collect();
+    Ok(Output { stdout: out, notes })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::camel_case;
+
+    #[test]
+    fn names() {
+        assert_eq!(camel_case("puma560"), "Puma560");
+        assert_eq!(camel_case("lbr-iiwa_7"), "LbrIiwa7");
+        assert_eq!(camel_case("7dof"), "Robot7dof");
+    }
+}
