@@ -1,26 +1,33 @@
-//! After `Data` exists, the hot-path algorithms allocate nothing: a counting
-//! global allocator watches every call.
+//! The hot paths allocate nothing: a counting global allocator watches every
+//! call, the engine's once its `Data` exists and the generated code's always.
 
 use articulate::runtime::algorithms::*;
 use articulate::runtime::model::urdf::UrdfOptions;
 use articulate::runtime::Model;
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
+/// Counts the allocations of each thread (tests run in parallel).
 struct Counting;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn count() {
+    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        count();
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        count();
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
@@ -28,11 +35,11 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-/// How many allocations `f` makes.
+/// How many allocations `f` makes on this thread.
 fn allocations(f: impl FnOnce()) -> usize {
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = ALLOCATIONS.with(Cell::get);
     f();
-    ALLOCATIONS.load(Ordering::SeqCst) - before
+    ALLOCATIONS.with(Cell::get) - before
 }
 
 /// One algorithm call on the scratch.
@@ -89,4 +96,34 @@ fn the_engine_does_not_allocate() {
     }
     // the counter does count: making a new Data allocates
     assert!(allocations(|| drop(model.data())) > 0);
+}
+
+/// Every method of the `Robot` trait on `r`, once.
+fn every_function<const N: usize, R: articulate::runtime::Robot<N, Scalar = f64>>(
+    r: &R,
+    frames: &mut [articulate::runtime::spatial::Transform<f64>],
+) {
+    let q: [f64; N] = core::array::from_fn(|i| 0.1 * i as f64 - 0.3);
+    let qd: [f64; N] = core::array::from_fn(|i| 0.2 - 0.05 * i as f64);
+    std::hint::black_box((
+        r.fk(&q),
+        r.jacobian(&q),
+        r.jacobian_dot_times_qd(&q, &qd),
+        r.mass_matrix(&q),
+        r.rnea(&q, &qd, &qd),
+        r.gravity(&q),
+        r.coriolis(&q, &qd),
+        r.forward_dynamics(&q, &qd, &qd),
+        r.kinetic_energy(&q, &qd),
+        r.potential_energy(&q),
+    ));
+    r.frame_poses(&q, frames);
+}
+
+#[test]
+fn generated_code_does_not_allocate() {
+    use articulate::robots::{Panda, Puma560};
+    let mut frames = vec![articulate::runtime::spatial::Transform::identity(); Panda::FRAME_NAMES.len()];
+    assert_eq!(allocations(|| every_function(&Panda, &mut frames)), 0, "Panda allocated");
+    assert_eq!(allocations(|| every_function(&Puma560, &mut frames)), 0, "Puma560 allocated");
 }
