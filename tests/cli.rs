@@ -244,13 +244,28 @@ fn expand_prints_the_generated_code_and_its_operation_counts() {
     assert!(code.contains("// mass_matrix"), "{code}");
     assert!(code.contains("sin_cos(x0)"), "{code}");
     let f32_code = std::process::Command::new(env!("CARGO_BIN_EXE_articulate"))
-        .args(["expand", &format!("{}/robots/descriptions/planar2r.toml", env!("CARGO_MANIFEST_DIR")), "--scalar", "f32", "--functions", "gravity"])
+        .args([
+            "expand",
+            &format!("{}/robots/descriptions/planar2r.toml", env!("CARGO_MANIFEST_DIR")),
+            "--scalar",
+            "f32",
+            "--functions",
+            "gravity",
+        ])
         .output()
         .unwrap();
     let code = String::from_utf8(f32_code.stdout).unwrap();
-    assert!(code.contains("pub fn gravity(") && code.contains("q: &[f32; 2usize]") && !code.contains("fn rnea"), "{code}");
+    assert!(
+        code.contains("pub fn gravity(") && code.contains("q: &[f32; 2usize]") && !code.contains("fn rnea"),
+        "{code}"
+    );
     let bad = std::process::Command::new(env!("CARGO_BIN_EXE_articulate"))
-        .args(["expand", &format!("{}/robots/descriptions/planar2r.toml", env!("CARGO_MANIFEST_DIR")), "--functions", "fly"])
+        .args([
+            "expand",
+            &format!("{}/robots/descriptions/planar2r.toml", env!("CARGO_MANIFEST_DIR")),
+            "--functions",
+            "fly",
+        ])
         .output()
         .unwrap();
     assert_eq!(bad.status.code(), Some(2));

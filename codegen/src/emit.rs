@@ -1,12 +1,12 @@
 //! Emission: a [`Function`] becomes straight-line Rust — one `let` per node in
-//! graph order (a topological order), constants inline, one `sin_cos` call per
-//! angle, the outputs packed into nalgebra types.
+//! dependency order, constants inline, the sines and cosines of all joints in
+//! one call, the outputs packed into nalgebra types.
 
 use crate::expr::{Expr, Node};
 use crate::function::{Function, Shape};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
-use std::collections::HashMap;
+use std::collections::BTreeMap;
 
 /// The scalar the generated code computes in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -58,14 +58,9 @@ impl Target {
         }
     }
 
-    /// The value of node `i`, and the pattern that binds it (a sin/cos pair
-    /// binds both, at its first node; `None` when already bound or inline).
-    fn binding(
-        &self,
-        f: &Function,
-        i: usize,
-        trig: &HashMap<Expr, (Option<Expr>, Option<Expr>)>,
-    ) -> Option<(TokenStream, TokenStream)> {
+    /// The value of node `i` and the name that binds it (`None`: a constant,
+    /// inline, or a sine or cosine, bound by [`Target::trig_statement`]).
+    fn binding(&self, f: &Function, i: usize) -> Option<(TokenStream, TokenStream)> {
         let (t, krate) = (self.scalar.tokens(), &self.krate);
         let v = var(Expr(i as u32));
         let o = |e: &Expr| self.operand(f, *e);
@@ -99,35 +94,37 @@ impl Target {
                 let a = o(&a);
                 quote!(<#t as #krate::Real>::sqrt(#a))
             }
-            Node::Sin(a) | Node::Cos(a) => {
-                let (s, c) = trig[&a];
-                if s.into_iter().chain(c).min() != Some(Expr(i as u32)) {
-                    return None; // the pair was bound at its first node
-                }
-                let name = |e: Option<Expr>| {
-                    e.map_or_else(
-                        || quote!(_),
-                        |e| {
-                            let v = var(e);
-                            quote!(#v)
-                        },
-                    )
-                };
-                let (s, c, a) = (name(s), name(c), o(&a));
-                return Some((quote!((#s, #c)), quote!(<#t as #krate::Real>::sin_cos(#a))));
-            }
+            Node::Sin(_) | Node::Cos(_) => return None, // bound together by `trig_statements`
         };
         Some((quote!(#v), value))
+    }
+
+    /// One call for the sines and cosines of `args`:
+    /// `let ([s…], [c…]) = Real::sin_cos_all([a…]);` (`_` for an unused one).
+    fn trig_statement(&self, f: &Function, args: &[(Expr, Option<Expr>, Option<Expr>)]) -> TokenStream {
+        let (t, krate) = (self.scalar.tokens(), &self.krate);
+        let name = |e: &Option<Expr>| match e {
+            Some(e) => {
+                let v = var(*e);
+                quote!(#v)
+            }
+            None => quote!(_),
+        };
+        let a = args.iter().map(|(a, _, _)| self.operand(f, *a));
+        let s = args.iter().map(|(_, s, _)| name(s));
+        let c = args.iter().map(|(_, _, c)| name(c));
+        quote!(let ([#(#s),*], [#(#c),*]) = <#t as #krate::Real>::sin_cos_all([#(#a),*]);)
     }
 
     /// The statements of `f`'s graph: nodes grouped by depth (a node's depth is
     /// one more than its operands'), one tuple `let` per depth, so that the
     /// number of nested scopes is the graph's depth, not its size (thousands of
-    /// sequential `let`s overflow rustc's stack).
+    /// sequential `let`s overflow rustc's stack); and per depth one call for
+    /// all the sines and cosines there (in practice: every joint's, at once).
     fn statements(&self, f: &Function) -> TokenStream {
         let nodes = f.graph.nodes();
-        let mut trig: HashMap<Expr, (Option<Expr>, Option<Expr>)> = HashMap::new();
         let mut depth = vec![0usize; nodes.len()];
+        let mut trig: BTreeMap<Expr, (Option<Expr>, Option<Expr>)> = BTreeMap::new();
         for (i, n) in nodes.iter().enumerate() {
             match n {
                 Node::Sin(a) => trig.entry(*a).or_default().0 = Some(Expr(i as u32)),
@@ -141,19 +138,30 @@ impl Target {
         }
         let levels = depth.iter().copied().max().unwrap_or(0);
         let mut groups: Vec<Vec<(TokenStream, TokenStream)>> = vec![vec![]; levels + 1];
-        for i in 0..nodes.len() {
-            if let Some(b) = self.binding(f, i, &trig) {
-                groups[depth[i]].push(b);
+        for (i, d) in depth.iter().enumerate() {
+            if let Some(b) = self.binding(f, i) {
+                groups[*d].push(b);
             }
         }
+        let mut trig_groups: Vec<Vec<(Expr, Option<Expr>, Option<Expr>)>> = vec![vec![]; levels + 2];
+        for (a, (s, c)) in trig {
+            trig_groups[depth[a.0 as usize] + 1].push((a, s, c));
+        }
         let mut out = TokenStream::new();
-        for group in groups.into_iter().filter(|g| !g.is_empty()) {
-            let stmt = if group.len() == 1 {
-                let (p, v) = &group[0];
-                quote!(let #p = #v;)
-            } else {
-                let (p, v): (Vec<_>, Vec<_>) = group.into_iter().unzip();
-                quote!(let (#(#p),*) = (#(#v),*);)
+        for (group, trig) in groups.into_iter().zip(trig_groups) {
+            if !trig.is_empty() {
+                out.extend(self.trig_statement(f, &trig));
+            }
+            let stmt = match group.len() {
+                0 => continue,
+                1 => {
+                    let (p, v) = &group[0];
+                    quote!(let #p = #v;)
+                }
+                _ => {
+                    let (p, v): (Vec<_>, Vec<_>) = group.into_iter().unzip();
+                    quote!(let (#(#p),*) = (#(#v),*);)
+                }
             };
             out.extend(stmt);
         }

@@ -5,6 +5,7 @@
 mod robot;
 pub mod scalar;
 pub mod spatial;
+mod trig;
 
 #[cfg(feature = "std")]
 pub mod algorithms;

@@ -30,6 +30,12 @@ pub trait Real:
     fn from_f64(x: f64) -> Self;
     /// `(sin x, cos x)`, computed together.
     fn sin_cos(self) -> (Self, Self);
+    /// `(sin xᵢ, cos xᵢ)` of many angles at once (the generated code's one
+    /// trigonometric call: every joint's pair together, vectorised for `f64`).
+    fn sin_cos_all<const N: usize>(x: [Self; N]) -> ([Self; N], [Self; N]) {
+        let pairs = x.map(Self::sin_cos);
+        (pairs.map(|p| p.0), pairs.map(|p| p.1))
+    }
     /// The square root.
     fn sqrt(self) -> Self;
 
@@ -61,8 +67,9 @@ pub trait Real:
 }
 
 macro_rules! impl_real_float {
-    ($t:ty, $sin_cos:path, $sqrt:path) => {
+    ($t:ty, $sin_cos:path, $sqrt:path, { $($extra:item)* }) => {
         impl Real for $t {
+            $($extra)*
             #[inline(always)]
             fn from_f64(x: f64) -> Self {
                 x as $t
@@ -93,8 +100,12 @@ macro_rules! impl_real_float {
     };
 }
 
-impl_real_float!(f64, libm::sincos, libm::sqrt);
-impl_real_float!(f32, libm::sincosf, libm::sqrtf);
+impl_real_float!(f64, libm::sincos, libm::sqrt, {
+    fn sin_cos_all<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+        crate::trig::sin_cos_f64(x, Real::sin_cos)
+    }
+});
+impl_real_float!(f32, libm::sincosf, libm::sqrtf, {});
 
 #[cfg(test)]
 mod tests {

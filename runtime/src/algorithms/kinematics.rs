@@ -19,6 +19,12 @@ pub fn forward_kinematics<'d, T: Real>(
     Ok(&data.frame_poses)
 }
 
+/// The pose of frame `k` alone in the base frame, at `q` (joint poses updated).
+pub fn frame_forward_kinematics<T: Real>(model: &Model, data: &mut Data<T>, q: &[T], k: usize) -> Result<Transform<T>, Error> {
+    placements(model, data, q)?;
+    Ok(frame_pose(model, data, k))
+}
+
 /// The pose of frame `k` in the base frame, from the joint poses already in `data`.
 pub fn frame_pose<T: Real>(model: &Model, data: &Data<T>, k: usize) -> Transform<T> {
     let frame = &model.frames[k];

@@ -31,7 +31,9 @@ fn spec(a: &ExpandArgs, model_name: &str) -> Result<Spec, String> {
         let all: Vec<&str> = Kind::ALL.iter().map(|k| k.name()).collect();
         spec.functions = names
             .iter()
-            .map(|n| Kind::from_name(n).ok_or_else(|| format!("unknown function `{n}`: expected one of {}", all.join(", "))))
+            .map(|n| {
+                Kind::from_name(n).ok_or_else(|| format!("unknown function `{n}`: expected one of {}", all.join(", ")))
+            })
             .collect::<Result<_, _>>()?;
     }
     if let Some(snap) = a.snap {
@@ -51,10 +53,20 @@ pub fn run(a: &ExpandArgs) -> Result<Output, String> {
     let _ = writeln!(out, "// {:24} {:>7} {:>7} {:>5} {:>5} {:>8}", "function", "mul", "add", "neg", "div", "sin/cos");
     for f in &traced {
         let c = f.counts();
-        let _ = writeln!(out, "// {:24} {:>7} {:>7} {:>5} {:>5} {:>8}", f.kind.name(), c.mul, c.add, c.neg, c.div, c.sin_cos);
+        let _ = writeln!(
+            out,
+            "// {:24} {:>7} {:>7} {:>5} {:>5} {:>8}",
+            f.kind.name(),
+            c.mul,
+            c.add,
+            c.neg,
+            c.div,
+            c.sin_cos
+        );
     }
     let tokens = articulate_codegen::expand_functions(&model, &spec, &traced);
-    let file: syn::File = syn::parse2(tokens).map_err(|e| format!("internal error: the expansion does not parse: {e}"))?;
+    let file: syn::File =
+        syn::parse2(tokens).map_err(|e| format!("internal error: the expansion does not parse: {e}"))?;
     out.push('\n');
     out.push_str(&prettyplease::unparse(&file));
     let notes = model.warnings.iter().map(|w| format!("warning: {w}")).collect();
