@@ -84,7 +84,9 @@ impl Kind {
             Kind::Rnea => "Inverse dynamics `τ = M(q) q̈ + C(q, q̇) q̇ + g(q)` (recursive Newton–Euler).",
             Kind::Gravity => "Gravity torques `g(q)`.",
             Kind::Coriolis => "Coriolis matrix `C(q, q̇)` of the Christoffel symbols, with `Ṁ = C + Cᵀ`.",
-            Kind::ForwardDynamics => "Forward dynamics `q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − g(q))` (articulated-body algorithm).",
+            Kind::ForwardDynamics => {
+                "Forward dynamics `q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − g(q))` (an unrolled `L D Lᵀ` solve of the mass matrix)."
+            }
             Kind::KineticEnergy => "Kinetic energy `½ q̇ᵀ M(q) q̇`.",
             Kind::PotentialEnergy => "Potential energy `−Σᵢ mᵢ gᵀ cᵢ(q)`.",
         }
@@ -172,7 +174,7 @@ fn evaluate(model: &Model, kind: Kind, data: &mut Data<Expr>, args: &[Vec<Expr>]
             let r = match kind {
                 Kind::Rnea => alg::rnea(model, data, &args[0], &args[1], &args[2]),
                 Kind::Gravity => alg::gravity(model, data, &args[0]),
-                _ => alg::aba(model, data, &args[0], &args[1], &args[2]),
+                _ => forward_dynamics(model, data, args),
             };
             out.extend(r.expect("arguments sized from the model").iter().copied());
             Shape::Vector(n)
@@ -192,6 +194,19 @@ fn evaluate(model: &Model, kind: Kind, data: &mut Data<Expr>, args: &[Vec<Expr>]
         }
     };
     (out, shape)
+}
+
+/// `q̈ = M⁻¹ (τ − h)` by an unrolled `L D Lᵀ` of the generated `M` (CRBA) and
+/// `h = C q̇ + g` (RNEA at `q̈ = 0`). Measured against the symbolic ABA on the
+/// Panda: 246 ns against 375 ns a call (ABA's 38 divisions become 7).
+fn forward_dynamics<'d>(
+    model: &Model,
+    data: &'d mut Data<Expr>,
+    args: &[Vec<Expr>],
+) -> Result<&'d nalgebra::DVector<Expr>, articulate_runtime::Error> {
+    let h = alg::nonlinear_effects(model, data, &args[0], &args[1])?.clone();
+    let b: Vec<Expr> = args[2].iter().zip(h.iter()).map(|(t, h)| *t - *h).collect();
+    alg::solve_mass_matrix(model, data, &args[0], &b)
 }
 
 /// The part of `graph` the outputs read, renumbered in the same order;

@@ -45,6 +45,8 @@ pub struct Data<T: Real> {
     pub mass_matrix: DMatrix<T>,
     /// The `L D Lᵀ` factors of `M`: `D` on the diagonal, `L` below.
     pub ldlt: DMatrix<T>,
+    /// `D⁻¹` of the factors.
+    pub(crate) ldlt_inv_d: Vec<T>,
     /// `M(q)⁻¹`.
     pub minv: DMatrix<T>,
     /// The Coriolis matrix `C(q, q̇)`.
@@ -77,6 +79,7 @@ impl<T: Real> Data<T> {
             qdd: DVector::zeros(n),
             mass_matrix: DMatrix::zeros(n, n),
             ldlt: DMatrix::zeros(n, n),
+            ldlt_inv_d: vec![T::zero(); n],
             minv: DMatrix::zeros(n, n),
             coriolis: DMatrix::zeros(n, n),
             jacobian: Matrix6xX::zeros(n),

@@ -6,29 +6,31 @@ use crate::{Data, Real};
 use nalgebra::{DMatrix, DVector};
 
 /// Factors the mass matrix in `data` into `data.ldlt` (`D` on the diagonal,
-/// unit-lower `L` below it): `D_j = M_jj − Σ_k L_jk² D_k`,
-/// `L_ij = (M_ij − Σ_k L_ik L_jk D_k) / D_j`.
+/// unit-lower `L` below it; `D⁻¹` in `data.ldlt_inv_d`):
+/// `D_j = M_jj − Σ_k L_jk² D_k`, `L_ij = (M_ij − Σ_k L_ik L_jk D_k) D_j⁻¹`,
+/// one division per column.
 fn factor<T: Real>(data: &mut Data<T>) {
     let n = data.mass_matrix.nrows();
-    let (m, f) = (&data.mass_matrix, &mut data.ldlt);
+    let (m, f, inv) = (&data.mass_matrix, &mut data.ldlt, &mut data.ldlt_inv_d);
     for j in 0..n {
         let mut d = m[(j, j)];
         for k in 0..j {
             d -= f[(j, k)] * f[(j, k)] * f[(k, k)];
         }
         f[(j, j)] = d;
+        inv[j] = T::one() / d;
         for i in j + 1..n {
             let mut l = m[(i, j)];
             for k in 0..j {
                 l -= f[(i, k)] * f[(j, k)] * f[(k, k)];
             }
-            f[(i, j)] = l / d;
+            f[(i, j)] = l * inv[j];
         }
     }
 }
 
 /// Overwrites `x` with `(L D Lᵀ)⁻¹ x`.
-fn solve_in_place<T: Real>(f: &DMatrix<T>, x: &mut [T]) {
+fn solve_in_place<T: Real>(f: &DMatrix<T>, inv_d: &[T], x: &mut [T]) {
     let n = x.len();
     for i in 0..n {
         for k in 0..i {
@@ -37,7 +39,7 @@ fn solve_in_place<T: Real>(f: &DMatrix<T>, x: &mut [T]) {
         }
     }
     for i in 0..n {
-        x[i] /= f[(i, i)];
+        x[i] *= inv_d[i];
     }
     for i in (0..n).rev() {
         for k in i + 1..n {
@@ -60,7 +62,7 @@ pub fn mass_matrix_inverse<'d, T: Real>(
         let mut col = data.minv.column_mut(j);
         col.fill(T::zero());
         col[j] = T::one();
-        solve_in_place(&data.ldlt, col.as_mut_slice());
+        solve_in_place(&data.ldlt, &data.ldlt_inv_d, col.as_mut_slice());
     }
     Ok(&data.minv)
 }
@@ -76,6 +78,6 @@ pub fn solve_mass_matrix<'d, T: Real>(
     crba(model, data, q)?;
     factor(data);
     data.qdd.as_mut_slice().copy_from_slice(b);
-    solve_in_place(&data.ldlt, data.qdd.as_mut_slice());
+    solve_in_place(&data.ldlt, &data.ldlt_inv_d, data.qdd.as_mut_slice());
     Ok(&data.qdd)
 }

@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# What `robot!` costs at compile time: a crate with one 7-DoF URDF robot (the
+# Panda, all functions), release build, with and without the macro call.
+#   bash benches/compile_cost.sh        (from the repository root)
+# Dependencies are built first; then each variant's crate alone is rebuilt
+# (touch + cargo build --release) three times and the median wall time printed.
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+W="${TMPDIR:-/tmp}/articulate-compile-cost"
+rm -rf "$W" && mkdir -p "$W/src"
+cp "$ROOT/robots/descriptions/panda.urdf" "$W/panda.urdf"
+cat > "$W/Cargo.toml" <<TOML
+[package]
+name = "compile-cost"
+version = "0.1.0"
+edition = "2021"
+[dependencies]
+articulate = { path = "$ROOT" }
+[workspace]
+TOML
+variant() {
+  if [ "$1" = with ]; then
+    cat > "$W/src/lib.rs" <<'RS'
+articulate::robot!(Panda, urdf = "panda.urdf", root = "panda_link0", tip = "panda_hand_tcp",
+    lock = { panda_finger_joint1: 0.0, panda_finger_joint2: 0.0 });
+pub fn torque(q: &[f64; 7]) -> f64 { Panda::gravity(q)[0] }
+RS
+  else
+    cat > "$W/src/lib.rs" <<'RS'
+pub fn torque(q: &[f64; 7]) -> f64 { q[0] }
+RS
+  fi
+}
+cd "$W"
+variant with && cargo build --release -q 2>/dev/null   # dependencies, once
+for v in without with; do
+  variant "$v"
+  times=()
+  for _ in 1 2 3; do
+    touch src/lib.rs
+    s=$(date +%s.%N); cargo build --release -q; e=$(date +%s.%N)
+    times+=("$(echo "$e - $s" | bc)")
+  done
+  median=$(printf '%s\n' "${times[@]}" | sort -n | sed -n 2p)
+  echo "$v robot!: ${median} s (runs: ${times[*]})"
+done
