@@ -32,9 +32,10 @@ fn uniform(x: &mut u64) -> f64 {
 fn states<const N: usize>(model: &Model) -> States<N> {
     let mut x = 0x9E3779B97F4A7C15u64;
     let mut draw = |lo: f64, hi: f64| lo + (hi - lo) * uniform(&mut x);
-    let v = |f: &mut dyn FnMut(usize) -> f64| (0..STATES).map(|_| core::array::from_fn(&mut *f)).collect::<Vec<[f64; N]>>();
+    let v =
+        |f: &mut dyn FnMut(usize) -> f64| (0..STATES).map(|_| core::array::from_fn(&mut *f)).collect::<Vec<[f64; N]>>();
     let q = v(&mut |i| {
-        let l = model.joints[i].limits.map_or((-3.14, 3.14), |l| (l.lower, l.upper));
+        let l = model.joints[i].limits.map_or((-std::f64::consts::PI, std::f64::consts::PI), |l| (l.lower, l.upper));
         draw(l.0, l.1)
     });
     let qd = v(&mut |_| draw(-2.0, 2.0));
@@ -43,7 +44,12 @@ fn states<const N: usize>(model: &Model) -> States<N> {
 }
 
 /// Benchmarks `f` over the states, cycling.
-fn bench<const N: usize, R>(g: &mut BenchmarkGroup<criterion::measurement::WallTime>, id: &str, s: &States<N>, mut f: impl FnMut(&[f64; N], &[f64; N], &[f64; N]) -> R) {
+fn bench<const N: usize, R>(
+    g: &mut BenchmarkGroup<criterion::measurement::WallTime>,
+    id: &str,
+    s: &States<N>,
+    mut f: impl FnMut(&[f64; N], &[f64; N], &[f64; N]) -> R,
+) {
     let mut k = 0;
     g.bench_function(id, |b| {
         b.iter(|| {

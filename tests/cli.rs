@@ -242,7 +242,7 @@ fn expand_prints_the_generated_code_and_its_operation_counts() {
     assert!(code.contains("impl ::articulate::runtime::Robot<2usize> for Arm"), "{code}");
     assert!(code.contains("pub fn mass_matrix("), "{code}");
     assert!(code.contains("// mass_matrix"), "{code}");
-    assert!(code.contains("sin_cos(x0)"), "{code}");
+    assert!(code.contains("sin_cos_all(["), "{code}");
     let f32_code = std::process::Command::new(env!("CARGO_BIN_EXE_articulate"))
         .args([
             "expand",

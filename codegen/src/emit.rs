@@ -23,8 +23,21 @@ impl Scalar {
         }
     }
 
-    /// The constant `x` as a literal of this scalar (negative ones parenthesised).
+    /// The constant `x` as a literal of this scalar (negative ones
+    /// parenthesised; one that this scalar cannot hold as a finite number, as
+    /// `INFINITY` or `NAN`).
     pub fn literal(self, x: f64) -> TokenStream {
+        let t = self.tokens();
+        let held = match self {
+            Scalar::F32 => x as f32 as f64,
+            Scalar::F64 => x,
+        };
+        if held.is_nan() {
+            return quote!(#t::NAN);
+        }
+        if held.is_infinite() {
+            return if held > 0.0 { quote!(#t::INFINITY) } else { quote!(#t::NEG_INFINITY) };
+        }
         let lit = match self {
             Scalar::F32 => Literal::f32_suffixed(x.abs() as f32),
             Scalar::F64 => Literal::f64_suffixed(x.abs()),
@@ -42,6 +55,9 @@ pub struct Target {
     pub scalar: Scalar,
     pub krate: TokenStream,
 }
+
+/// An angle and its sine and cosine nodes (either may be unused).
+type TrigPair = (Expr, Option<Expr>, Option<Expr>);
 
 fn var(e: Expr) -> Ident {
     format_ident!("x{}", e.0)
@@ -101,7 +117,7 @@ impl Target {
 
     /// One call for the sines and cosines of `args`:
     /// `let ([s…], [c…]) = Real::sin_cos_all([a…]);` (`_` for an unused one).
-    fn trig_statement(&self, f: &Function, args: &[(Expr, Option<Expr>, Option<Expr>)]) -> TokenStream {
+    fn trig_statement(&self, f: &Function, args: &[TrigPair]) -> TokenStream {
         let (t, krate) = (self.scalar.tokens(), &self.krate);
         let name = |e: &Option<Expr>| match e {
             Some(e) => {
@@ -143,7 +159,7 @@ impl Target {
                 groups[*d].push(b);
             }
         }
-        let mut trig_groups: Vec<Vec<(Expr, Option<Expr>, Option<Expr>)>> = vec![vec![]; levels + 2];
+        let mut trig_groups: Vec<Vec<TrigPair>> = vec![vec![]; levels + 2];
         for (a, (s, c)) in trig {
             trig_groups[depth[a.0 as usize] + 1].push((a, s, c));
         }

@@ -77,16 +77,7 @@ pub fn expand_functions(model: &Model, spec: &Spec, functions: &[Function]) -> T
     let tip = model.tip;
     let limits = model.joints.iter().map(|j| {
         let (lo, hi) = j.limits.map_or((f64::NEG_INFINITY, f64::INFINITY), |l| (l.lower, l.upper));
-        let lit = |x: f64| {
-            if x.is_finite() {
-                spec.scalar.literal(x)
-            } else if x > 0.0 {
-                quote!(#t::INFINITY)
-            } else {
-                quote!(#t::NEG_INFINITY)
-            }
-        };
-        let (lo, hi) = (lit(lo), lit(hi));
+        let (lo, hi) = (spec.scalar.literal(lo), spec.scalar.literal(hi));
         quote!([#lo, #hi])
     });
     let gravity = model.gravity.iter().map(|g| spec.scalar.literal(*g));

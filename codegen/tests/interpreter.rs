@@ -133,7 +133,7 @@ fn row() -> impl Strategy<Value = DhJoint> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 2000, ..ProptestConfig::default() })]
 
     #[test]
     fn random_dh_robots(modified in any::<bool>(), rows in prop::collection::vec(row(), 1..=12), seed in 0.0..10.0f64) {
@@ -145,5 +145,14 @@ proptest! {
         let model = table.build().unwrap();
         let fs = functions(&model, &Spec::new("R"));
         compare("random", &model, &fs, &state(model.dof(), seed));
+    }
+}
+
+#[test]
+fn the_expansion_is_deterministic() {
+    for (name, model) in bundled().into_iter().take(2) {
+        let a = articulate_codegen::expand(&model, &Spec::new("R")).to_string();
+        let b = articulate_codegen::expand(&model, &Spec::new("R")).to_string();
+        assert!(a == b, "{name}: two expansions differ");
     }
 }

@@ -14,7 +14,12 @@ use syn::{braced, bracketed, Ident, LitStr, Token};
 pub enum Source {
     Urdf(LitStr),
     DhFile(LitStr),
-    DhInline { convention: Convention, rows: Vec<DhJoint>, span: Span },
+    /// The rows, each with its `{ ... }`, and the whole `[ ... ]`.
+    DhInline {
+        convention: Convention,
+        rows: Vec<At<DhJoint>>,
+        span: Span,
+    },
 }
 
 /// A tool frame for an inline DH table.
@@ -30,13 +35,17 @@ pub struct At<T> {
     pub span: Span,
 }
 
+/// Joints locked at a value, each where its name was written.
+pub type Locks = Vec<At<(String, f64)>>;
+
 /// The parsed call.
 pub struct Call {
     pub name: Ident,
     pub source: Option<At<Source>>,
     pub root: Option<LitStr>,
     pub tip: Option<LitStr>,
-    pub lock: Option<At<Vec<(String, f64)>>>,
+    /// The locked joints, each at its name, and the whole `{ ... }`.
+    pub lock: Option<At<Locks>>,
     pub gravity: Option<At<[f64; 3]>>,
     pub tool: Option<At<Tool>>,
     pub scalar: Option<At<Scalar>>,
@@ -47,6 +56,9 @@ pub struct Call {
 
 const OPTIONS: &str = "urdf, dh, root, tip, lock, gravity, tool, scalar, functions, snap, runtime";
 
+const STARTS_WITH_NAME: &str =
+    "robot! starts with the name of the type to generate, then the options: `robot!(Panda, urdf = \"panda.urdf\")`";
+
 fn error<T>(span: Span, message: impl std::fmt::Display) -> syn::Result<T> {
     Err(syn::Error::new(span, message))
 }
@@ -55,26 +67,29 @@ fn error<T>(span: Span, message: impl std::fmt::Display) -> syn::Result<T> {
 fn number(input: ParseStream) -> syn::Result<f64> {
     let negative = input.parse::<Option<Token![-]>>()?.is_some();
     let lookahead = input.lookahead1();
-    let (x, span) = if lookahead.peek(syn::LitFloat) {
+    let (x, literal) = if lookahead.peek(syn::LitFloat) {
         let l: syn::LitFloat = input.parse()?;
-        (l.base10_parse::<f64>()?, l.span())
+        (l.base10_parse::<f64>()?, l.token())
     } else if lookahead.peek(syn::LitInt) {
         let l: syn::LitInt = input.parse()?;
-        (l.base10_parse::<f64>()?, l.span())
+        (l.base10_parse::<f64>()?, l.token())
     } else {
         return Err(lookahead.error());
     };
     if !x.is_finite() {
-        return error(span, format!("{x} is not a finite number"));
+        return error(literal.span(), format!("`{literal}` is too large: it is not a finite f64"));
     }
     Ok(if negative { -x } else { x })
 }
 
 /// `[x, y, ...]` of exactly `N` numbers.
-fn numbers<const N: usize>(input: ParseStream) -> syn::Result<[f64; N]> {
+fn numbers<const N: usize>(input: ParseStream) -> syn::Result<At<[f64; N]>> {
     let v = number_list(input)?;
     let span = v.span;
-    v.value.try_into().or_else(|v: Vec<f64>| error(span, format!("expected {N} numbers, found {}", v.len())))
+    match v.value.try_into() {
+        Ok(value) => Ok(At { value, span }),
+        Err(v) => error(span, format!("expected {N} numbers, found {}", v.len())),
+    }
 }
 
 fn number_list(input: ParseStream) -> syn::Result<At<Vec<f64>>> {
@@ -126,7 +141,7 @@ impl AnyKey for Ident {
 }
 
 /// One row of an inline DH table.
-fn dh_row(input: ParseStream, index: usize) -> syn::Result<DhJoint> {
+fn dh_row(input: ParseStream, index: usize) -> syn::Result<At<DhJoint>> {
     let mut row = DhJoint::revolute(0.0, 0.0, 0.0);
     let mut given = (false, false, false);
     let span = fields(input, |key, v| {
@@ -144,9 +159,9 @@ fn dh_row(input: ParseStream, index: usize) -> syn::Result<DhJoint> {
             "alpha" => (row.alpha, given.1) = (number(v)?, true),
             "d" => (row.d, given.2) = (number(v)?, true),
             "theta_offset" => row.theta_offset = number(v)?,
-            "qlim" => row.qlim = Some(numbers::<2>(v)?),
+            "qlim" => row.qlim = Some(numbers::<2>(v)?.value),
             "mass" => row.mass = number(v)?,
-            "com" => row.com = numbers::<3>(v)?,
+            "com" => row.com = numbers::<3>(v)?.value,
             "inertia" => {
                 let list = number_list(v)?;
                 row.inertia = match list.value[..] {
@@ -174,11 +189,13 @@ fn dh_row(input: ParseStream, index: usize) -> syn::Result<DhJoint> {
     if !missing.is_empty() {
         return error(span, format!("DH row {index} misses `{}`", missing.join("`, `")));
     }
-    Ok(row)
+    Ok(At { value: row, span })
 }
 
 fn dh_inline(input: ParseStream) -> syn::Result<Source> {
-    let convention: Ident = input.parse()?;
+    let convention: Ident = input.parse().map_err(|e| {
+        syn::Error::new(e.span(), "`dh` takes a file path, `dh = \"file.toml\"`, or a table, `dh = standard [ ... ]`")
+    })?;
     let convention = match convention.to_string().as_str() {
         "standard" => Convention::Standard,
         "modified" => Convention::Modified,
@@ -199,60 +216,83 @@ fn dh_inline(input: ParseStream) -> syn::Result<Source> {
         }
         content.parse::<Token![,]>()?;
     }
-    Ok(Source::DhInline { convention, rows, span: b.span.join() })
+    let span = b.span.join();
+    if rows.is_empty() {
+        return error(span, "the DH table has no rows: write one `{ a: .., alpha: .., d: .. }` per joint");
+    }
+    Ok(Source::DhInline { convention, rows, span })
 }
 
-fn lock(input: ParseStream) -> syn::Result<Vec<(String, f64)>> {
+/// `{ joint: q, "joint-name": q, ... }`, each joint once.
+fn lock(input: ParseStream) -> syn::Result<At<Locks>> {
     let content;
-    braced!(content in input);
-    let mut locks = vec![];
+    let b = braced!(content in input);
+    let mut locks: Locks = vec![];
     while !content.is_empty() {
-        let name = if content.peek(LitStr) {
-            content.parse::<LitStr>()?.value()
+        let (name, span) = if content.peek(LitStr) {
+            let l = content.parse::<LitStr>()?;
+            (l.value(), l.span())
         } else {
-            Ident::parse_any_key(&content)?.to_string()
+            let i = Ident::parse_any_key(&content)?;
+            (i.to_string(), i.span())
         };
+        if locks.iter().any(|l| l.value.0 == name) {
+            return error(span, format!("joint `{name}` locked twice"));
+        }
         content.parse::<Token![:]>()?;
-        locks.push((name, number(&content)?));
+        locks.push(At { value: (name, number(&content)?), span });
         if content.is_empty() {
             break;
         }
         content.parse::<Token![,]>()?;
     }
-    Ok(locks)
+    Ok(At { value: locks, span: b.span.join() })
 }
 
-fn tool(input: ParseStream) -> syn::Result<Tool> {
+fn tool(input: ParseStream) -> syn::Result<At<Tool>> {
     let (mut name, mut xyz, mut rpy) = (None, None, None);
     let span = fields(input, |key, v| {
         match key.to_string().as_str() {
             "name" => name = Some(v.parse::<LitStr>()?.value()),
-            "xyz" => xyz = Some(numbers::<3>(v)?),
-            "rpy" => rpy = Some(numbers::<3>(v)?),
+            "xyz" => xyz = Some(numbers::<3>(v)?.value),
+            "rpy" => rpy = Some(numbers::<3>(v)?.value),
             _ => return error(key.span(), format!("unknown key `{key}` in tool: expected name, xyz, rpy")),
         }
         Ok(())
     })?;
-    Ok(Tool {
+    let value = Tool {
         name: name.unwrap_or_else(|| "tool".into()),
         xyz: xyz.ok_or_else(|| syn::Error::new(span, "tool misses `xyz`"))?,
         rpy: rpy.ok_or_else(|| syn::Error::new(span, "tool misses `rpy`"))?,
+    };
+    Ok(At { value, span })
+}
+
+/// `[fk, jacobian, ...]`, each function once.
+fn functions(input: ParseStream) -> syn::Result<At<Vec<Kind>>> {
+    let content;
+    let b = bracketed!(content in input);
+    let mut kinds = vec![];
+    for n in Punctuated::<Ident, Token![,]>::parse_terminated(&content)? {
+        let kind = function(&n)?;
+        if kinds.contains(&kind) {
+            return error(n.span(), format!("function `{n}` listed twice"));
+        }
+        kinds.push(kind);
+    }
+    Ok(At { value: kinds, span: b.span.join() })
+}
+
+fn function(name: &Ident) -> syn::Result<Kind> {
+    Kind::from_name(&name.to_string()).ok_or_else(|| {
+        let all: Vec<&str> = Kind::ALL.iter().map(|k| k.name()).collect();
+        syn::Error::new(name.span(), format!("unknown function `{name}`: expected one of {}", all.join(", ")))
     })
 }
 
-fn functions(input: ParseStream) -> syn::Result<Vec<Kind>> {
-    let content;
-    bracketed!(content in input);
-    let names = Punctuated::<Ident, Token![,]>::parse_terminated(&content)?;
-    names
-        .iter()
-        .map(|n| {
-            Kind::from_name(&n.to_string()).ok_or_else(|| {
-                let all: Vec<&str> = Kind::ALL.iter().map(|k| k.name()).collect();
-                syn::Error::new(n.span(), format!("unknown function `{n}`: expected one of {}", all.join(", ")))
-            })
-        })
-        .collect()
+/// The string literal value of option `key`.
+fn string(input: ParseStream, key: &Ident) -> syn::Result<LitStr> {
+    input.parse().map_err(|e| syn::Error::new(e.span(), format!("`{key}` takes a string literal: `{key} = \"...\"`")))
 }
 
 fn set<T>(slot: &mut Option<T>, value: T, key: &Ident) -> syn::Result<()> {
@@ -263,14 +303,25 @@ fn set<T>(slot: &mut Option<T>, value: T, key: &Ident) -> syn::Result<()> {
     Ok(())
 }
 
+/// Sets the description: `urdf` or `dh`, once.
+fn set_source(slot: &mut Option<At<Source>>, value: At<Source>, key: &Ident) -> syn::Result<()> {
+    let first = match slot.as_ref().map(|s| &s.value) {
+        Some(Source::Urdf(_)) => "urdf",
+        Some(_) => "dh",
+        None => return set(slot, value, key),
+    };
+    if key != first {
+        return error(key.span(), format!("`{first}` and `{key}` both given: a robot! has one description, keep one"));
+    }
+    set(slot, value, key)
+}
+
 impl Parse for Call {
     fn parse(input: ParseStream) -> syn::Result<Self> {
-        let name: Ident = input.parse().map_err(|e| {
-            syn::Error::new(
-                e.span(),
-                "robot! starts with the name of the type to generate, e.g. `robot!(Panda, urdf = \"panda.urdf\")`",
-            )
-        })?;
+        let name: Ident = input.parse().map_err(|e| syn::Error::new(e.span(), STARTS_WITH_NAME))?;
+        if input.peek(Token![=]) {
+            return error(name.span(), STARTS_WITH_NAME);
+        }
         let mut call = Call {
             name,
             source: None,
@@ -289,20 +340,22 @@ impl Parse for Call {
             if input.is_empty() {
                 break;
             }
-            let key = Ident::parse_any_key(input)?;
+            let key = Ident::parse_any_key(input).map_err(|e| {
+                syn::Error::new(e.span(), format!("expected an option `key = value`: one of {OPTIONS}"))
+            })?;
             input.parse::<Token![=]>()?;
             let span = input.span();
             match key.to_string().as_str() {
-                "urdf" => set(&mut call.source, At { value: Source::Urdf(input.parse()?), span }, &key)?,
+                "urdf" => set_source(&mut call.source, At { value: Source::Urdf(string(input, &key)?), span }, &key)?,
                 "dh" if input.peek(LitStr) => {
-                    set(&mut call.source, At { value: Source::DhFile(input.parse()?), span }, &key)?
+                    set_source(&mut call.source, At { value: Source::DhFile(input.parse()?), span }, &key)?
                 }
-                "dh" => set(&mut call.source, At { value: dh_inline(input)?, span }, &key)?,
-                "root" => set(&mut call.root, input.parse()?, &key)?,
-                "tip" => set(&mut call.tip, input.parse()?, &key)?,
-                "lock" => set(&mut call.lock, At { value: lock(input)?, span }, &key)?,
-                "gravity" => set(&mut call.gravity, At { value: numbers::<3>(input)?, span }, &key)?,
-                "tool" => set(&mut call.tool, At { value: tool(input)?, span }, &key)?,
+                "dh" => set_source(&mut call.source, At { value: dh_inline(input)?, span }, &key)?,
+                "root" => set(&mut call.root, string(input, &key)?, &key)?,
+                "tip" => set(&mut call.tip, string(input, &key)?, &key)?,
+                "lock" => set(&mut call.lock, lock(input)?, &key)?,
+                "gravity" => set(&mut call.gravity, numbers::<3>(input)?, &key)?,
+                "tool" => set(&mut call.tool, tool(input)?, &key)?,
                 "scalar" => {
                     let s: Ident = input.parse()?;
                     let scalar = match s.to_string().as_str() {
@@ -312,11 +365,11 @@ impl Parse for Call {
                     };
                     set(&mut call.scalar, At { value: scalar, span }, &key)?
                 }
-                "functions" => set(&mut call.functions, At { value: functions(input)?, span }, &key)?,
+                "functions" => set(&mut call.functions, functions(input)?, &key)?,
                 "snap" => {
                     let x = number(input)?;
                     if x < 0.0 {
-                        return error(span, format!("snap is a tolerance: {x} must be ≥ 0"));
+                        return error(span, format!("`snap` is a tolerance: it must be ≥ 0, not {x:e}"));
                     }
                     set(&mut call.snap, At { value: x, span }, &key)?
                 }

@@ -9,7 +9,9 @@
 //!     { a: 0.8, alpha: 0.0, d: 0.0, mass: 0.9, com: [-0.4, 0.0, 0.0], inertia: [0.0, 0.048, 0.048] },
 //! ], gravity = [0.0, -9.81, 0.0]);
 //! ```
-//! Paths are relative to the calling crate's `CARGO_MANIFEST_DIR`. Options:
+//! Paths are relative to the calling crate's `CARGO_MANIFEST_DIR` (for the
+//! crate being built, `ARTICULATE_MANIFEST_DIR` replaces it when set: the
+//! compile-fail tests use it, trybuild building elsewhere). Options:
 //! `root`, `tip`, `lock` (URDF); `gravity`; `tool = { xyz: [..], rpy: [..], name: "flange" }`
 //! (inline DH); `scalar = f32 | f64`; `functions = [fk, jacobian, ...]`;
 //! `snap = 1e-9` (the angle-snapping tolerance); `runtime = path` (the
@@ -27,13 +29,20 @@ use proc_macro::TokenStream;
 #[proc_macro]
 pub fn robot(input: TokenStream) -> TokenStream {
     let input = proc_macro2::TokenStream::from(input);
-    let expanded = std::panic::catch_unwind(move || expand(input)).unwrap_or_else(|_| {
-        Err(syn::Error::new(proc_macro2::Span::call_site(), "robot!: internal error (please report it)"))
+    let expanded = std::panic::catch_unwind(move || expand(input)).unwrap_or_else(|panic| {
+        let message = internal_error(panic.as_ref());
+        Err(syn::Error::new(proc_macro2::Span::call_site(), message))
     });
     match expanded {
         Ok(tokens) => tokens.into(),
         Err(e) => e.to_compile_error().into(),
     }
+}
+
+/// The message of a panic caught during expansion.
+fn internal_error(panic: &(dyn std::any::Any + Send)) -> String {
+    let what = panic.downcast_ref::<&str>().copied().or_else(|| panic.downcast_ref::<String>().map(String::as_str));
+    format!("robot!: internal error (please report it): {}", what.unwrap_or("a panic"))
 }
 
 fn expand(input: proc_macro2::TokenStream) -> syn::Result<proc_macro2::TokenStream> {

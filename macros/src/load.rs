@@ -3,23 +3,33 @@
 //! every problem into a compile error at the offending token.
 
 use crate::call::{At, Call, Source};
-use articulate_codegen::Spec;
-use articulate_runtime::model::dh::DhTable;
+use articulate_codegen::{Scalar, Spec};
+use articulate_runtime::model::dh::{Convention, DhJoint, DhTable};
 use articulate_runtime::model::urdf::UrdfOptions;
-use articulate_runtime::model::Model;
+use articulate_runtime::model::{Error, Model, Problem};
 use nalgebra::Vector3;
 use proc_macro2::Span;
 use quote::quote;
+use std::ffi::OsString;
 use std::path::PathBuf;
 use syn::LitStr;
 
 /// `path` relative to the calling crate's `CARGO_MANIFEST_DIR`.
 fn resolve(path: &LitStr) -> PathBuf {
     let p = PathBuf::from(path.value());
-    match std::env::var_os("CARGO_MANIFEST_DIR") {
+    match base_dir() {
         Some(dir) if p.is_relative() => PathBuf::from(dir).join(p),
         _ => p,
     }
+}
+
+/// The calling crate's `CARGO_MANIFEST_DIR`; or, for the crate cargo was asked
+/// to build (its primary package, not a dependency), `ARTICULATE_MANIFEST_DIR`
+/// when that is set: the compile-fail tests set it, as trybuild builds each
+/// case in a crate of its own under `target/`, away from the test data.
+fn base_dir() -> Option<OsString> {
+    let primary = std::env::var_os("CARGO_PRIMARY_PACKAGE").is_some();
+    std::env::var_os("ARTICULATE_MANIFEST_DIR").filter(|_| primary).or_else(|| std::env::var_os("CARGO_MANIFEST_DIR"))
 }
 
 fn error(span: Span, message: impl std::fmt::Display) -> syn::Error {
@@ -38,6 +48,89 @@ fn span_of<T>(o: &Option<At<T>>) -> Option<Span> {
     o.as_ref().map(|a| a.span)
 }
 
+/// A loader's error as a compile error at `span`, naming the file as written
+/// (`path`), and, when it cannot be read, where it was looked for; `urdf`: the
+/// URDF loader read it, else the DH one.
+fn file_error(e: Error, path: &LitStr, span: Span, urdf: bool) -> syn::Error {
+    let written = path.value();
+    match (&e.problem, &e.file) {
+        (Problem::Io { path: resolved, message }, _) => error(
+            span,
+            format!("cannot read `{written}`: {message}; looked at `{resolved}` (paths are relative to the calling crate's CARGO_MANIFEST_DIR)"),
+        ),
+        (problem @ Problem::Parse(_), Some(_)) => error(span, format!("{written}{}: {problem}", kind_hint(&written, urdf))),
+        (problem, Some(_)) => error(span, format!("{written}: {problem}")),
+        (_, None) => error(span, e),
+    }
+}
+
+/// A hint when a file that does not parse has the other loader's extension.
+fn kind_hint(written: &str, urdf: bool) -> &'static str {
+    if urdf && written.ends_with(".toml") {
+        " (a `.toml` file: for a DH table, write `dh = \"...\"`)"
+    } else if !urdf && written.ends_with(".urdf") {
+        " (a `.urdf` file: write `urdf = \"...\"`)"
+    } else {
+        ""
+    }
+}
+
+/// Where a URDF problem was written: the `root`, `tip` or `lock` entry it is
+/// about, else the file path.
+fn urdf_span(call: &Call, path: &LitStr, problem: &Problem) -> Span {
+    let root = call.root.as_ref().map(LitStr::span);
+    let tip = call.tip.as_ref().map(LitStr::span);
+    let lock = |joint: &str| Some(call.lock.as_ref()?.value.iter().find(|l| l.value.0 == joint)?.span);
+    match problem {
+        Problem::UnknownLink { role, .. } if role == "root" => root,
+        Problem::UnknownLink { role, .. } if role == "tip" => tip,
+        Problem::TipNotBelowRoot { .. } => tip,
+        Problem::UnknownJoint { name, .. } => lock(name),
+        Problem::NoDof => span_of(&call.lock).or(tip).or(root),
+        _ => None,
+    }
+    .unwrap_or_else(|| path.span())
+}
+
+fn urdf(call: &Call, path: &LitStr, spec: &mut Spec) -> syn::Result<Model> {
+    reject(span_of(&call.tool), "`tool` applies to inline DH tables only: in a URDF, name a link as `tip`")?;
+    let options = UrdfOptions {
+        root: call.root.as_ref().map(LitStr::value),
+        tip: call.tip.as_ref().map(LitStr::value),
+        lock: call.lock.as_ref().map(|l| l.value.iter().map(|a| a.value.clone()).collect()).unwrap_or_default(),
+    };
+    let file = resolve(path);
+    let model = Model::from_urdf_file(&file, &options).map_err(|e| {
+        let span = urdf_span(call, path, &e.problem);
+        file_error(e, path, span, true)
+    })?;
+    spec.tracked.push(file);
+    Ok(model)
+}
+
+/// The model of an inline table; a problem of one row is reported at that row.
+fn dh_inline(call: &Call, convention: Convention, rows: &[At<DhJoint>], span: Span) -> syn::Result<Model> {
+    let mut table = DhTable::standard(&call.name.to_string());
+    table.convention = convention;
+    table.joints = rows.iter().map(|r| r.value.clone()).collect();
+    if let Some(t) = &call.tool {
+        table = table.tool(&t.value.name, t.value.xyz, t.value.rpy);
+    }
+    table.gravity = call.gravity.as_ref().map_or([0.0, 0.0, -9.81], |g| g.value);
+    table.build().map_err(|e| match failing_row(&table) {
+        Some(k) if e.to_string().contains("DH row") => error(rows[k].span, e),
+        Some(k) => error(rows[k].span, format!("DH row {}: {e}", k + 1)),
+        None => error(span_of(&call.tool).unwrap_or(span), format!("invalid DH table: {e}")),
+    })
+}
+
+/// The first row that the table up to it, without the tool, fails to build at.
+fn failing_row(table: &DhTable) -> Option<usize> {
+    (1..=table.joints.len())
+        .position(|k| DhTable { joints: table.joints[..k].to_vec(), tool: None, ..table.clone() }.build().is_err())
+}
+
+/// The model and the generation spec of a call.
 pub fn model(call: &Call) -> syn::Result<(Model, Spec)> {
     let Some(source) = &call.source else {
         return Err(error(
@@ -45,57 +138,91 @@ pub fn model(call: &Call) -> syn::Result<(Model, Spec)> {
             "robot! needs a description: `urdf = \"file.urdf\"`, `dh = \"file.toml\"` or `dh = standard [ ... ]`",
         ));
     };
-    let urdf_only = "applies to URDF descriptions only";
     let mut spec = Spec::new(&call.name.to_string());
     let mut model = match &source.value {
-        Source::Urdf(path) => {
-            reject(span_of(&call.tool), "`tool` applies to inline DH tables only: in a URDF, name a link as `tip`")?;
-            let options = UrdfOptions {
-                root: call.root.as_ref().map(LitStr::value),
-                tip: call.tip.as_ref().map(LitStr::value),
-                lock: call.lock.as_ref().map(|l| l.value.clone()).unwrap_or_default(),
-            };
-            let file = resolve(path);
-            let model = Model::from_urdf_file(&file, &options).map_err(|e| error(path.span(), e))?;
-            spec.tracked.push(file);
-            model
-        }
-        Source::DhFile(path) => {
-            for (span, key) in [
-                (call.root.as_ref().map(LitStr::span), "root"),
-                (call.tip.as_ref().map(LitStr::span), "tip"),
-                (span_of(&call.lock), "lock"),
-            ] {
-                reject(span, &format!("`{key}` {urdf_only}"))?;
-            }
-            reject(span_of(&call.gravity), "the DH file sets `gravity`: change it there")?;
-            reject(span_of(&call.tool), "the DH file sets `tool`: change it there")?;
-            let file = resolve(path);
-            let model = Model::from_dh_file(&file).map_err(|e| error(path.span(), e))?;
-            spec.tracked.push(file);
-            model
-        }
+        Source::Urdf(path) => urdf(call, path, &mut spec)?,
+        Source::DhFile(path) => dh_file(call, path, &mut spec)?,
         Source::DhInline { convention, rows, span } => {
-            for (s, key) in [
-                (call.root.as_ref().map(LitStr::span), "root"),
-                (call.tip.as_ref().map(LitStr::span), "tip"),
-                (span_of(&call.lock), "lock"),
-            ] {
-                reject(s, &format!("`{key}` {urdf_only}"))?;
-            }
-            let mut table = DhTable::standard(&call.name.to_string());
-            table.convention = *convention;
-            table.joints = rows.clone();
-            if let Some(t) = &call.tool {
-                table = table.tool(&t.value.name, t.value.xyz, t.value.rpy);
-            }
-            table.gravity = call.gravity.as_ref().map_or([0.0, 0.0, -9.81], |g| g.value);
-            table.build().map_err(|e| error(*span, format!("invalid DH table: {e}")))?
+            urdf_only(call)?;
+            dh_inline(call, *convention, rows, *span)?
         }
     };
     if let (Some(g), Source::Urdf(_)) = (&call.gravity, &source.value) {
         model.gravity = Vector3::from(g.value);
     }
+    options(call, &mut spec)?;
+    representable(&model, spec.scalar, |j| description_span(call, source, j))?;
+    Ok((model, spec))
+}
+
+/// Where joint `j` of the model was described: its row in an inline table,
+/// else the file path; without a joint, where gravity was given.
+fn description_span(call: &Call, source: &At<Source>, j: Option<usize>) -> Span {
+    match (&source.value, j) {
+        (_, None) if call.gravity.is_some() => span_of(&call.gravity).unwrap_or(source.span),
+        (Source::Urdf(path) | Source::DhFile(path), _) => path.span(),
+        (Source::DhInline { rows, span, .. }, j) => j.and_then(|j| rows.get(j)).map_or(*span, |r| r.span),
+    }
+}
+
+/// Checks that the model's constants fit the generated code's scalar: large
+/// inputs, finite themselves, can overflow once combined (`m c` in the
+/// inertia), and f32 holds less than f64.
+fn representable(model: &Model, scalar: Scalar, span: impl Fn(Option<usize>) -> Span) -> syn::Result<()> {
+    let (max, name) = match scalar {
+        Scalar::F32 => (f64::from(f32::MAX), "f32"),
+        Scalar::F64 => (f64::MAX, "f64"),
+    };
+    let fits = |x: &f64| x.abs() <= max;
+    for (k, j) in model.joints.iter().enumerate() {
+        let (i, p) = (&j.inertia, &j.placement);
+        let limits = j.limits.iter().flat_map(|l| [l.lower, l.upper]).filter(|x| x.is_finite());
+        let inertia = std::iter::once(i.mass).chain(i.first_moment.iter().copied()).chain(i.rot.iter().copied());
+        let placement = p.rot.iter().chain(p.trans.iter()).copied();
+        if !inertia.chain(placement).chain(limits).all(|x| fits(&x)) {
+            let message = format!(
+                "joint `{}`: its placement, limits or link inertia overflow {name} (numbers too large)",
+                j.name
+            );
+            return Err(error(span(Some(k)), message));
+        }
+    }
+    for f in &model.frames {
+        let p = &f.placement;
+        if !p.rot.iter().chain(p.trans.iter()).all(fits) {
+            return Err(error(span(f.joint), format!("frame `{}`: its placement overflows {name}", f.name)));
+        }
+    }
+    if !model.gravity.iter().all(fits) {
+        return Err(error(span(None), format!("gravity overflows {name}")));
+    }
+    Ok(())
+}
+
+/// Rejects `root`, `tip` and `lock`, which only a URDF has.
+fn urdf_only(call: &Call) -> syn::Result<()> {
+    for (span, key) in [
+        (call.root.as_ref().map(LitStr::span), "root"),
+        (call.tip.as_ref().map(LitStr::span), "tip"),
+        (span_of(&call.lock), "lock"),
+    ] {
+        reject(span, &format!("`{key}` applies to URDF descriptions only"))?;
+    }
+    Ok(())
+}
+
+fn dh_file(call: &Call, path: &LitStr, spec: &mut Spec) -> syn::Result<Model> {
+    urdf_only(call)?;
+    reject(span_of(&call.gravity), "the DH file sets `gravity`: change it there")?;
+    reject(span_of(&call.tool), "the DH file sets `tool`: change it there")?;
+    let file = resolve(path);
+    let model = Model::from_dh_file(&file).map_err(|e| file_error(e, path, path.span(), false))?;
+    spec.tracked.push(file);
+    Ok(model)
+}
+
+/// The options of the generated code: `scalar`, `functions`, `snap`, `runtime`.
+fn options(call: &Call, spec: &mut Spec) -> syn::Result<()> {
     if let Some(s) = &call.scalar {
         spec.scalar = s.value;
     }
@@ -111,5 +238,5 @@ pub fn model(call: &Call) -> syn::Result<(Model, Spec)> {
     if let Some(p) = &call.runtime {
         spec.krate = quote!(#p);
     }
-    Ok((model, spec))
+    Ok(())
 }

@@ -5,6 +5,9 @@
 //! rounded values for |x| ≤ 1e5, beyond which (or for NaN and infinities) the
 //! scalar `sin_cos` is used.
 
+// The constants are quoted as published (fdlibm, Cephes), digits beyond f64 included.
+#![allow(clippy::excessive_precision)]
+
 /// Largest |x| the reduction handles.
 const REDUCTION_LIMIT: f64 = 1e5;
 

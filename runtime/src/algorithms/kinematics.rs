@@ -20,7 +20,12 @@ pub fn forward_kinematics<'d, T: Real>(
 }
 
 /// The pose of frame `k` alone in the base frame, at `q` (joint poses updated).
-pub fn frame_forward_kinematics<T: Real>(model: &Model, data: &mut Data<T>, q: &[T], k: usize) -> Result<Transform<T>, Error> {
+pub fn frame_forward_kinematics<T: Real>(
+    model: &Model,
+    data: &mut Data<T>,
+    q: &[T],
+    k: usize,
+) -> Result<Transform<T>, Error> {
     placements(model, data, q)?;
     Ok(frame_pose(model, data, k))
 }

@@ -1,0 +1,3 @@
+articulate::robot!(Arm, dh = standard []);
+
+fn main() {}

@@ -1,0 +1,3 @@
+articulate::robot!(Arm, dh = 42);
+
+fn main() {}

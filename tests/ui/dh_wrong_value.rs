@@ -1,0 +1,5 @@
+articulate::robot!(Arm, dh = standard [
+    { a: 1.0, alpha: 0.0, d: 0.0, com: [0.0, 0.0] },
+]);
+
+fn main() {}

@@ -1,0 +1,3 @@
+articulate::robot!();
+
+fn main() {}

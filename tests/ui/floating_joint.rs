@@ -1,0 +1,3 @@
+articulate::robot!(Drone, urdf = "tests/ui/data/floating.urdf");
+
+fn main() {}

@@ -1,0 +1,3 @@
+articulate::robot!(Arm, urdf = "tests/ui/data/bad_inertia.urdf");
+
+fn main() {}

@@ -1,0 +1,3 @@
+articulate::robot!(Arm, dh = "tests/ui/data/malformed.toml");
+
+fn main() {}

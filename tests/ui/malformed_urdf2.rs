@@ -1,0 +1,3 @@
+articulate::robot!(Arm, urdf = "tests/ui/data/malformed2.urdf");
+
+fn main() {}

@@ -1,0 +1,3 @@
+articulate::robot!(Arm, urdf = "tests/ui/data/no_such_file.urdf");
+
+fn main() {}

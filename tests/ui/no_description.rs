@@ -1,0 +1,3 @@
+articulate::robot!(Arm, scalar = f32);
+
+fn main() {}

@@ -1,0 +1,3 @@
+articulate::robot!(Arm, "tests/ui/data/arm2r.urdf");
+
+fn main() {}

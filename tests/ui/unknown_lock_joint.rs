@@ -1,0 +1,3 @@
+articulate::robot!(Arm, urdf = "tests/ui/data/arm2r.urdf", lock = { joint1: 0.0, joint7: 0.5 });
+
+fn main() {}

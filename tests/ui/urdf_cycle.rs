@@ -1,0 +1,3 @@
+articulate::robot!(Arm, urdf = "tests/ui/data/cycle.urdf");
+
+fn main() {}
