@@ -268,15 +268,25 @@ impl<T: Real> Inertia<T> {
 
     /// The same body's inertia expressed in the parent frame of `x`:
     /// `h' = R h + m p`, `Ī' = R Ī Rᵀ + m(|p|² 1 − p pᵀ) + 2 (Rh·p) 1 − (Rh pᵀ + p (Rh)ᵀ)`.
+    /// Only the upper triangle is computed (the result is symmetric).
     pub fn transformed(&self, x: &Transform<T>) -> Inertia<T> {
-        let p = &x.trans;
-        let rh = x.rot * self.first_moment;
-        let rot = x.rot * self.rot * x.rot.transpose();
-        let pp = p * p.transpose();
-        let cross = rh * p.transpose() + p * rh.transpose();
-        let diag = (p.dot(p) * self.mass) + (rh.dot(p) + rh.dot(p));
-        let rot = rot - (pp * self.mass) - cross + Matrix3::from_diagonal_element(diag);
-        Inertia { mass: self.mass, first_moment: rh + p * self.mass, rot }
+        let (r, p, m) = (&x.rot, &x.trans, self.mass);
+        let rh = r * self.first_moment;
+        let ri = r * self.rot;
+        let diag = (p.dot(p) * m) + (rh.dot(p) + rh.dot(p));
+        let mut rot = Matrix3::zeros();
+        for i in 0..3 {
+            for j in i..3 {
+                let rir = ri[(i, 0)] * r[(j, 0)] + ri[(i, 1)] * r[(j, 1)] + ri[(i, 2)] * r[(j, 2)];
+                let mut e = rir - p[i] * p[j] * m - (rh[i] * p[j] + p[i] * rh[j]);
+                if i == j {
+                    e += diag;
+                }
+                rot[(i, j)] = e;
+                rot[(j, i)] = e;
+            }
+        }
+        Inertia { mass: m, first_moment: rh + p * m, rot }
     }
 
     /// The 6×6 matrix `[[Ī, [h]×], [[h]×ᵀ, m 1]]`.
