@@ -192,7 +192,7 @@ impl Target {
             Shape::Scalar => outs[0].clone(),
             Shape::Vector(n) => quote!(#krate::nalgebra::SVector::<#t, #n>::from_column_slice(&[#(#outs),*])),
             Shape::Matrix(r, c) => quote!(#krate::nalgebra::SMatrix::<#t, #r, #c>::from_column_slice(&[#(#outs),*])),
-            Shape::Poses(k) => {
+            Shape::Pose | Shape::Poses(_) => {
                 let poses: Vec<TokenStream> = outs
                     .chunks(12)
                     .map(|p| {
@@ -203,11 +203,9 @@ impl Target {
                         ))
                     })
                     .collect();
-                if f.kind == crate::function::Kind::Fk {
-                    poses[0].clone()
-                } else {
-                    debug_assert_eq!(poses.len(), k);
-                    quote!([#(#poses),*])
+                match f.shape {
+                    Shape::Pose => poses[0].clone(),
+                    _ => quote!([#(#poses),*]),
                 }
             }
         }
@@ -220,10 +218,7 @@ impl Target {
             Shape::Scalar => t,
             Shape::Vector(n) => quote!(#krate::nalgebra::SVector<#t, #n>),
             Shape::Matrix(r, c) => quote!(#krate::nalgebra::SMatrix<#t, #r, #c>),
-            Shape::Poses(k) if f.kind == crate::function::Kind::Fk => {
-                let _ = k;
-                quote!(#krate::spatial::Transform<#t>)
-            }
+            Shape::Pose => quote!(#krate::spatial::Transform<#t>),
             Shape::Poses(k) => quote!([#krate::spatial::Transform<#t>; #k]),
         }
     }

@@ -101,7 +101,9 @@ pub enum Shape {
     Vector(usize),
     /// A matrix, outputs in column-major order.
     Matrix(usize, usize),
-    /// Poses: per pose, the rotation row-major then the translation.
+    /// One pose: the rotation row-major, then the translation.
+    Pose,
+    /// Poses, each laid out as [`Shape::Pose`].
     Poses(usize),
 }
 
@@ -149,7 +151,7 @@ fn evaluate(model: &Model, kind: Kind, data: &mut Data<Expr>, args: &[Vec<Expr>]
             sized(alg::forward_kinematics(model, data, &args[0]).map(|_| ()));
             if kind == Kind::Fk {
                 pose_entries(&data.frame_poses[model.tip], &mut out);
-                Shape::Poses(1)
+                Shape::Pose
             } else {
                 data.frame_poses.iter().for_each(|x| pose_entries(x, &mut out));
                 Shape::Poses(model.frames.len())
