@@ -39,7 +39,7 @@ for v in without with; do
   for _ in 1 2 3; do
     touch src/lib.rs
     s=$(date +%s.%N); cargo build --release -q; e=$(date +%s.%N)
-    times+=("$(echo "$e - $s" | bc)")
+    times+=("$(printf "%.2f" "$(echo "$e - $s" | bc)")")
   done
   median=$(printf '%s\n' "${times[@]}" | sort -n | sed -n 2p)
   echo "$v robot!: ${median} s (runs: ${times[*]})"
