@@ -35,34 +35,68 @@ const COS: [f64; 6] = [
     4.166_666_666_666_659_292_18e-2,
 ];
 
+/// Angles computed together: four lanes, straight-line code that the
+/// compiler turns into SIMD (two SSE2 or one AVX operation per step).
+const LANES: usize = 4;
+type Lanes = [f64; LANES];
+
 #[inline(always)]
-fn polynomial(z: f64, c: &[f64; 6]) -> f64 {
-    c.iter().fold(0.0, |p, &k| p * z + k)
+fn map(f: impl Fn(f64) -> f64, a: Lanes) -> Lanes {
+    [f(a[0]), f(a[1]), f(a[2]), f(a[3])]
 }
 
-/// `(sin x, cos x)` for |x| ≤ [`REDUCTION_LIMIT`], without branches.
 #[inline(always)]
-fn reduced(x: f64) -> (f64, f64) {
-    let shifted = x * FRAC_2_PI + ROUND;
-    let quadrant = shifted.to_bits() as u32 & 3;
-    let k = shifted - ROUND;
-    let r = ((x - k * PIO2_1) - k * PIO2_2) - k * PIO2_3;
-    let z = r * r;
-    let s = r + r * z * polynomial(z, &SIN);
-    let c = 1.0 - 0.5 * z + z * z * polynomial(z, &COS);
-    // x = kπ/2 + r: rotate (sin r, cos r) by the quadrant
-    let (swap, neg_sin, neg_cos) = (quadrant & 1 == 1, quadrant & 2 == 2, (quadrant + 1) & 2 == 2);
-    let (sin, cos) = if swap { (c, s) } else { (s, c) };
-    (if neg_sin { -sin } else { sin }, if neg_cos { -cos } else { cos })
+fn zip(f: impl Fn(f64, f64) -> f64, a: Lanes, b: Lanes) -> Lanes {
+    [f(a[0], b[0]), f(a[1], b[1]), f(a[2], b[2]), f(a[3], b[3])]
+}
+
+/// Horner's rule `((c₀ z + c₁) z + …) + c₅`.
+#[inline(always)]
+fn polynomial(z: Lanes, c: &[f64; 6]) -> Lanes {
+    let mut p = [c[0]; LANES];
+    for &k in &c[1..] {
+        p = zip(|p, z| p * z + k, p, z);
+    }
+    p
+}
+
+/// `(sin x, cos x)` for |x| ≤ [`REDUCTION_LIMIT`], without branches: x = kπ/2 + r
+/// with |r| ≤ π/4, the polynomials at r, then the quadrant k mod 4 swaps the pair
+/// (k odd) and flips signs (sin for k = 2, 3; cos for k = 1, 2) by bit masks.
+#[inline(always)]
+fn reduced(x: Lanes) -> (Lanes, Lanes) {
+    let shifted = map(|x| x * FRAC_2_PI + ROUND, x);
+    let k = map(|s| s - ROUND, shifted);
+    let r = zip(|x, k| ((x - k * PIO2_1) - k * PIO2_2) - k * PIO2_3, x, k);
+    let z = zip(|r, r2| r * r2, r, r);
+    let ps = polynomial(z, &SIN);
+    let pc = polynomial(z, &COS);
+    let mut sin = [0.0; LANES];
+    let mut cos = [0.0; LANES];
+    for i in 0..LANES {
+        let s = r[i] + r[i] * z[i] * ps[i];
+        let c = 1.0 - 0.5 * z[i] + z[i] * z[i] * pc[i];
+        let q = shifted[i].to_bits();
+        let swap = (q & 1).wrapping_neg(); // all ones when k is odd
+        let (s, c) = (s.to_bits(), c.to_bits());
+        let (s, c) = ((s & !swap) | (c & swap), (c & !swap) | (s & swap));
+        sin[i] = f64::from_bits(s ^ ((q & 2) << 62));
+        cos[i] = f64::from_bits(c ^ (((q + 1) & 2) << 62));
+    }
+    (sin, cos)
 }
 
 /// `(sin xᵢ, cos xᵢ)` for every `xᵢ`.
 pub fn sin_cos_f64<const N: usize>(x: [f64; N], scalar: impl Fn(f64) -> (f64, f64)) -> ([f64; N], [f64; N]) {
     let mut s = [0.0; N];
     let mut c = [0.0; N];
-    if x.iter().all(|x| x.abs() <= REDUCTION_LIMIT) {
-        for i in 0..N {
-            (s[i], c[i]) = reduced(x[i]);
+    if x.iter().fold(0.0f64, |m, x| m.max(x.abs())) <= REDUCTION_LIMIT {
+        for start in (0..N).step_by(LANES) {
+            let lanes: Lanes = core::array::from_fn(|i| x.get(start + i).copied().unwrap_or(0.0));
+            let (ls, lc) = reduced(lanes);
+            let n = LANES.min(N - start);
+            s[start..start + n].copy_from_slice(&ls[..n]);
+            c[start..start + n].copy_from_slice(&lc[..n]);
         }
     } else {
         for i in 0..N {
