@@ -2,9 +2,12 @@
 //!
 //! Nodes are hash-consed (an expression built twice is one node: common
 //! subexpressions are computed once) and folded as they are made: constants
-//! are evaluated, `0·x = 0`, `1·x = x`, `−1·x = −x`, `x ± 0 = x`, `x − x = 0`,
-//! `c₁(c₂x) = (c₁c₂)x`, and negations are pushed into constants and
-//! subtractions (`−x − y = −(x + y)`, `x + (−y) = x − y`). `sin` and `cos` of an argument are one node each, so a joint's
+//! are evaluated, `0·x = 0`, `1·x = x`, `x ± 0 = x`, `x − x = 0`,
+//! `c₁(c₂x) = (c₁c₂)x`. Signs are canonical so that `±` variants share one
+//! node: a constant factor is positive (`−k x = −(k x)`), a difference has its
+//! operands in id order (`b − a = −(a − b)`), and negations are absorbed by
+//! sums (`x + (−y) = x − y`, `−x − y = −(x + y)`); an output that is still
+//! negated is computed in the other sign ([`Unnegated`]). `sin` and `cos` of an argument are one node each, so a joint's
 //! pair is computed once. The graph lives in a thread-local while an algorithm
 //! runs over [`Expr`] (see [`record`]); node ids are in creation order, which is
 //! a topological order.
@@ -191,6 +194,7 @@ impl Expr {
         match (node(a), node(b)) {
             (_, Node::Neg(c)) => Expr::add(a, c),
             (Node::Neg(c), _) => Expr::neg(Expr::add(c, b)),
+            _ if a > b => Expr::neg(intern(Node::Sub(b, a))),
             _ => intern(Node::Sub(a, b)),
         }
     }
@@ -206,8 +210,8 @@ impl Expr {
         if a.is(1.0) {
             return b;
         }
-        if a.is(-1.0) {
-            return Expr::neg(b);
+        if let Some(k) = value(a).filter(|k| *k < 0.0) {
+            return Expr::neg(Expr::mul(Expr::constant(-k), b));
         }
         match (node(a), node(b)) {
             (Node::Neg(c), _) => Expr::neg(Expr::mul(c, b)),
@@ -241,8 +245,6 @@ impl Expr {
         match node(a) {
             Node::Const(bits) => Expr::constant(-f64::from_bits(bits)),
             Node::Neg(c) => c,
-            Node::Sub(x, y) => Expr::sub(y, x),
-            Node::Mul(c, x) if value(c).is_some() => Expr::mul(Expr::constant(-value(c).unwrap_or(0.0)), x),
             _ => intern(Node::Neg(a)),
         }
     }
@@ -304,6 +306,45 @@ impl Real for Expr {
     }
     fn sqrt(self) -> Expr {
         Expr::unary(self, f64::sqrt, Node::Sqrt)
+    }
+}
+
+/// An output `−(a − b)` or `−(k x)` computed without its negation: `b − a` or
+/// `(−k) x`. (The graph keeps differences and constant factors in one sign so
+/// that `±` variants are shared; at an output the sign is free.)
+#[derive(Clone, Copy, Debug)]
+pub enum Unnegated {
+    Sub(Expr, Expr),
+    Scale(f64, Expr),
+}
+
+impl Unnegated {
+    /// The form of output `e` of `graph`, if it is a negated difference or product.
+    pub fn of(graph: &Graph, e: Expr) -> Option<Unnegated> {
+        let Node::Neg(x) = graph.node(e) else { return None };
+        match graph.node(x) {
+            Node::Sub(a, b) => Some(Unnegated::Sub(b, a)),
+            Node::Mul(k, x) => graph.node(k).constant().map(|k| Unnegated::Scale(-k, x)),
+            _ => None,
+        }
+    }
+
+    /// The nodes it reads.
+    pub fn operands(self) -> impl Iterator<Item = Expr> {
+        let (a, b) = match self {
+            Unnegated::Sub(a, b) => (a, Some(b)),
+            Unnegated::Scale(_, x) => (x, None),
+        };
+        core::iter::once(a).chain(b)
+    }
+
+    /// Records it, operands renumbered through `map`, as it is (no folding).
+    pub fn record(self, map: &[Expr]) -> Expr {
+        let m = |e: Expr| map[e.0 as usize];
+        match self {
+            Unnegated::Sub(a, b) => intern(Node::Sub(m(a), m(b))),
+            Unnegated::Scale(k, x) => intern(Node::Mul(Expr::constant(k), m(x))),
+        }
     }
 }
 

@@ -2,7 +2,7 @@
 //! on one model, becomes a [`Function`] — its arguments, the recorded graph and
 //! the outputs. Only the nodes the outputs need are kept (dead values dropped).
 
-use crate::expr::{record, Expr, Graph, Node};
+use crate::expr::{record, Expr, Graph, Node, Unnegated};
 use articulate_runtime::algorithms as alg;
 use articulate_runtime::model::Model;
 use articulate_runtime::spatial::Transform;
@@ -212,12 +212,17 @@ fn forward_dynamics<'d>(
 }
 
 /// The part of `graph` the outputs read, renumbered in the same order;
-/// `outputs` are renumbered too.
+/// `outputs` are renumbered too, and a negated output is computed without
+/// its negation ([`Unnegated`]).
 fn live(graph: &Graph, outputs: &mut [Expr]) -> Graph {
     let nodes = graph.nodes();
+    let unnegated: Vec<Option<Unnegated>> = outputs.iter().map(|o| Unnegated::of(graph, *o)).collect();
     let mut needed = vec![false; nodes.len()];
-    for o in outputs.iter() {
-        needed[o.0 as usize] = true;
+    for (o, u) in outputs.iter().zip(&unnegated) {
+        match u {
+            Some(u) => u.operands().for_each(|e| needed[e.0 as usize] = true),
+            None => needed[o.0 as usize] = true,
+        }
     }
     for i in (0..nodes.len()).rev() {
         if needed[i] {
@@ -231,10 +236,13 @@ fn live(graph: &Graph, outputs: &mut [Expr]) -> Graph {
                 renumber[i] = crate::expr::rebuild(node, &renumber);
             }
         }
+        for (o, u) in outputs.iter_mut().zip(&unnegated) {
+            *o = match u {
+                Some(u) => u.record(&renumber),
+                None => renumber[o.0 as usize],
+            };
+        }
     });
-    for o in outputs.iter_mut() {
-        *o = renumber[o.0 as usize];
-    }
     kept
 }
 
