@@ -11,6 +11,8 @@ use nalgebra::{DMatrix, DVector, Matrix6, Matrix6xX};
 pub struct Data<T: Real> {
     /// Pose of each joint frame in its parent's frame, `ˡⁱMᵢ(q)`.
     pub local: Vec<Transform<T>>,
+    /// Each joint's own motion `X_J(qᵢ)` (`ˡⁱMᵢ` is the joint's placement times it).
+    pub joint_motions: Vec<Transform<T>>,
     /// Pose of each joint frame in the base frame, `⁰Mᵢ(q)`.
     pub joint_poses: Vec<Transform<T>>,
     /// Pose of each frame in the base frame.
@@ -60,6 +62,7 @@ impl<T: Real> Data<T> {
         let n = model.dof();
         Data {
             local: vec![Transform::identity(); n],
+            joint_motions: vec![Transform::identity(); n],
             joint_poses: vec![Transform::identity(); n],
             frame_poses: vec![Transform::identity(); model.frames.len()],
             v: vec![Motion::zero(); n],

@@ -289,6 +289,34 @@ impl<T: Real> Inertia<T> {
         Inertia { mass: m, first_moment: rh + p * m, rot }
     }
 
+    /// The inertia in a frame rotated about coordinate axis `k` by the angle
+    /// of sine `s` and cosine `c` (`R` with `Rᵢᵢ = c`, `Rⱼᵢ = s` for `i, j, k`
+    /// cyclic): `h' = R h` and `Ī' = R Ī Rᵀ` by the double-angle form
+    /// `Ī'ᵢᵢ = Īᵢᵢ − t`, `Ī'ⱼⱼ = Īⱼⱼ + t`, `t = s²(Īᵢᵢ − Īⱼⱼ) + 2cs Īᵢⱼ`,
+    /// `Ī'ᵢⱼ = cs(Īᵢᵢ − Īⱼⱼ) + (c² − s²) Īᵢⱼ`, `Ī'ᵢₖ = c Īᵢₖ − s Īⱼₖ`,
+    /// `Ī'ⱼₖ = s Īᵢₖ + c Īⱼₖ`: 11 multiplications instead of 18.
+    pub fn rotated_about(&self, k: usize, s: T, c: T) -> Inertia<T> {
+        let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+        let (h, r) = (&self.first_moment, &self.rot);
+        let (ss, cs, c2) = (s * s, c * s, (c - s) * (c + s));
+        let d = r[(i, i)] - r[(j, j)];
+        let u = cs * r[(i, j)];
+        let t = ss * d + (u + u);
+        let mut rot = *r;
+        rot[(i, i)] = r[(i, i)] - t;
+        rot[(j, j)] = r[(j, j)] + t;
+        rot[(i, j)] = cs * d + c2 * r[(i, j)];
+        rot[(i, k)] = c * r[(i, k)] - s * r[(j, k)];
+        rot[(j, k)] = s * r[(i, k)] + c * r[(j, k)];
+        for (a, b) in [(i, j), (i, k), (j, k)] {
+            rot[(b, a)] = rot[(a, b)];
+        }
+        let mut first_moment = *h;
+        first_moment[i] = c * h[i] - s * h[j];
+        first_moment[j] = s * h[i] + c * h[j];
+        Inertia { mass: self.mass, first_moment, rot }
+    }
+
     /// The 6×6 matrix `[[Ī, [h]×], [[h]×ᵀ, m 1]]`.
     pub fn to_matrix(&self) -> Matrix6<T> {
         let hx = skew(&self.first_moment);
@@ -361,6 +389,24 @@ mod tests {
         let xf = x.force_matrix();
         assert!((xf * f.to_vector() - x.act_force(&f).to_vector()).norm() < 1e-14);
         assert!((xf.transpose() * x.act_motion(&v).to_vector() - v.to_vector()).norm() < 1e-14);
+    }
+
+    #[test]
+    fn rotation_about_a_coordinate_axis_matches_the_general_transform() {
+        let i = Inertia::from_com(
+            1.7,
+            Vector3::new(0.2, -0.1, 0.4),
+            Matrix3::new(0.3, 0.01, 0.02, 0.01, 0.2, -0.03, 0.02, -0.03, 0.25),
+        );
+        for k in 0..3 {
+            for (sign, angle) in [(1.0, 0.7), (-1.0, 2.9), (1.0, -1.3)] {
+                let axis = Vector3::ith(k, sign);
+                let x = Transform::new(axis_rotation(&axis, f64::sin(angle), f64::cos(angle)), Vector3::zeros());
+                let (a, b) = ((k + 1) % 3, (k + 2) % 3);
+                let rotated = i.rotated_about(k, x.rot[(b, a)], x.rot[(a, a)]);
+                assert!((rotated.to_matrix() - i.transformed(&x).to_matrix()).norm() < 1e-15, "axis {k}");
+            }
+        }
     }
 
     #[test]

@@ -4,8 +4,8 @@
 //! `M_ii = Sᵢᵀ Fᵢ`, and `M_ij = Sⱼᵀ (ʲXᵢ* Fᵢ)` for every ancestor `j` of `i`.
 
 use super::{joint_effort, placements, subspace};
-use crate::model::{Error, Model};
-use crate::spatial::Inertia;
+use crate::model::{Error, Joint, Model};
+use crate::spatial::{Inertia, Transform};
 use crate::{Data, Real};
 use nalgebra::DMatrix;
 
@@ -28,9 +28,24 @@ pub fn crba<'d, T: Real>(model: &Model, data: &'d mut Data<T>, q: &[T]) -> Resul
             data.mass_matrix[(j, i)] = m;
         }
         if let Some(p) = joint.parent {
-            let ic = data.composite[i].transformed(&data.local[i]);
+            let ic = to_parent(joint, &data.joint_motions[i], &data.composite[i]);
             data.composite[p] += ic;
         }
     }
     Ok(&data.mass_matrix)
+}
+
+/// `ˡXᵢ* Iᶜᵢ`: a composite inertia in the parent joint's frame, through the
+/// joint's motion `X_J` and then its fixed placement. A rotation about a
+/// coordinate axis (every DH joint, most URDF joints) costs half a general one.
+fn to_parent<T: Real>(joint: &Joint, motion: &Transform<T>, inertia: &Inertia<T>) -> Inertia<T> {
+    let axis = (0..3).find(|&k| joint.axis[k].abs() == 1.0);
+    let moved = match axis {
+        Some(k) if joint.kind.is_rotational() => {
+            let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+            inertia.rotated_about(k, motion.rot[(j, i)], motion.rot[(i, i)])
+        }
+        _ => inertia.transformed(motion),
+    };
+    moved.transformed(&Transform::from_f64(&joint.placement))
 }

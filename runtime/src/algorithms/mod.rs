@@ -23,7 +23,7 @@ pub use ldlt::{mass_matrix_inverse, solve_mass_matrix};
 pub use rnea::{gravity, nonlinear_effects, rnea};
 
 use crate::model::{Error, Joint, Model, Problem};
-use crate::spatial::{Force, Motion};
+use crate::spatial::{Force, Motion, Transform};
 use crate::{Data, Real};
 
 /// `Ok` when `x` has one entry per degree of freedom.
@@ -62,12 +62,14 @@ pub(crate) fn joint_effort<T: Real>(joint: &Joint, f: &Force<T>) -> T {
 pub(crate) fn placements<T: Real>(model: &Model, data: &mut Data<T>, q: &[T]) -> Result<(), Error> {
     check(model, "q", q)?;
     for (i, joint) in model.joints.iter().enumerate() {
-        let local = joint.transform(q[i]);
+        let motion = joint.kind.motion(&joint.axis, q[i]);
+        let local = Transform::from_f64(&joint.placement).compose(&motion);
         data.joint_poses[i] = match joint.parent {
             Some(p) => data.joint_poses[p].compose(&local),
             None => local,
         };
         data.local[i] = local;
+        data.joint_motions[i] = motion;
     }
     Ok(())
 }
