@@ -27,6 +27,13 @@ fn time(mut f: impl FnMut()) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
+/// [`time`] of a function whose result is kept from the optimiser.
+fn timed<T>(mut f: impl FnMut() -> T) -> f64 {
+    time(|| {
+        black_box(f());
+    })
+}
+
 fn show(name: &str, model: &Model) -> Result<(), articulate::runtime::Error> {
     let n = model.dof();
     let q: Vec<f64> = (0..n).map(|i| 0.4 * (i as f64 + 1.0).sin()).collect();
@@ -106,28 +113,20 @@ fn generated<const N: usize, R: Robot<N, Scalar = f64>>(name: &str, robot: R, mo
     let pairs = [
         (
             "FK",
-            time(|| drop(black_box(robot.fk(black_box(&q))))),
-            time(|| drop(black_box(frame_forward_kinematics(&model, &mut data, &q, tip).unwrap()))),
+            timed(|| robot.fk(black_box(&q))),
+            timed(|| frame_forward_kinematics(&model, &mut data, &q, tip).unwrap()),
         ),
-        (
-            "J",
-            time(|| drop(black_box(robot.jacobian(black_box(&q))))),
-            time(|| drop(black_box(frame_jacobian(&model, &mut data, &q, tip).unwrap()))),
-        ),
-        (
-            "M",
-            time(|| drop(black_box(robot.mass_matrix(black_box(&q))))),
-            time(|| drop(black_box(crba(&model, &mut data, &q).unwrap()))),
-        ),
+        ("J", timed(|| robot.jacobian(black_box(&q))), timed(|| frame_jacobian(&model, &mut data, &q, tip).unwrap())),
+        ("M", timed(|| robot.mass_matrix(black_box(&q))), timed(|| crba(&model, &mut data, &q).unwrap())),
         (
             "RNEA",
-            time(|| drop(black_box(robot.rnea(black_box(&q), &qd, &qdd)))),
-            time(|| drop(black_box(rnea(&model, &mut data, &q, &qd, &qdd).unwrap()))),
+            timed(|| robot.rnea(black_box(&q), &qd, &qdd)),
+            timed(|| rnea(&model, &mut data, &q, &qd, &qdd).unwrap()),
         ),
         (
             "FD",
-            time(|| drop(black_box(robot.forward_dynamics(black_box(&q), &qd, &qdd)))),
-            time(|| drop(black_box(aba(&model, &mut data, &q, &qd, &qdd).unwrap()))),
+            timed(|| robot.forward_dynamics(black_box(&q), &qd, &qdd)),
+            timed(|| aba(&model, &mut data, &q, &qd, &qdd).unwrap()),
         ),
     ];
     println!("── {name} (robot!): |M − M_engine| = {dm:.1e}, |τ − τ_engine| = {dt:.1e}");
