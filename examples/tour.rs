@@ -116,17 +116,21 @@ fn generated<const N: usize, R: Robot<N, Scalar = f64>>(name: &str, robot: R, mo
             timed(|| robot.fk(black_box(&q))),
             timed(|| frame_forward_kinematics(&model, &mut data, &q, tip).unwrap()),
         ),
-        ("J", timed(|| robot.jacobian(black_box(&q))), timed(|| frame_jacobian(&model, &mut data, &q, tip).unwrap())),
-        ("M", timed(|| robot.mass_matrix(black_box(&q))), timed(|| crba(&model, &mut data, &q).unwrap())),
+        (
+            "J",
+            timed(|| robot.jacobian(black_box(&q))),
+            timed(|| frame_jacobian(&model, &mut data, &q, tip).unwrap()[0]),
+        ),
+        ("M", timed(|| robot.mass_matrix(black_box(&q))), timed(|| crba(&model, &mut data, &q).unwrap()[0])),
         (
             "RNEA",
             timed(|| robot.rnea(black_box(&q), &qd, &qdd)),
-            timed(|| rnea(&model, &mut data, &q, &qd, &qdd).unwrap()),
+            timed(|| rnea(&model, &mut data, &q, &qd, &qdd).unwrap()[0]),
         ),
         (
             "FD",
             timed(|| robot.forward_dynamics(black_box(&q), &qd, &qdd)),
-            timed(|| aba(&model, &mut data, &q, &qd, &qdd).unwrap()),
+            timed(|| aba(&model, &mut data, &q, &qd, &qdd).unwrap()[0]),
         ),
     ];
     println!("── {name} (robot!): |M − M_engine| = {dm:.1e}, |τ − τ_engine| = {dt:.1e}");
