@@ -2,6 +2,8 @@
 //! generic (interpreted) kinematics and dynamics engine.
 #![cfg_attr(not(feature = "std"), no_std)]
 
+pub mod affine;
+pub mod mobile;
 mod robot;
 pub mod scalar;
 pub mod spatial;
