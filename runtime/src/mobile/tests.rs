@@ -233,8 +233,9 @@ fn flat_feedforward_reproduces_the_plan() {
 }
 
 /// From 0.5 m and 0.3 rad off, 20 % slow, the tracking error (kp = 4, kd = 4:
-/// a double pole at −2) falls below 2 % of its start in 4 s and below 1e-5
-/// by the end (10 s); the feedback is continuous (evaluated at each RK4 stage).
+/// a double pole at −2, envelope (1 + 2t) e^{−2t}) falls below 0.5 % of its
+/// start in 4 s (seen: 1.2e-3 m) and below 1e-7 m by the end, 10 s (seen:
+/// 1.7e-8 m). The feedback is continuous (evaluated at each RK4 stage).
 #[test]
 fn flat_tracking_error_decays_from_a_perturbed_start() {
     let path = planned();
@@ -248,11 +249,11 @@ fn flat_tracking_error_decays_from_a_perturbed_start() {
     for k in 0..10000 {
         x = rk4_step(&ExtendedUnicycle, k as f64 * dt, &x, dt, feedback);
         if k + 1 == 4000 {
-            assert!(error(&x, 4.0) < 0.02 * initial, "{} of {initial} at 4 s", error(&x, 4.0));
+            assert!(error(&x, 4.0) < 0.005 * initial, "{} of {initial} at 4 s", error(&x, 4.0));
         }
     }
     assert!((initial - 0.5).abs() < 1e-12);
-    assert!(error(&x, 10.0) < 1e-5, "{}", error(&x, 10.0));
+    assert!(error(&x, 10.0) < 1e-7, "{}", error(&x, 10.0));
     let stopped = Vector4::new(0.0, 0.0, 0.0, 0.0);
     assert!(matches!(tracker.control(&stopped, &path.flat(0.0).unwrap()), Err(Error::ZeroSpeed { .. })));
     assert!(FlatTracker::new(-1.0, 1.0, 0.1).is_err());
