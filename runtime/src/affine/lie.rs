@@ -238,7 +238,8 @@ where
 {
     let (a, b) = match word {
         Bracket::Lie(a, b) => (a, b),
-        letter => return field_derivative(system, letter, x, directions),
+        Bracket::Drift => return field_derivative(system, None, x, directions),
+        Bracket::Input(i) => return field_derivative(system, Some(*i), x, directions),
     };
     let mut sum = SVector::zeros();
     for subset in 0..1usize << directions.len() {
@@ -255,11 +256,11 @@ where
     Ok(sum)
 }
 
-/// `Dᵏg(x)[d₁, …, dₖ]` of a drift or input field, `k ≤ 3`, from dual numbers
-/// `x + Σ εᵢ dᵢ`: the coefficient of `ε₁…εₖ`.
+/// `Dᵏg(x)[d₁, …, dₖ]` of the drift (`input` `None`) or an input field, `k ≤ 3`,
+/// from dual numbers `x + Σ εᵢ dᵢ`: the coefficient of `ε₁…εₖ`.
 fn field_derivative<S, const NX: usize, const NU: usize>(
     system: &S,
-    letter: &Bracket,
+    input: Option<usize>,
     x: &SVector<f64, NX>,
     d: &[SVector<f64, NX>],
 ) -> Result<SVector<f64, NX>, Error>
@@ -268,13 +269,13 @@ where
 {
     let at = |j: usize, k: usize| d[k][j];
     Ok(match d.len() {
-        0 => field(system, letter, x),
-        1 => field(system, letter, &SVector::from_fn(|j, _| Dual64::new(x[j], at(j, 0)))).map(|v| v.eps),
-        2 => field(system, letter, &SVector::from_fn(|j, _| HyperDual64::new(x[j], at(j, 0), at(j, 1), 0.0)))
+        0 => field(system, input, x),
+        1 => field(system, input, &SVector::from_fn(|j, _| Dual64::new(x[j], at(j, 0)))).map(|v| v.eps),
+        2 => field(system, input, &SVector::from_fn(|j, _| HyperDual64::new(x[j], at(j, 0), at(j, 1), 0.0)))
             .map(|v| v.eps1eps2),
         3 => field(
             system,
-            letter,
+            input,
             &SVector::from_fn(|j, _| HyperHyperDual64::new(x[j], at(j, 0), at(j, 1), at(j, 2), 0.0, 0.0, 0.0, 0.0)),
         )
         .map(|v| v.eps1eps2eps3),
@@ -282,14 +283,15 @@ where
     })
 }
 
-fn field<S, T, const NX: usize, const NU: usize>(system: &S, letter: &Bracket, x: &SVector<T, NX>) -> SVector<T, NX>
+/// The drift (`input` `None`) or input field `g_{i+1}` (`Some(i)`) at `x`.
+fn field<S, T, const NX: usize, const NU: usize>(system: &S, input: Option<usize>, x: &SVector<T, NX>) -> SVector<T, NX>
 where
     S: ControlAffine<NX, NU>,
     T: RealField + Copy,
 {
-    match letter {
-        Bracket::Input(i) => system.input_matrix(x).column(*i).into_owned(),
-        _ => system.drift(x),
+    match input {
+        Some(i) => system.input_matrix(x).column(i).into_owned(),
+        None => system.drift(x),
     }
 }
 

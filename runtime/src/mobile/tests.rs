@@ -276,3 +276,23 @@ fn offset_point_follows_the_commanded_velocity() {
     assert!((point.position(&x) - expected).norm() < 1e-9, "{}", point.position(&x) - expected);
     assert!(OffsetPoint::new(0.0).is_err());
 }
+
+/// The models and controllers run on `f32` too, agreeing with `f64`.
+#[test]
+fn single_precision() {
+    let car = Bicycle::new(2.5, 0.6).unwrap();
+    let (mut x32, mut x64) = (Vector4::<f32>::new(0.0, 0.0, 0.2, 0.1), Vector4::new(0.0, 0.0, 0.2, 0.1));
+    for _ in 0..200 {
+        x32 = car.step(&x32, &Vector2::new(1.0, 0.3), 0.01).unwrap();
+        x64 = car.step(&x64, &Vector2::new(1.0, 0.3), 0.01).unwrap();
+    }
+    assert!((x32.cast::<f64>() - x64).norm() < 1e-4, "{}", x32.cast::<f64>() - x64);
+    let flat = FlatPoint {
+        position: Vector2::new(0.1f32, 0.0),
+        velocity: Vector2::new(1.0, 0.0),
+        acceleration: Vector2::zeros(),
+    };
+    let tracker = FlatTracker::new(4.0, 4.0, 0.05).unwrap();
+    let u = tracker.control(&Vector4::new(0.0f32, 0.0, 0.0, 1.0), &flat).unwrap();
+    assert_eq!(u, Vector2::new(0.4, 0.0));
+}
