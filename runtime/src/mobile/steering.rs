@@ -201,19 +201,20 @@ impl SinusoidalSteering {
         Vector2::new(self.amplitudes[0] * s, self.amplitudes[1] * c)
     }
 
-    /// The planned chained state `z(t)` (closed form; constant after the end).
+    /// The planned chained state `z(t)` (closed form; constant after the end):
+    /// `zt` at the end of the approach (or at `t` during it), then the sinusoids' effect.
     pub fn chained(&self, t: f64) -> Vector3<f64> {
         let z0 = self.start;
         let tau = t.clamp(0.0, self.approach);
         let (w1, w2) = (self.drive[0], self.drive[1]);
-        let z1 = Vector3::new(z0[0] + w1 * tau, z0[1] + w2 * tau, z0[2] + w1 * (z0[1] * tau + w2 * tau * tau / 2.0));
+        let zt = Vector3::new(z0[0] + w1 * tau, z0[1] + w2 * tau, z0[2] + w1 * (z0[1] * tau + w2 * tau * tau / 2.0));
         let tau = (t - self.approach).clamp(0.0, 2.0 * PI / self.frequency);
         let (a, b, f) = (self.amplitudes[0], self.amplitudes[1], self.frequency);
         let (s, c) = (f * tau).sin_cos();
         Vector3::new(
-            z1[0] + a / f * (1.0 - c),
-            z1[1] + b / f * s,
-            z1[2] + z1[1] * a / f * (1.0 - c) + a * b / f * (tau / 2.0 - (2.0 * f * tau).sin() / (4.0 * f)),
+            zt[0] + a / f * (1.0 - c),
+            zt[1] + b / f * s,
+            zt[2] + zt[1] * a / f * (1.0 - c) + a * b / f * (tau / 2.0 - (2.0 * f * tau).sin() / (4.0 * f)),
         )
     }
 
