@@ -70,6 +70,7 @@ mod tests {
     use super::*;
 
     #[test]
+    #[allow(clippy::approx_constant)] // π/2 as URDFs write it, on purpose
     fn urdf_half_pi_snaps_to_exact_zeros_and_ones() {
         let x = Transform::from_xyz_rpy([0.0, 1e-12, 0.3], [1.57079632679, 0.0, 0.0]);
         let s = snap_transform(&x, SNAP_TOLERANCE);
