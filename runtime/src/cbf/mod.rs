@@ -1,0 +1,22 @@
+//! Control Lyapunov and control barrier functions for control-affine systems
+//! `ẋ = f(x) + g(x) u`, taking the Lie derivatives `L_f V = ∇V f`, `L_g V = ∇V g`
+//! (and the same for a barrier `h`) as numbers: the system model computes them.
+//!
+//! - [`sontag`]: Sontag's universal formula, a smooth stabilising feedback from a CLF.
+//! - [`min_norm`]: the smallest input making `V̇ ≤ −γ V` (closed form).
+//! - [`filter_one`] and [`SafetyFilter`]: the input nearest a nominal one that keeps
+//!   `ḣ ≥ −α(h)`, in closed form for one barrier and as a QP for several.
+//! - [`ClfCbfQp`]: the CLF-CBF QP (relaxed CLF, hard CBFs, input bounds) on the
+//!   small solver, with a braking fallback when the hard constraints conflict.
+
+mod barrier;
+mod clf_cbf;
+mod filter;
+mod min_norm;
+mod sontag;
+
+pub use barrier::{Barrier, Lyapunov, SafeInput, TooManyBarriers};
+pub use clf_cbf::ClfCbfQp;
+pub use filter::{filter_one, SafetyFilter};
+pub use min_norm::min_norm;
+pub use sontag::sontag;
