@@ -88,7 +88,7 @@ impl<'a, T: RealField + Copy, const N: usize, const M: usize> Dual<'a, T, N, M> 
         let l = h.cholesky()?.unpack();
         let largest = h.diagonal().max();
         let smallest_pivot = l.diagonal().min();
-        if !(smallest_pivot * smallest_pivot > largest * settings.dependence * settings.dependence) {
+        if smallest_pivot * smallest_pivot <= largest * settings.dependence * settings.dependence {
             return None;
         }
         let factor = ActiveFactor::new(&l)?;
