@@ -14,9 +14,11 @@ impl ActiveSet {
         i < 64 && self.0 & (1 << i) != 0
     }
 
-    /// Adds constraint `i` (below 64).
+    /// Adds constraint `i` (numbers from 64 on are ignored: no solver has them).
     pub fn insert(&mut self, i: usize) {
-        self.0 |= 1 << i;
+        if i < 64 {
+            self.0 |= 1 << i;
+        }
     }
 
     /// Removes constraint `i`.
