@@ -332,6 +332,15 @@ mod tests {
     }
 
     #[test]
+    fn the_solver_runs_in_f32() {
+        let qp =
+            Qp::<f32, 2, 1>::new(Matrix2::identity(), Vector2::zeros()).inequality(0, Vector2::new(-1.0, -1.0), -1.0);
+        let solution = DualActiveSet::default().solve(&qp, ActiveSet::EMPTY);
+        assert_eq!(solution.status, Status::Solved);
+        assert!((solution.x - Vector2::new(0.5, 0.5)).norm() < 1e-6);
+    }
+
+    #[test]
     fn the_iteration_limit_is_a_status() {
         let solver = DualActiveSet { max_iterations: 0, ..DualActiveSet::default() };
         assert_eq!(solver.solve(&nearest_point_above_line(), ActiveSet::EMPTY).status, Status::MaxIterations);
