@@ -69,14 +69,14 @@ fn qp(c: &mut Criterion) {
     let small = DualActiveSet::default();
     // timed with clarabel's default tolerances; checked against a run at 1e-12
     let first = qp_at(&controller, states[0].1);
-    let mut clarabel = ClarabelQp::new(&first, ClarabelQp::<3, 2>::default_settings());
+    let mut clarabel = ClarabelQp::new(&first, ClarabelQp::<3, 2>::default_settings()).expect("default settings");
     let tight = ClarabelSettings {
         tol_gap_abs: 1e-12,
         tol_gap_rel: 1e-12,
         tol_feas: 1e-12,
         ..ClarabelQp::<3, 2>::default_settings()
     };
-    let mut reference = ClarabelQp::new(&first, tight);
+    let mut reference = ClarabelQp::new(&first, tight).expect("valid settings");
     let mut group = c.benchmark_group("unicycle_clf_cbf_qp");
     for (name, state) in states {
         let problem = qp_at(&controller, state);
@@ -85,6 +85,9 @@ fn qp(c: &mut Criterion) {
             clarabel.update(&problem);
             clarabel.solve()
         });
+        let (rebuild_allocations, _) = allocations(|| {
+            ClarabelQp::new(&problem, ClarabelQp::<3, 2>::default_settings()).expect("default settings").solve()
+        });
         reference.update(&problem);
         let reference = reference.solve();
         assert_eq!((cold.status, reference.status, default.status), (Status::Solved, Status::Solved, Status::Solved));
@@ -92,7 +95,7 @@ fn qp(c: &mut Criterion) {
         eprintln!(
             "{name}: u = ({:.4}, {:.4}), δ = {:.3e}, active {:?}, {} iterations; clarabel differs by {difference:.1e}, \
              {} iterations at 1e-12 ({} at its defaults); allocations per solve: small {small_allocations}, clarabel \
-             {clarabel_allocations}",
+             {clarabel_allocations} (built anew: {rebuild_allocations})",
             cold.x[0],
             cold.x[1],
             cold.x[2],

@@ -180,13 +180,13 @@ fn check<const N: usize, const M: usize>(rng: &mut Rng, count: usize, worst: &mu
         };
         let ours = small.solve(&qp, ActiveSet::EMPTY);
         // one solver for every problem of this shape, its data updated in place
-        let clarabel = backend.get_or_insert_with(|| ClarabelQp::new(&qp, settings.clone()));
+        let clarabel = backend.get_or_insert_with(|| ClarabelQp::new(&qp, settings.clone()).unwrap());
         clarabel.update(&qp);
         let mut theirs = clarabel.solve();
         if theirs.status == Status::NumericalError {
             // 1e-12 is at the edge of what an interior point reaches in f64; 1e-10 is not
             worst.retried += 1;
-            theirs = ClarabelQp::new(&qp, relaxed.clone()).solve();
+            theirs = ClarabelQp::new(&qp, relaxed.clone()).unwrap().solve();
         }
         let context = format!("N = {N}, M = {M}, problem {index} ({kind:?}): {qp:?}\nours {ours:?}\ntheirs {theirs:?}");
         assert_eq!(ours.status, theirs.status, "{context}");
@@ -245,4 +245,12 @@ fn the_small_solver_agrees_with_clarabel() {
     );
     eprintln!("{worst:?}");
     assert_eq!(worst.solved + worst.infeasible, 40 * 75);
+}
+
+#[test]
+fn settings_clarabel_rejects_are_an_error() {
+    let qp = Qp::<f64, 1, 0>::new(SMatrix::identity(), SVector::zeros());
+    let settings =
+        ClarabelSettings { direct_solve_method: "no such method".into(), ..ClarabelQp::<1, 0>::default_settings() };
+    assert!(ClarabelQp::new(&qp, settings).is_err());
 }

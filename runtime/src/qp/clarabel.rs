@@ -12,7 +12,7 @@
 
 use super::{ActiveSet, Qp, Row, Solution, Status};
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
+use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverError, SolverStatus, SupportedConeT};
 use nalgebra::SVector;
 
 /// Which constraints the solver was built with: row kinds and finite bounds.
@@ -64,8 +64,9 @@ impl<const N: usize, const M: usize> ClarabelQp<N, M> {
         DefaultSettings { verbose: false, ..DefaultSettings::default() }
     }
 
-    /// Builds the solver for `qp` (presolve is switched off in `settings`: it forbids data updates).
-    pub fn new(qp: &Qp<f64, N, M>, settings: DefaultSettings<f64>) -> Self {
+    /// Builds the solver for `qp` (presolve is switched off in `settings`: it
+    /// forbids data updates). `Err` for settings clarabel rejects.
+    pub fn new(qp: &Qp<f64, N, M>, settings: DefaultSettings<f64>) -> Result<Self, SolverError> {
         const { assert!(M + 2 * N <= 64, "solutions number constraints in an ActiveSet: M + 2N ≤ 64") };
         let settings = DefaultSettings { presolve_enable: false, input_sparse_dropzeros: false, ..settings };
         let structure = Structure::of(qp);
@@ -80,9 +81,8 @@ impl<const N: usize, const M: usize> ClarabelQp<N, M> {
         .into_iter()
         .filter_map(|(size, cone)| (size > 0).then_some(cone))
         .collect();
-        let solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings.clone())
-            .expect("a dense QP with consistent dimensions and validated settings");
-        Self {
+        let solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings.clone())?;
+        Ok(Self {
             solver,
             settings,
             structure,
@@ -93,13 +93,13 @@ impl<const N: usize, const M: usize> ClarabelQp<N, M> {
             q_values: q,
             a_values: a.nzval,
             b_values: b,
-        }
+        })
     }
 
     /// Overwrites the solver's data with `qp`'s (rebuilding only if its structure changed).
     pub fn update(&mut self, qp: &Qp<f64, N, M>) {
         if Structure::of(qp) != self.structure {
-            *self = Self::new(qp, self.settings.clone());
+            *self = Self::new(qp, self.settings.clone()).expect("the settings were accepted when it was built");
             return;
         }
         self.valid = qp_is_valid(qp);

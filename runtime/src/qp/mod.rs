@@ -31,6 +31,9 @@ mod solution;
 /// Clarabel's settings, for [`ClarabelQp::new`].
 #[cfg(feature = "std")]
 pub use ::clarabel::solver::DefaultSettings as ClarabelSettings;
+/// Clarabel's error when it rejects its settings.
+#[cfg(feature = "std")]
+pub use ::clarabel::solver::SolverError as ClarabelError;
 pub use active_set::ActiveSet;
 #[cfg(feature = "std")]
 pub use clarabel::ClarabelQp;
