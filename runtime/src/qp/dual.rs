@@ -27,6 +27,11 @@ use nalgebra::{RealField, SVector};
 
 /// The small solver: allocation-free, `no_std`, for `N ≤ 16` variables and
 /// `M ≤ 32` rows (any sizes with `M + 2N ≤ 64`).
+///
+/// `½ (H + Hᵀ)` must be positive definite, numerically: its Cholesky pivots
+/// `lᵢᵢ` must satisfy `lᵢᵢ² > dependence² · maxᵢ Hᵢᵢ`; otherwise the status is
+/// `InvalidInput`. Cost: `O(N³)` to factorise, `O(N²)` an iteration plus `O(N (M + 2N))`
+/// to find the most violated constraint.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DualActiveSet<T> {
     /// Limit on constraints added or dropped.
@@ -53,7 +58,7 @@ impl<T: RealField + Copy> DualActiveSet<T> {
     /// Solves `qp`, starting from the constraints of `warm` (usually the previous
     /// solution's `active`; [`ActiveSet::EMPTY`] for a cold start).
     pub fn solve<const N: usize, const M: usize>(&self, qp: &Qp<T, N, M>, warm: ActiveSet) -> Solution<T, N, M> {
-        const { assert!(M + 2 * N <= 64, "the small QP solver needs M + 2N ≤ 64 constraints") };
+        const { assert!(N >= 1 && M + 2 * N <= 64, "the small QP solver needs N ≥ 1 and M + 2N ≤ 64") };
         let Some(mut dual) = Dual::new(self, qp) else {
             return Solution::invalid();
         };
