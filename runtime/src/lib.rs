@@ -3,7 +3,9 @@
 #![cfg_attr(not(feature = "std"), no_std)]
 
 pub mod affine;
+pub mod cbf;
 pub mod mobile;
+pub mod qp;
 mod robot;
 pub mod scalar;
 pub mod spatial;
