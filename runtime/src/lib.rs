@@ -3,6 +3,7 @@
 #![cfg_attr(not(feature = "std"), no_std)]
 
 mod robot;
+pub mod rotation;
 pub mod scalar;
 pub mod spatial;
 mod trig;
