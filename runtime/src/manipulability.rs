@@ -39,7 +39,7 @@ pub struct Ellipsoid<T: RealField, const M: usize> {
 /// ```
 /// use articulate_runtime::manipulability::ellipsoid;
 /// use nalgebra::Matrix2;
-/// let e = ellipsoid(&Matrix2::new(0.0, 3.0, 0.5, 0.0));
+/// let e = ellipsoid(&Matrix2::new(0.0f64, 3.0, 0.5, 0.0));
 /// assert!((e.semi_axes[0] - 3.0).abs() < 1e-12 && (e.semi_axes[1] - 0.5).abs() < 1e-12);
 /// assert!(e.axes[(0, 0)].abs() > 0.999_999); // the long axis is x
 /// ```
@@ -69,7 +69,7 @@ where
 /// ```
 /// use articulate_runtime::manipulability::manipulability_of;
 /// use nalgebra::Matrix2;
-/// assert!((manipulability_of(&Matrix2::new(2.0, 1.0, 0.0, 3.0)) - 6.0).abs() < 1e-12);
+/// assert!((manipulability_of(&Matrix2::new(2.0f64, 1.0, 0.0, 3.0)) - 6.0).abs() < 1e-12);
 /// ```
 pub fn manipulability_of<T, const M: usize, const N: usize>(j: &SMatrix<T, M, N>) -> T
 where
@@ -109,11 +109,14 @@ where
 /// ```
 /// use articulate_runtime::manipulability::{manipulability, Block};
 /// use articulate_runtime::{model::dh::{DhJoint, DhTable}, GenericRobot};
-/// let model = DhTable::standard("2r").joint(DhJoint::revolute(1.0, 0.0, 0.0)).joint(DhJoint::revolute(0.8, 0.0, 0.0)).build()?;
+/// let model = DhTable::standard("2r")
+///     .joint(DhJoint::revolute(1.0, 0.0, 0.0))
+///     .joint(DhJoint::revolute(0.8, 0.0, 0.0))
+///     .build()?;
 /// let robot = GenericRobot::<2>::new(model)?;
 /// let w = manipulability(&robot, &[0.3, 1.0], Block::Linear);
 /// assert!((w - 1.0 * 0.8 * 1.0f64.sin()).abs() < 1e-12); // l₁ l₂ |sin q₂|
-/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// # Ok::<(), articulate_runtime::Error>(())
 /// ```
 pub fn manipulability<R, const N: usize>(robot: &R, q: &[R::Scalar; N], block: Block) -> R::Scalar
 where
@@ -130,10 +133,13 @@ where
 /// ```
 /// use articulate_runtime::manipulability::{smallest_singular_value, Block};
 /// use articulate_runtime::{model::dh::{DhJoint, DhTable}, GenericRobot};
-/// let model = DhTable::standard("2r").joint(DhJoint::revolute(1.0, 0.0, 0.0)).joint(DhJoint::revolute(0.8, 0.0, 0.0)).build()?;
+/// let model = DhTable::standard("2r")
+///     .joint(DhJoint::revolute(1.0, 0.0, 0.0))
+///     .joint(DhJoint::revolute(0.8, 0.0, 0.0))
+///     .build()?;
 /// let robot = GenericRobot::<2>::new(model)?;
 /// assert!(smallest_singular_value(&robot, &[0.3, 0.0], Block::Linear) < 1e-7); // stretched
-/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// # Ok::<(), articulate_runtime::Error>(())
 /// ```
 pub fn smallest_singular_value<R, const N: usize>(robot: &R, q: &[R::Scalar; N], block: Block) -> R::Scalar
 where
@@ -150,12 +156,15 @@ where
 /// ```
 /// use articulate_runtime::manipulability::linear_velocity_ellipsoid;
 /// use articulate_runtime::{model::dh::{DhJoint, DhTable}, GenericRobot};
-/// let model = DhTable::standard("2r").joint(DhJoint::revolute(1.0, 0.0, 0.0)).joint(DhJoint::revolute(0.8, 0.0, 0.0)).build()?;
+/// let model = DhTable::standard("2r")
+///     .joint(DhJoint::revolute(1.0, 0.0, 0.0))
+///     .joint(DhJoint::revolute(0.8, 0.0, 0.0))
+///     .build()?;
 /// let robot = GenericRobot::<2>::new(model)?;
 /// let e = linear_velocity_ellipsoid(&robot, &[0.0, 1.5]);
 /// assert_eq!(e.semi_axes[2], 0.0); // no velocity out of the plane
 /// assert!(e.axes[(2, 0)].abs() < 1e-12 && e.axes[(2, 1)].abs() < 1e-12);
-/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// # Ok::<(), articulate_runtime::Error>(())
 /// ```
 pub fn linear_velocity_ellipsoid<R, const N: usize>(robot: &R, q: &[R::Scalar; N]) -> Ellipsoid<R::Scalar, 3>
 where
@@ -179,12 +188,15 @@ pub enum Threshold<T> {
 /// ```
 /// use articulate_runtime::manipulability::{is_singular, Block, Threshold};
 /// use articulate_runtime::{model::dh::{DhJoint, DhTable}, GenericRobot};
-/// let model = DhTable::standard("2r").joint(DhJoint::revolute(1.0, 0.0, 0.0)).joint(DhJoint::revolute(0.8, 0.0, 0.0)).build()?;
+/// let model = DhTable::standard("2r")
+///     .joint(DhJoint::revolute(1.0, 0.0, 0.0))
+///     .joint(DhJoint::revolute(0.8, 0.0, 0.0))
+///     .build()?;
 /// let robot = GenericRobot::<2>::new(model)?;
 /// let near = Threshold::SmallestSingularValue(1e-3);
 /// assert!(is_singular(&robot, &[0.2, 1e-4], Block::Linear, near));
 /// assert!(!is_singular(&robot, &[0.2, 0.5], Block::Linear, near));
-/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// # Ok::<(), articulate_runtime::Error>(())
 /// ```
 pub fn is_singular<R, const N: usize>(
     robot: &R,

@@ -53,7 +53,7 @@ pub fn log_map<T: RealField + Copy>(r: &Rotation3<T>) -> Vector3<T> {
 /// ```
 /// use articulate_runtime::rotation::axis_angle;
 /// use nalgebra::{Rotation3, Vector3};
-/// let (k, theta) = axis_angle(&Rotation3::from_euler_angles(0.0, 0.0, -0.5)).unwrap();
+/// let (k, theta) = axis_angle(&Rotation3::from_euler_angles(0.0f64, 0.0, -0.5)).unwrap();
 /// assert!((k.into_inner() + Vector3::z()).norm() < 1e-15 && (theta - 0.5).abs() < 1e-15);
 /// assert!(axis_angle(&Rotation3::<f64>::identity()).is_none());
 /// ```

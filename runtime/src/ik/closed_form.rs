@@ -1,0 +1,516 @@
+//! Closed-form inverse kinematics from a standard DH table
+//! (`A_i = Rz(q_i + θ_offset,i) Tz(d_i) Tx(a_i) Rx(α_i)`): the planar 2R (both
+//! elbows), the planar 3R with the tip's orientation, and the 6R arm with a
+//! spherical wrist (PUMA type), every solution.
+//!
+//! Each solver is built from the DH parameters ([`DhRow`]s, or a
+//! [`DhTable`](crate::model::dh::DhTable) through `from_dh`), which are checked
+//! for the structure it needs: an `Err` names the row and the parameter that does
+//! not fit. A target out of reach is an `Err` naming the distance that fails,
+//! never a NaN.
+//!
+//! Joint angles are wrapped into `(−π, π]`; when that value lies outside the
+//! joint's limits but `q ± 2π` lies inside, the latter is returned. Every
+//! solution is returned, with [`Solution::within_limits`] saying whether all its
+//! joints are inside their limits (filter on it to keep the feasible ones), and
+//! [`Solution::singular`] whether it lies on a singularity (within
+//! [`SINGULARITY_TOLERANCE`]), where branches coincide or a joint is free.
+
+use crate::rotation::{wrap_angle, EulerSequence};
+use core::f64::consts::PI;
+use nalgebra::{Isometry3, Rotation3, Vector2, Vector3};
+
+/// Relative slack on reach: a target beyond reach by less than this (as a cosine
+/// or a squared distance, relative) is put on the boundary instead of failing.
+pub const REACH_TOLERANCE: f64 = 1e-12;
+
+/// A solution is flagged [`Solution::singular`] when the sine of the elbow angle, the
+/// wrist's `sin θ5`, or the shoulder's discriminant `√(r² − (d2 + d3)²)` (m) is below this.
+pub const SINGULARITY_TOLERANCE: f64 = 1e-9;
+
+/// The DH parameters a structural check compares with 0 or ±π/2, to this tolerance.
+const STRUCTURE_TOLERANCE: f64 = 1e-9;
+
+/// One row of a standard DH table and its joint's limits.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DhRow {
+    pub a: f64,
+    pub alpha: f64,
+    pub d: f64,
+    pub theta_offset: f64,
+    /// `[lower, upper]`, rad; `None`: unlimited.
+    pub limits: Option<[f64; 2]>,
+}
+
+impl DhRow {
+    /// A row without offset or limits.
+    pub fn new(a: f64, alpha: f64, d: f64) -> Self {
+        DhRow { a, alpha, d, theta_offset: 0.0, limits: None }
+    }
+
+    /// `q` in `(−π, π]`, or shifted by `±2π` into the limits if that fits; and whether it is within them.
+    fn fit(&self, theta: f64) -> (f64, bool) {
+        let q = wrap_angle(theta - self.theta_offset);
+        let Some([lower, upper]) = self.limits else { return (q, true) };
+        [q, q - 2.0 * PI, q + 2.0 * PI]
+            .into_iter()
+            .find(|q| (lower..=upper).contains(q))
+            .map_or((q, false), |q| (q, true))
+    }
+}
+
+/// Why a closed-form solver cannot be built or cannot reach a target.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum IkError {
+    /// The target is out of reach: which distance fails, and by how much (m).
+    Unreachable { reason: &'static str, by: f64 },
+    /// DH row `row` (from 1) has a parameter the solver cannot take.
+    Parameter { row: usize, required: &'static str, found: f64 },
+    /// The table as a whole does not fit the solver (`joints`: its number of joints).
+    Shape { required: &'static str, joints: usize },
+}
+
+impl core::fmt::Display for IkError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            IkError::Unreachable { reason, by } => write!(f, "target out of reach: {reason} (by {by:.3e} m)"),
+            IkError::Parameter { row, required, found } => {
+                write!(f, "DH row {row} does not fit the solver: {required}, found {found}")
+            }
+            IkError::Shape { required, joints } => {
+                write!(f, "DH table with {joints} joints does not fit the solver: {required}")
+            }
+        }
+    }
+}
+
+#[cfg(feature = "std")]
+impl std::error::Error for IkError {}
+
+/// One inverse-kinematics solution.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Solution<const N: usize> {
+    /// Joint positions, each in `(−π, π]` or shifted by `2π` into its limits.
+    pub q: [f64; N],
+    /// Every joint is within its limits.
+    pub within_limits: bool,
+    /// On a singularity: a joint is free there (the solver set it by its documented
+    /// convention) or two branches coincide.
+    pub singular: bool,
+}
+
+/// Up to eight solutions, without allocation; derefs to a slice.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Solutions<const N: usize> {
+    items: [Solution<N>; 8],
+    len: usize,
+}
+
+impl<const N: usize> Solutions<N> {
+    fn new() -> Self {
+        Solutions { items: [Solution { q: [0.0; N], within_limits: false, singular: false }; 8], len: 0 }
+    }
+
+    /// Adds the solution of the DH angles `theta`.
+    fn push(&mut self, rows: &[DhRow; N], theta: [f64; N], singular: bool) {
+        let mut within_limits = true;
+        let q = core::array::from_fn(|i| {
+            let (q, fits) = rows[i].fit(theta[i]);
+            within_limits &= fits;
+            q
+        });
+        self.items[self.len] = Solution { q, within_limits, singular };
+        self.len += 1;
+    }
+}
+
+impl<const N: usize> core::ops::Deref for Solutions<N> {
+    type Target = [Solution<N>];
+    fn deref(&self) -> &[Solution<N>] {
+        &self.items[..self.len]
+    }
+}
+
+/// The two elbows of a planar two-link chain reaching `(x, y)`:
+/// `c₂ = (x² + y² − l₁² − l₂²) / 2 l₁ l₂`, `θ₂ = ±atan2(√(1 − c₂²), c₂)`,
+/// `θ₁ = atan2(y, x) − atan2(l₂ sin θ₂, l₁ + l₂ cos θ₂)`; positive elbow first.
+/// The returned flag: the elbows coincide (`|sin θ₂|` below [`SINGULARITY_TOLERANCE`]).
+/// At `(x, y) = 0` with `l₁ = l₂`, `θ₁` is free and set to 0.
+fn two_link(l1: f64, l2: f64, x: f64, y: f64) -> Result<([[f64; 2]; 2], bool), IkError> {
+    let r2 = x * x + y * y;
+    let c2 = (r2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
+    if c2 > 1.0 + REACH_TOLERANCE {
+        return Err(IkError::Unreachable { reason: "farther than the two links stretched", by: r2.sqrt() - (l1 + l2) });
+    }
+    if c2 < -1.0 - REACH_TOLERANCE {
+        return Err(IkError::Unreachable {
+            reason: "nearer than the two links folded",
+            by: (l1 - l2).abs() - r2.sqrt(),
+        });
+    }
+    let c2 = c2.clamp(-1.0, 1.0);
+    let s2 = (1.0 - c2 * c2).sqrt();
+    let elbow = |s2: f64| [y.atan2(x) - (l2 * s2).atan2(l1 + l2 * c2), s2.atan2(c2)];
+    Ok(([elbow(s2), elbow(-s2)], s2 < SINGULARITY_TOLERANCE))
+}
+
+/// Checks the rows of a planar chain: revolute joints about parallel axes (`α = 0`) and
+/// nonzero first two lengths.
+fn check_planar<const N: usize>(rows: &[DhRow; N]) -> Result<(), IkError> {
+    for (i, row) in rows.iter().enumerate() {
+        if row.alpha.sin().abs() > STRUCTURE_TOLERANCE || row.alpha.cos() < 0.0 {
+            return Err(IkError::Parameter {
+                row: i + 1,
+                required: "alpha = 0 (parallel joint axes)",
+                found: row.alpha,
+            });
+        }
+    }
+    for (i, row) in rows.iter().enumerate().take(2) {
+        if row.a.abs() < STRUCTURE_TOLERANCE {
+            return Err(IkError::Parameter { row: i + 1, required: "a link length a ≠ 0", found: row.a });
+        }
+    }
+    Ok(())
+}
+
+/// Planar 2R: `p = a₁ (c₁, s₁) + a₂ (c₁₂, s₁₂)` in the base's x-y plane.
+///
+/// ```
+/// use articulate_runtime::ik::closed_form::{DhRow, Planar2RIk};
+/// use nalgebra::Vector2;
+/// let ik = Planar2RIk::new([DhRow::new(1.0, 0.0, 0.0), DhRow::new(0.8, 0.0, 0.0)])?;
+/// let solutions = ik.solve(&Vector2::new(1.2, 0.6))?;
+/// assert_eq!(solutions.len(), 2); // both elbows
+/// for s in solutions.iter() {
+///     let [q1, q2] = s.q;
+///     let p = Vector2::new(q1.cos() + 0.8 * (q1 + q2).cos(), q1.sin() + 0.8 * (q1 + q2).sin());
+///     assert!((p - Vector2::new(1.2, 0.6)).norm() < 1e-12);
+/// }
+/// assert!(ik.solve(&Vector2::new(2.0, 0.0)).is_err()); // beyond 1.8 m
+/// # Ok::<(), articulate_runtime::ik::closed_form::IkError>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Planar2RIk {
+    rows: [DhRow; 2],
+}
+
+impl Planar2RIk {
+    /// The solver of two rows with `α = 0` and `a ≠ 0` (any `d`, offsets and limits).
+    pub fn new(rows: [DhRow; 2]) -> Result<Self, IkError> {
+        check_planar(&rows)?;
+        Ok(Planar2RIk { rows })
+    }
+
+    /// Both elbows for the tip position `(x, y)` (positive `sin θ₂` first).
+    pub fn solve(&self, target: &Vector2<f64>) -> Result<Solutions<2>, IkError> {
+        let [r1, r2] = &self.rows;
+        let (elbows, singular) = two_link(r1.a, r2.a, target.x, target.y)?;
+        let mut solutions = Solutions::new();
+        for theta in elbows {
+            solutions.push(&self.rows, theta, singular);
+        }
+        Ok(solutions)
+    }
+}
+
+/// Planar 3R with the tip's orientation `φ = θ₁ + θ₂ + θ₃` (the angle of its x axis in
+/// the plane): the wrist `w = p − a₃ (cos φ, sin φ)` by the 2R, then `θ₃ = φ − θ₁ − θ₂`.
+///
+/// ```
+/// use articulate_runtime::ik::closed_form::{DhRow, Planar3RIk};
+/// use nalgebra::Vector2;
+/// let rows = [DhRow::new(1.0, 0.0, 0.0), DhRow::new(0.8, 0.0, 0.0), DhRow::new(0.5, 0.0, 0.0)];
+/// let solutions = Planar3RIk::new(rows)?.solve(&Vector2::new(1.0, 1.0), 0.5)?;
+/// for s in solutions.iter() {
+///     assert!((s.q.iter().sum::<f64>() - 0.5).abs() < 1e-12);
+/// }
+/// # Ok::<(), articulate_runtime::ik::closed_form::IkError>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Planar3RIk {
+    rows: [DhRow; 3],
+}
+
+impl Planar3RIk {
+    /// The solver of three rows with `α = 0`, `a₁, a₂ ≠ 0` (any `a₃`, `d`, offsets and limits).
+    pub fn new(rows: [DhRow; 3]) -> Result<Self, IkError> {
+        check_planar(&rows)?;
+        Ok(Planar3RIk { rows })
+    }
+
+    /// Both elbows for the tip position `(x, y)` and orientation `φ`.
+    pub fn solve(&self, target: &Vector2<f64>, phi: f64) -> Result<Solutions<3>, IkError> {
+        let [r1, r2, r3] = &self.rows;
+        let wrist = target - Vector2::new(phi.cos(), phi.sin()) * r3.a;
+        let (elbows, singular) = two_link(r1.a, r2.a, wrist.x, wrist.y)?;
+        let mut solutions = Solutions::new();
+        for [t1, t2] in elbows {
+            solutions.push(&self.rows, [t1, t2, phi - t1 - t2], singular);
+        }
+        Ok(solutions)
+    }
+}
+
+/// A 6R arm with a spherical wrist (PUMA type), all solutions by decoupling.
+///
+/// Structure (checked): `α₁ = ±π/2`, `α₂ = 0` (joints 2 and 3 parallel), `α₃ = ±π/2`,
+/// `a₄ = a₅ = d₅ = a₆ = 0` and `α₄, α₅ = ±π/2` (axes 4, 5, 6 meet at the wrist centre,
+/// the origin of frame {4}); `a₁, d₁, a₂ ≠ 0, d₂, a₃, d₃, d₄, α₆, d₆`, the offsets and
+/// a tool transform are free.
+///
+/// - Wrist centre: `p_w = p₆ − d₆ R₆ (0, sin α₆, cos α₆)`.
+/// - Shoulder: `p_w = Rz(θ₁) (x₁, −sin α₁ (d₂ + d₃), ·)`, so
+///   `θ₁ = atan2(p_y, p_x) − atan2(−sin α₁ (d₂ + d₃), x₁)` with `x₁ = ±√(r² − (d₂ + d₃)²)`,
+///   `r² = p_x² + p_y²` (front, `x₁ ≥ 0`, first). On the z₀ axis (`r = 0`, `d₂ + d₃ = 0`),
+///   `θ₁` is free and set to 0.
+/// - Elbow: the planar 2R of lengths `a₂` and `√(a₃² + d₄²)` reaching
+///   `(x₁ − a₁, sin α₁ (p_z − d₁))` gives `θ₂` and `θ₃ + atan2(−sin α₃ d₄, a₃)`.
+/// - Wrist: `R₃₆ Rx(α₄ + α₅ + α₆)ᵀ = Rz(θ₄) Ry(−sin α₄ θ₅) Rz(cos(α₄ + α₅) θ₆)`, a ZYZ
+///   Euler extraction ([`EulerSequence::Zyz`]), and its flip `(θ₄ + π, −θ₅, θ₆ + π)`
+///   (unflipped first). At `θ₅ = 0` only `θ₄ + θ₆` is defined: `θ₄ = 0` (ZYZ's convention).
+///
+/// Solutions come in the order shoulder, elbow, wrist (each branch's first choice first);
+/// branches out of reach are left out, and the target is an `Err` when all are.
+///
+/// ```
+/// use articulate_runtime::ik::closed_form::SphericalWristIk;
+/// use articulate_runtime::model::dh::{DhJoint, DhTable};
+/// use articulate_runtime::{GenericRobot, Robot};
+/// use std::f64::consts::FRAC_PI_2;
+/// let puma = DhTable::standard("puma560")
+///     .joint(DhJoint::revolute(0.0, FRAC_PI_2, 0.0))
+///     .joint(DhJoint::revolute(0.4318, 0.0, 0.0))
+///     .joint(DhJoint::revolute(0.0203, -FRAC_PI_2, 0.15005))
+///     .joint(DhJoint::revolute(0.0, FRAC_PI_2, 0.4318))
+///     .joint(DhJoint::revolute(0.0, -FRAC_PI_2, 0.0))
+///     .joint(DhJoint::revolute(0.0, 0.0, 0.0));
+/// let ik = SphericalWristIk::from_dh(&puma)?;
+/// let robot = GenericRobot::<6>::new(puma.build().map_err(articulate_runtime::Error::from)?)?;
+/// let target = robot.fk(&[0.1, 0.5, -0.3, 0.2, 0.8, -0.4]).to_isometry();
+/// let solutions = ik.solve(&target)?;
+/// assert_eq!(solutions.len(), 8);
+/// for s in solutions.iter() {
+///     let reached = robot.fk(&s.q).to_isometry();
+///     assert!((reached.translation.vector - target.translation.vector).norm() < 1e-12);
+///     assert!(reached.rotation.angle_to(&target.rotation) < 1e-12);
+/// }
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SphericalWristIk {
+    rows: [DhRow; 6],
+    /// The tip frame in DH frame {6}.
+    tool: Isometry3<f64>,
+    /// Length from the elbow axis to the wrist centre, `√(a₃² + d₄²)`, and its angle
+    /// `atan2(−sin α₃ d₄, a₃)` from `x₃` at `θ₃ = 0`.
+    forearm: (f64, f64),
+}
+
+impl SphericalWristIk {
+    /// The solver of six rows with the structure above, the tip at `tool` in frame {6}.
+    pub fn new(rows: [DhRow; 6], tool: Isometry3<f64>) -> Result<Self, IkError> {
+        let right_angle = |row: usize, required| {
+            let alpha = rows[row - 1].alpha;
+            match alpha.cos().abs() < STRUCTURE_TOLERANCE {
+                true => Ok(()),
+                false => Err(IkError::Parameter { row, required, found: alpha }),
+            }
+        };
+        let zero = |row: usize, value: f64, required| match value.abs() < STRUCTURE_TOLERANCE {
+            true => Ok(()),
+            false => Err(IkError::Parameter { row, required, found: value }),
+        };
+        right_angle(1, "alpha = ±π/2 (joint 2 perpendicular to joint 1)")?;
+        if rows[1].alpha.sin().abs() > STRUCTURE_TOLERANCE || rows[1].alpha.cos() < 0.0 {
+            return Err(IkError::Parameter {
+                row: 2,
+                required: "alpha = 0 (joints 2 and 3 parallel)",
+                found: rows[1].alpha,
+            });
+        }
+        right_angle(3, "alpha = ±π/2 (joint 4 perpendicular to joint 3)")?;
+        right_angle(4, "alpha = ±π/2 (spherical wrist)")?;
+        right_angle(5, "alpha = ±π/2 (spherical wrist)")?;
+        zero(4, rows[3].a, "a = 0 (spherical wrist)")?;
+        zero(5, rows[4].a, "a = 0 (spherical wrist)")?;
+        zero(5, rows[4].d, "d = 0 (spherical wrist)")?;
+        zero(6, rows[5].a, "a = 0 (spherical wrist)")?;
+        if rows[1].a.abs() < STRUCTURE_TOLERANCE {
+            return Err(IkError::Parameter { row: 2, required: "an upper arm a ≠ 0", found: rows[1].a });
+        }
+        let (a3, d4) = (rows[2].a, rows[3].d);
+        let forearm = (a3.hypot(d4), (-rows[2].alpha.sin() * d4).atan2(a3));
+        if forearm.0 < STRUCTURE_TOLERANCE {
+            return Err(IkError::Parameter {
+                row: 4, required: "a forearm √(a₃² + d₄²) > 0", found: forearm.0
+            });
+        }
+        Ok(SphericalWristIk { rows, tool, forearm })
+    }
+
+    /// Every solution reaching the tip pose `target` (base frame): up to 8.
+    pub fn solve(&self, target: &Isometry3<f64>) -> Result<Solutions<6>, IkError> {
+        let [r1, r2, r3, r4, r5, r6] = &self.rows;
+        let flange = target * self.tool.inverse();
+        let r06 = flange.rotation.to_rotation_matrix();
+        let wrist = flange.translation.vector - r06 * Vector3::new(0.0, r6.alpha.sin(), r6.alpha.cos()) * r6.d;
+        let (s1, s4) = (r1.alpha.sin(), r4.alpha.sin());
+        let shoulder_offset = r2.d + r3.d;
+        let r2_xy = wrist.x * wrist.x + wrist.y * wrist.y;
+        let discriminant = r2_xy - shoulder_offset * shoulder_offset;
+        if discriminant < -REACH_TOLERANCE * r2_xy.max(shoulder_offset * shoulder_offset) {
+            return Err(IkError::Unreachable {
+                reason: "wrist centre nearer the z0 axis than the shoulder offset |d2 + d3|",
+                by: shoulder_offset.abs() - r2_xy.sqrt(),
+            });
+        }
+        let x1 = discriminant.max(0.0).sqrt();
+        let shoulder_singular = x1 < SINGULARITY_TOLERANCE;
+        let wrist_rest = Rotation3::from_axis_angle(&Vector3::x_axis(), r4.alpha + r5.alpha + r6.alpha);
+        let sixth_sign = (r4.alpha + r5.alpha).cos().signum();
+        let mut solutions = Solutions::new();
+        let mut unreachable = None;
+        for x1 in [x1, -x1] {
+            let t1 = wrist.y.atan2(wrist.x) - (-s1 * shoulder_offset).atan2(x1);
+            let (elbows, elbow_singular) = match two_link(r2.a, self.forearm.0, x1 - r1.a, s1 * (wrist.z - r1.d)) {
+                Ok(elbows) => elbows,
+                Err(e) => {
+                    unreachable = Some(e);
+                    continue;
+                }
+            };
+            for [t2, gamma] in elbows {
+                let t3 = gamma - self.forearm.1;
+                let r03 = Rotation3::from_axis_angle(&Vector3::z_axis(), t1)
+                    * Rotation3::from_axis_angle(&Vector3::x_axis(), r1.alpha)
+                    * Rotation3::from_axis_angle(&Vector3::z_axis(), t2 + t3)
+                    * Rotation3::from_axis_angle(&Vector3::x_axis(), r3.alpha);
+                let euler = EulerSequence::Zyz.angles(&(r03.inverse() * r06 * wrist_rest.inverse()));
+                let [phi, theta, psi] = euler.angles.into();
+                let singular = shoulder_singular || elbow_singular || theta.sin() < SINGULARITY_TOLERANCE;
+                for (t4, t5, t6) in [(phi, theta, psi), (phi + PI, -theta, psi + PI)] {
+                    solutions.push(&self.rows, [t1, t2, t3, t4, -s4 * t5, sixth_sign * t6], singular);
+                }
+            }
+        }
+        match (solutions.len, unreachable) {
+            (0, Some(e)) => Err(e),
+            _ => Ok(solutions),
+        }
+    }
+}
+
+#[cfg(feature = "std")]
+mod from_dh {
+    use super::*;
+    use crate::model::dh::{Convention, DhJoint, DhTable};
+    use crate::model::JointKind;
+
+    /// The rows of a standard-DH table of `N` revolute joints.
+    fn rows<const N: usize>(table: &DhTable) -> Result<[DhRow; N], IkError> {
+        let joints = table.joints.len();
+        if table.convention != Convention::Standard {
+            return Err(IkError::Shape { required: "the standard (distal) DH convention", joints });
+        }
+        if joints != N {
+            let required = if N == 6 {
+                "exactly 6 joints"
+            } else if N == 3 {
+                "exactly 3 joints"
+            } else {
+                "exactly 2 joints"
+            };
+            return Err(IkError::Shape { required, joints });
+        }
+        let row = |(i, j): (usize, &DhJoint)| match j.kind {
+            JointKind::Prismatic => Err(IkError::Parameter { row: i + 1, required: "a revolute joint", found: j.d }),
+            JointKind::Revolute | JointKind::Continuous => {
+                Ok(DhRow { a: j.a, alpha: j.alpha, d: j.d, theta_offset: j.theta_offset, limits: j.qlim })
+            }
+        };
+        let rows: Result<Vec<DhRow>, IkError> = table.joints.iter().enumerate().map(row).collect();
+        Ok(rows?.try_into().expect("N rows"))
+    }
+
+    fn no_tool(table: &DhTable) -> Result<(), IkError> {
+        match table.tool {
+            None => Ok(()),
+            Some(_) => Err(IkError::Shape {
+                required: "no tool transform (the planar solvers put the tip at frame {n})",
+                joints: table.joints.len(),
+            }),
+        }
+    }
+
+    impl Planar2RIk {
+        /// The solver of a standard-DH table of two revolute joints with `α = 0`, no tool.
+        pub fn from_dh(table: &DhTable) -> Result<Self, IkError> {
+            no_tool(table)?;
+            Self::new(rows(table)?)
+        }
+    }
+
+    impl Planar3RIk {
+        /// The solver of a standard-DH table of three revolute joints with `α = 0`, no tool.
+        pub fn from_dh(table: &DhTable) -> Result<Self, IkError> {
+            no_tool(table)?;
+            Self::new(rows(table)?)
+        }
+    }
+
+    impl SphericalWristIk {
+        /// The solver of a standard-DH table of six revolute joints with a spherical
+        /// wrist (see the type), its tool transform included.
+        pub fn from_dh(table: &DhTable) -> Result<Self, IkError> {
+            let tool = table.tool.as_ref().map_or(Isometry3::identity(), |(_, t)| t.to_isometry());
+            Self::new(rows(table)?, tool)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn angles_fit_the_limits_by_whole_turns() {
+        let row = DhRow { limits: Some([-0.8, 3.9]), ..DhRow::new(0.0, 0.0, 0.0) };
+        assert_eq!(row.fit(0.5), (0.5, true));
+        let (q, ok) = row.fit(3.5);
+        assert!(ok && (q - 3.5).abs() < 1e-15, "3.5 stays inside [-0.8, 3.9] instead of wrapping to {q}");
+        let (q, ok) = row.fit(-2.0);
+        assert!(!ok && (q + 2.0).abs() < 1e-15);
+        let offset = DhRow { theta_offset: 0.3, ..DhRow::new(0.0, 0.0, 0.0) };
+        assert!((offset.fit(0.3).0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn two_link_errors_say_why() {
+        let far = two_link(1.0, 0.8, 2.0, 0.0).unwrap_err();
+        assert!(far.to_string().contains("farther than the two links stretched (by 2.000e-1 m)"), "{far}");
+        let near = two_link(1.0, 0.8, 0.1, 0.0).unwrap_err();
+        assert!(near.to_string().contains("nearer than the two links folded"), "{near}");
+        let (elbows, singular) = two_link(1.0, 0.8, 1.8, 0.0).unwrap();
+        assert!(singular && elbows[0] == elbows[1]);
+    }
+
+    #[test]
+    fn structure_errors_name_the_row() {
+        let bad = Planar2RIk::new([DhRow::new(1.0, 0.0, 0.0), DhRow::new(0.8, 0.2, 0.0)]).unwrap_err();
+        assert_eq!(bad.to_string(), "DH row 2 does not fit the solver: alpha = 0 (parallel joint axes), found 0.2");
+        let h = core::f64::consts::FRAC_PI_2;
+        let mut rows = [
+            DhRow::new(0.0, h, 0.0),
+            DhRow::new(0.4, 0.0, 0.0),
+            DhRow::new(0.0, -h, 0.1),
+            DhRow::new(0.0, h, 0.4),
+            DhRow::new(0.0, -h, 0.0),
+            DhRow::new(0.0, 0.0, 0.1),
+        ];
+        assert!(SphericalWristIk::new(rows, Isometry3::identity()).is_ok());
+        rows[4].d = 0.05;
+        let e = SphericalWristIk::new(rows, Isometry3::identity()).unwrap_err();
+        assert_eq!(e, IkError::Parameter { row: 5, required: "d = 0 (spherical wrist)", found: 0.05 });
+    }
+}

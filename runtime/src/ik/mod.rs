@@ -1,0 +1,3 @@
+//! Inverse kinematics: joint positions that put the tip at a target pose.
+
+pub mod closed_form;
