@@ -26,7 +26,8 @@ pub const REACH_TOLERANCE: f64 = 1e-12;
 
 /// A solution is flagged [`Solution::singular`] when the sine of the elbow angle, the
 /// wrist's `sin θ5`, or the shoulder's discriminant `√(r² − (d2 + d3)²)` (m) is below this.
-pub const SINGULARITY_TOLERANCE: f64 = 1e-9;
+/// (At an exact singularity, rounding leaves the square roots `√(1 − c²)` at about 2e-8.)
+pub const SINGULARITY_TOLERANCE: f64 = 1e-7;
 
 /// The DH parameters a structural check compares with 0 or ±π/2, to this tolerance.
 const STRUCTURE_TOLERANCE: f64 = 1e-9;
