@@ -26,6 +26,9 @@ use nalgebra::{Isometry3, Matrix3, RealField, Rotation3, SMatrix, UnitQuaternion
 /// assert!((wrap_angle(3.0 * PI / 2.0) + PI / 2.0).abs() < 1e-15);
 /// ```
 pub fn wrap_angle<T: RealField + Copy>(x: T) -> T {
+    if x > -T::pi() && x <= T::pi() {
+        return x;
+    }
     let turns = ((x - T::pi()) / T::two_pi()).ceil();
     x - T::two_pi() * turns
 }
@@ -168,26 +171,30 @@ impl EulerSequence {
         match self {
             EulerSequence::Zyz => {
                 // (1 + cos θ) sin(φ + ψ), (1 + cos θ) cos(φ + ψ); (1 − cos θ) sin(φ − ψ), (1 − cos θ) cos(φ − ψ)
-                let sum = (e(2, 1) - e(1, 2)).atan2(e(1, 1) + e(2, 2));
-                let diff = (-(e(2, 1) + e(1, 2))).atan2(e(2, 2) - e(1, 1));
                 let sin_theta = (e(1, 3) * e(1, 3) + e(2, 3) * e(2, 3)).sqrt();
                 let theta = sin_theta.atan2(e(3, 3));
                 let near_zero = e(3, 3) >= T::zero();
                 let gimbal_lock = sin_theta <= tol;
                 let phi = if gimbal_lock { T::zero() } else { e(2, 3).atan2(e(1, 3)) };
-                let psi = if near_zero { sum - phi } else { phi - diff };
+                let psi = if near_zero {
+                    (e(2, 1) - e(1, 2)).atan2(e(1, 1) + e(2, 2)) - phi // φ + ψ
+                } else {
+                    phi - (-(e(2, 1) + e(1, 2))).atan2(e(2, 2) - e(1, 1)) // φ − ψ
+                };
                 EulerAngles { angles: Vector3::new(phi, theta, wrap_angle(psi)), gimbal_lock }
             }
             EulerSequence::Zyx => {
                 // (1 + sin β) sin(γ − α), (1 + sin β) cos(γ − α); (1 − sin β) sin(α + γ), (1 − sin β) cos(α + γ)
-                let diff = (e(1, 2) - e(2, 3)).atan2(e(2, 2) + e(1, 3));
-                let sum = (-(e(1, 2) + e(2, 3))).atan2(e(2, 2) - e(1, 3));
                 let cos_beta = (e(1, 1) * e(1, 1) + e(2, 1) * e(2, 1)).sqrt();
                 let beta = (-e(3, 1)).atan2(cos_beta);
                 let pitch_up = e(3, 1) <= T::zero();
                 let gimbal_lock = cos_beta <= tol;
                 let alpha = if gimbal_lock { T::zero() } else { e(2, 1).atan2(e(1, 1)) };
-                let gamma = if pitch_up { alpha + diff } else { sum - alpha };
+                let gamma = if pitch_up {
+                    alpha + (e(1, 2) - e(2, 3)).atan2(e(2, 2) + e(1, 3)) // γ − α
+                } else {
+                    (-(e(1, 2) + e(2, 3))).atan2(e(2, 2) - e(1, 3)) - alpha // α + γ
+                };
                 EulerAngles { angles: Vector3::new(alpha, beta, wrap_angle(gamma)), gimbal_lock }
             }
         }

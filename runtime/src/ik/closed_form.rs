@@ -18,7 +18,7 @@
 
 use crate::rotation::{wrap_angle, EulerSequence};
 use core::f64::consts::PI;
-use nalgebra::{Isometry3, Rotation3, Vector2, Vector3};
+use nalgebra::{Isometry3, Matrix3, Rotation3, Vector2, Vector3};
 
 /// Relative slack on reach: a target beyond reach by less than this (as a cosine
 /// or a squared distance, relative) is put on the boundary instead of failing.
@@ -132,6 +132,11 @@ impl<const N: usize> core::ops::Deref for Solutions<N> {
     }
 }
 
+/// The angle from `b` to `a`, `atan2(a_y, a_x) − atan2(b_y, b_x)`, as one `atan2(b × a, b · a)`.
+fn angle_between(a: [f64; 2], b: [f64; 2]) -> f64 {
+    (b[0] * a[1] - b[1] * a[0]).atan2(b[0] * a[0] + b[1] * a[1])
+}
+
 /// The two elbows of a planar two-link chain reaching `(x, y)`:
 /// `c₂ = (x² + y² − l₁² − l₂²) / 2 l₁ l₂`, `θ₂ = ±atan2(√(1 − c₂²), c₂)`,
 /// `θ₁ = atan2(y, x) − atan2(l₂ sin θ₂, l₁ + l₂ cos θ₂)`; positive elbow first.
@@ -151,8 +156,9 @@ fn two_link(l1: f64, l2: f64, x: f64, y: f64) -> Result<([[f64; 2]; 2], bool), I
     }
     let c2 = c2.clamp(-1.0, 1.0);
     let s2 = (1.0 - c2 * c2).sqrt();
-    let elbow = |s2: f64| [y.atan2(x) - (l2 * s2).atan2(l1 + l2 * c2), s2.atan2(c2)];
-    Ok(([elbow(s2), elbow(-s2)], s2 < SINGULARITY_TOLERANCE))
+    let t2 = s2.atan2(c2);
+    let t1 = |s2: f64| angle_between([x, y], [l1 + l2 * c2, l2 * s2]);
+    Ok(([[t1(s2), t2], [t1(-s2), -t2]], s2 < SINGULARITY_TOLERANCE))
 }
 
 /// Checks the rows of a planar chain: revolute joints about parallel axes (`α = 0`) and
@@ -301,11 +307,18 @@ impl Planar3RIk {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SphericalWristIk {
     rows: [DhRow; 6],
-    /// The tip frame in DH frame {6}.
-    tool: Isometry3<f64>,
+    /// Frame {6} in the tip frame: the inverse of the tool transform.
+    tool_inverse: Isometry3<f64>,
     /// Length from the elbow axis to the wrist centre, `√(a₃² + d₄²)`, and its angle
     /// `atan2(−sin α₃ d₄, a₃)` from `x₃` at `θ₃ = 0`.
     forearm: (f64, f64),
+    /// `Rx(α₁)`, `Rx(α₃)` and `Rx(α₄ + α₅ + α₆)ᵀ`.
+    twists: [Rotation3<f64>; 3],
+}
+
+/// `Rz(θ)` of `(sin θ, cos θ)`.
+fn rot_z((s, c): (f64, f64)) -> Rotation3<f64> {
+    Rotation3::from_matrix_unchecked(Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0))
 }
 
 impl SphericalWristIk {
@@ -347,13 +360,17 @@ impl SphericalWristIk {
                 row: 4, required: "a forearm √(a₃² + d₄²) > 0", found: forearm.0
             });
         }
-        Ok(SphericalWristIk { rows, tool, forearm })
+        let rot_x = |alpha| Rotation3::from_axis_angle(&Vector3::x_axis(), alpha);
+        let twists =
+            [rot_x(rows[0].alpha), rot_x(rows[2].alpha), rot_x(-(rows[3].alpha + rows[4].alpha + rows[5].alpha))];
+        Ok(SphericalWristIk { rows, tool_inverse: tool.inverse(), forearm, twists })
     }
 
     /// Every solution reaching the tip pose `target` (base frame): up to 8.
     pub fn solve(&self, target: &Isometry3<f64>) -> Result<Solutions<6>, IkError> {
         let [r1, r2, r3, r4, r5, r6] = &self.rows;
-        let flange = target * self.tool.inverse();
+        let [rx1, rx3, wrist_rest] = &self.twists;
+        let flange = target * self.tool_inverse;
         let r06 = flange.rotation.to_rotation_matrix();
         let wrist = flange.translation.vector - r06 * Vector3::new(0.0, r6.alpha.sin(), r6.alpha.cos()) * r6.d;
         let (s1, s4) = (r1.alpha.sin(), r4.alpha.sin());
@@ -368,12 +385,11 @@ impl SphericalWristIk {
         }
         let x1 = discriminant.max(0.0).sqrt();
         let shoulder_singular = x1 < SINGULARITY_TOLERANCE;
-        let wrist_rest = Rotation3::from_axis_angle(&Vector3::x_axis(), r4.alpha + r5.alpha + r6.alpha);
         let sixth_sign = (r4.alpha + r5.alpha).cos().signum();
         let mut solutions = Solutions::new();
         let mut unreachable = None;
         for x1 in [x1, -x1] {
-            let t1 = wrist.y.atan2(wrist.x) - (-s1 * shoulder_offset).atan2(x1);
+            let t1 = angle_between([wrist.x, wrist.y], [x1, -s1 * shoulder_offset]);
             let (elbows, elbow_singular) = match two_link(r2.a, self.forearm.0, x1 - r1.a, s1 * (wrist.z - r1.d)) {
                 Ok(elbows) => elbows,
                 Err(e) => {
@@ -381,15 +397,14 @@ impl SphericalWristIk {
                     continue;
                 }
             };
+            let r01 = rot_z(t1.sin_cos()) * rx1;
             for [t2, gamma] in elbows {
                 let t3 = gamma - self.forearm.1;
-                let r03 = Rotation3::from_axis_angle(&Vector3::z_axis(), t1)
-                    * Rotation3::from_axis_angle(&Vector3::x_axis(), r1.alpha)
-                    * Rotation3::from_axis_angle(&Vector3::z_axis(), t2 + t3)
-                    * Rotation3::from_axis_angle(&Vector3::x_axis(), r3.alpha);
-                let euler = EulerSequence::Zyz.angles(&(r03.inverse() * r06 * wrist_rest.inverse()));
+                let r03 = r01 * rot_z((t2 + t3).sin_cos()) * rx3;
+                let euler = EulerSequence::Zyz.angles(&(r03.inverse() * r06 * wrist_rest));
                 let [phi, theta, psi] = euler.angles.into();
-                let singular = shoulder_singular || elbow_singular || theta.sin() < SINGULARITY_TOLERANCE;
+                let wrist_singular = theta.min(PI - theta) < SINGULARITY_TOLERANCE; // θ ∈ [0, π]
+                let singular = shoulder_singular || elbow_singular || wrist_singular;
                 for (t4, t5, t6) in [(phi, theta, psi), (phi + PI, -theta, psi + PI)] {
                     solutions.push(&self.rows, [t1, t2, t3, t4, -s4 * t5, sixth_sign * t6], singular);
                 }
