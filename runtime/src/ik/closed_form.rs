@@ -20,6 +20,10 @@ use crate::rotation::{wrap_angle, EulerSequence};
 use core::f64::consts::PI;
 use nalgebra::{Isometry3, Matrix3, Rotation3, Vector2, Vector3};
 
+// f64's sin, sqrt and atan2 without std (libm)
+#[cfg(not(feature = "std"))]
+use nalgebra::{ComplexField, RealField};
+
 /// Relative slack on reach: a target beyond reach by less than this (as a cosine
 /// or a squared distance, relative) is put on the boundary instead of failing.
 pub const REACH_TOLERANCE: f64 = 1e-12;
