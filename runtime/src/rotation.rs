@@ -103,12 +103,20 @@ pub struct EulerAngles<T> {
 /// Choosing `φ₁ = 0` costs at most `π` times this in `R`; above it the angles are
 /// regular and reproduce `R` to rounding, though near the lock `φ₁` and `φ₃`
 /// separately carry errors of about `ε / |sin θ|`.
+///
+/// ```
+/// assert_eq!(articulate_runtime::rotation::gimbal_lock_tolerance::<f64>(), 16.0 * f64::EPSILON);
+/// ```
 pub fn gimbal_lock_tolerance<T: RealField + Copy>() -> T {
     T::default_epsilon() * nalgebra::convert(16.0)
 }
 
 /// The threshold of [`EulerSequence::analytical_jacobian`]: `|det T(φ)| < √ε`
 /// (1.5e-8 for `f64`), where the entries of `T⁻¹` pass `1/√ε`.
+///
+/// ```
+/// assert_eq!(articulate_runtime::rotation::representation_tolerance::<f64>(), f64::EPSILON.sqrt());
+/// ```
 pub fn representation_tolerance<T: RealField + Copy>() -> T {
     T::default_epsilon().sqrt()
 }
@@ -306,6 +314,22 @@ mod tests {
                 let r = random_rotation(&mut rng);
                 assert!(!assert_round_trip(sequence, &r).gimbal_lock);
             }
+        }
+    }
+
+    #[test]
+    fn euler_angles_round_trip_on_half_turns_and_the_identity() {
+        let mut rng = rng();
+        for sequence in SEQUENCES {
+            for _ in 0..200 {
+                let k = Unit::new_normalize(random_rotation(&mut rng).scaled_axis());
+                assert_round_trip(sequence, &Rotation3::from_axis_angle(&k, PI));
+            }
+            for k in [Vector3::x_axis(), Vector3::y_axis(), Vector3::z_axis()] {
+                assert_round_trip(sequence, &Rotation3::from_axis_angle(&k, PI));
+            }
+            let identity = assert_round_trip(sequence, &Rotation3::identity());
+            assert_eq!(identity.gimbal_lock, sequence == EulerSequence::Zyz, "θ = 0 is ZYZ's lock");
         }
     }
 

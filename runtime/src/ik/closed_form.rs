@@ -48,7 +48,12 @@ pub struct DhRow {
 }
 
 impl DhRow {
-    /// A row without offset or limits.
+    /// A row without offset or limits: `A = Rz(q) Tz(d) Tx(a) Rx(α)`.
+    ///
+    /// ```
+    /// let row = articulate_runtime::ik::closed_form::DhRow::new(0.4318, 0.0, 0.0);
+    /// assert_eq!((row.theta_offset, row.limits), (0.0, None));
+    /// ```
     pub fn new(a: f64, alpha: f64, d: f64) -> Self {
         DhRow { a, alpha, d, theta_offset: 0.0, limits: None }
     }
@@ -427,21 +432,14 @@ mod from_dh {
     use crate::model::dh::{Convention, DhJoint, DhTable};
     use crate::model::JointKind;
 
-    /// The rows of a standard-DH table of `N` revolute joints.
-    fn rows<const N: usize>(table: &DhTable) -> Result<[DhRow; N], IkError> {
+    /// The rows of a standard-DH table of `N` revolute joints (`count` says so in an error).
+    fn rows<const N: usize>(table: &DhTable, count: &'static str) -> Result<[DhRow; N], IkError> {
         let joints = table.joints.len();
         if table.convention != Convention::Standard {
             return Err(IkError::Shape { required: "the standard (distal) DH convention", joints });
         }
         if joints != N {
-            let required = if N == 6 {
-                "exactly 6 joints"
-            } else if N == 3 {
-                "exactly 3 joints"
-            } else {
-                "exactly 2 joints"
-            };
-            return Err(IkError::Shape { required, joints });
+            return Err(IkError::Shape { required: count, joints });
         }
         let row = |(i, j): (usize, &DhJoint)| match j.kind {
             JointKind::Prismatic => Err(IkError::Parameter { row: i + 1, required: "a revolute joint", found: j.d }),
@@ -465,17 +463,38 @@ mod from_dh {
 
     impl Planar2RIk {
         /// The solver of a standard-DH table of two revolute joints with `α = 0`, no tool.
+        ///
+        /// ```
+        /// use articulate_runtime::ik::closed_form::Planar2RIk;
+        /// use articulate_runtime::model::dh::{DhJoint, DhTable};
+        /// let table = DhTable::standard("2r")
+        ///     .joint(DhJoint::revolute(1.0, 0.0, 0.0))
+        ///     .joint(DhJoint::revolute(0.8, 0.0, 0.0));
+        /// assert!(Planar2RIk::from_dh(&table).is_ok());
+        /// let e = Planar2RIk::from_dh(&table.joint(DhJoint::revolute(0.5, 0.0, 0.0))).unwrap_err();
+        /// assert_eq!(e.to_string(), "DH table with 3 joints does not fit the solver: exactly 2 joints");
+        /// ```
         pub fn from_dh(table: &DhTable) -> Result<Self, IkError> {
             no_tool(table)?;
-            Self::new(rows(table)?)
+            Self::new(rows(table, "exactly 2 joints")?)
         }
     }
 
     impl Planar3RIk {
         /// The solver of a standard-DH table of three revolute joints with `α = 0`, no tool.
+        ///
+        /// ```
+        /// use articulate_runtime::ik::closed_form::Planar3RIk;
+        /// use articulate_runtime::model::dh::{DhJoint, DhTable};
+        /// let table = DhTable::standard("3r")
+        ///     .joint(DhJoint::revolute(1.0, 0.0, 0.0))
+        ///     .joint(DhJoint::revolute(0.8, 0.0, 0.0))
+        ///     .joint(DhJoint::revolute(0.5, 0.0, 0.0));
+        /// assert!(Planar3RIk::from_dh(&table).is_ok());
+        /// ```
         pub fn from_dh(table: &DhTable) -> Result<Self, IkError> {
             no_tool(table)?;
-            Self::new(rows(table)?)
+            Self::new(rows(table, "exactly 3 joints")?)
         }
     }
 
@@ -484,7 +503,7 @@ mod from_dh {
         /// wrist (see the type), its tool transform included.
         pub fn from_dh(table: &DhTable) -> Result<Self, IkError> {
             let tool = table.tool.as_ref().map_or(Isometry3::identity(), |(_, t)| t.to_isometry());
-            Self::new(rows(table)?, tool)
+            Self::new(rows(table, "exactly 6 joints")?, tool)
         }
     }
 }
