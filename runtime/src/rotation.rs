@@ -183,7 +183,7 @@ impl EulerSequence {
                 let theta = sin_theta.atan2(e(3, 3));
                 let near_zero = e(3, 3) >= T::zero();
                 let gimbal_lock = sin_theta <= tol;
-                let phi = if gimbal_lock { T::zero() } else { e(2, 3).atan2(e(1, 3)) };
+                let phi = if gimbal_lock { T::zero() } else { wrap_angle(e(2, 3).atan2(e(1, 3))) }; // atan2(−0, x < 0) = −π
                 let psi = if near_zero {
                     (e(2, 1) - e(1, 2)).atan2(e(1, 1) + e(2, 2)) - phi // φ + ψ
                 } else {
@@ -197,7 +197,7 @@ impl EulerSequence {
                 let beta = (-e(3, 1)).atan2(cos_beta);
                 let pitch_up = e(3, 1) <= T::zero();
                 let gimbal_lock = cos_beta <= tol;
-                let alpha = if gimbal_lock { T::zero() } else { e(2, 1).atan2(e(1, 1)) };
+                let alpha = if gimbal_lock { T::zero() } else { wrap_angle(e(2, 1).atan2(e(1, 1))) };
                 let gamma = if pitch_up {
                     alpha + (e(1, 2) - e(2, 3)).atan2(e(2, 2) + e(1, 3)) // γ − α
                 } else {
