@@ -1,12 +1,17 @@
-//! The runtime of articulate: the robot model, spatial algebra, and the
-//! generic (interpreted) kinematics and dynamics engine.
+//! The runtime of articulate: the robot model, spatial algebra, the generic
+//! (interpreted) kinematics and dynamics engine, and what is built on the
+//! [`Robot`] trait: rotations, manipulability, inverse kinematics, mobile robots
+//! (control-affine systems), QPs and CLF/CBF control.
 #![cfg_attr(not(feature = "std"), no_std)]
 
 pub mod affine;
 pub mod cbf;
+pub mod ik;
+pub mod manipulability;
 pub mod mobile;
 pub mod qp;
 mod robot;
+pub mod rotation;
 pub mod scalar;
 pub mod spatial;
 mod trig;
