@@ -121,6 +121,8 @@ impl fmt::Display for Error {
 
 impl std::error::Error for Error {}
 
+impl std::error::Error for Problem {}
+
 /// Something the loader accepted but the user should know.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Warning {
