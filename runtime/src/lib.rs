@@ -2,6 +2,7 @@
 //! generic (interpreted) kinematics and dynamics engine.
 #![cfg_attr(not(feature = "std"), no_std)]
 
+pub mod ik;
 mod robot;
 pub mod scalar;
 pub mod spatial;

@@ -1,0 +1,115 @@
+//! Joint limits `[lower, upper]` per joint (the generated robots' `JOINT_LIMITS`;
+//! infinite for continuous joints): projection, checks, random draws, and the
+//! joint-limit avoidance objective of Liégeois (1977).
+
+use super::random::Xorshift64;
+use super::Error;
+use nalgebra::{RealField, SVector};
+
+/// `[lower, upper]` of every joint, in joint order.
+pub type JointLimits<T, const N: usize> = [[T; 2]; N];
+
+/// `Ok` when every joint has `lower ≤ upper` (infinite bounds allowed, NaN not).
+pub fn check<T: RealField + Copy, const N: usize>(limits: &JointLimits<T, N>) -> Result<(), Error> {
+    match limits.iter().position(|[lo, hi]| !(lo <= hi)) {
+        Some(joint) => Err(Error::BadLimits { joint }),
+        None => Ok(()),
+    }
+}
+
+/// The projection of `q` onto the box of the limits: `qᵢ ← min(max(qᵢ, lowerᵢ), upperᵢ)`.
+pub fn clamp<T: RealField + Copy, const N: usize>(q: &mut [T; N], limits: &JointLimits<T, N>) {
+    for (qi, [lo, hi]) in q.iter_mut().zip(limits) {
+        *qi = qi.clamp(*lo, *hi);
+    }
+}
+
+/// Whether `lowerᵢ ≤ qᵢ ≤ upperᵢ` for every joint.
+pub fn contains<T: RealField + Copy, const N: usize>(q: &[T; N], limits: &JointLimits<T, N>) -> bool {
+    q.iter().zip(limits).all(|(qi, [lo, hi])| lo <= qi && qi <= hi)
+}
+
+/// A uniform draw within the limits (within `[-π, π]` where a bound is infinite).
+pub fn random_within<T: RealField + Copy, const N: usize>(rng: &mut Xorshift64, limits: &JointLimits<T, N>) -> [T; N] {
+    let pi = core::f64::consts::PI;
+    let bound = |x: T, infinite: f64| nalgebra::try_convert::<T, f64>(x).filter(|x| x.is_finite()).unwrap_or(infinite);
+    core::array::from_fn(|i| {
+        let [lo, hi] = limits[i];
+        nalgebra::convert(rng.range(bound(lo, -pi), bound(hi, pi)))
+    })
+}
+
+/// The limits of a model's joints (infinite where a joint has none).
+#[cfg(feature = "std")]
+pub fn of_model<const N: usize>(model: &crate::Model) -> Result<JointLimits<f64, N>, crate::Error> {
+    if model.dof() != N {
+        return Err(crate::model::Problem::Dimension { what: "the joint limits", expected: N, got: model.dof() }.into());
+    }
+    Ok(core::array::from_fn(|i| {
+        model.joints[i].limits.map_or([f64::NEG_INFINITY, f64::INFINITY], |l| [l.lower, l.upper])
+    }))
+}
+
+/// Liégeois' joint-limit avoidance objective and its gradient:
+/// `w(q) = −1/(2N) Σ ((qᵢ − q̄ᵢ) / (upperᵢ − lowerᵢ))²`, `q̄ᵢ` the middle of the range,
+/// `∂w/∂qᵢ = −(qᵢ − q̄ᵢ) / (N (upperᵢ − lowerᵢ)²)`. Ascending it moves the joints
+/// toward the middle of their ranges; joints with an infinite bound do not count.
+pub fn centering<T: RealField + Copy, const N: usize>(q: &[T; N], limits: &JointLimits<T, N>) -> (T, SVector<T, N>) {
+    let n: T = nalgebra::convert(N as f64);
+    let half: T = nalgebra::convert(0.5);
+    let mut w = T::zero();
+    let mut gradient = SVector::zeros();
+    for i in 0..N {
+        let [lo, hi] = limits[i];
+        let range = hi - lo;
+        if !range.is_finite() || range <= T::zero() {
+            continue;
+        }
+        let offset = (q[i] - (lo + hi) * half) / range;
+        w -= offset * offset * half / n;
+        gradient[i] = -offset / (n * range);
+    }
+    (w, gradient)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn clamp_projects_onto_the_box() {
+        let limits = [[-1.0, 1.0], [0.0, 2.0], [f64::NEG_INFINITY, f64::INFINITY]];
+        let mut q = [1.5, -0.3, 10.0];
+        clamp(&mut q, &limits);
+        assert_eq!(q, [1.0, 0.0, 10.0]);
+        assert!(contains(&q, &limits));
+        assert_eq!(check(&[[0.0, -1.0]]), Err(Error::BadLimits { joint: 0 }));
+        assert_eq!(check(&[[0.0, 1.0], [f64::NAN, 1.0]]), Err(Error::BadLimits { joint: 1 }));
+    }
+
+    #[test]
+    fn centering_gradient_is_the_derivative() {
+        let limits = [[-1.0, 3.0], [-2.0, 0.5], [f64::NEG_INFINITY, f64::INFINITY]];
+        let q = [2.5, -1.9, 4.0];
+        let (_, g) = centering(&q, &limits);
+        for i in 0..3 {
+            let (mut qp, mut qm) = (q, q);
+            qp[i] += 1e-6;
+            qm[i] -= 1e-6;
+            let fd = (centering(&qp, &limits).0 - centering(&qm, &limits).0) / 2e-6;
+            assert!((g[i] - fd).abs() < 1e-9, "joint {i}: {} vs {fd}", g[i]);
+        }
+        // toward the middle of each range
+        assert!(g[0] < 0.0 && g[1] > 0.0 && g[2] == 0.0);
+    }
+
+    #[test]
+    fn random_draws_stay_within_limits() {
+        let limits = [[-1.0, 1.0], [0.2, 0.3], [f64::NEG_INFINITY, f64::INFINITY]];
+        let mut rng = Xorshift64::new(3);
+        for _ in 0..1000 {
+            let q = random_within(&mut rng, &limits);
+            assert!(contains(&q, &limits) && q[2].abs() <= core::f64::consts::PI);
+        }
+    }
+}

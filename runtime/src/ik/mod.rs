@@ -1,0 +1,20 @@
+//! Inverse kinematics: joint positions that put the tip at a target.
+//!
+//! - [`numerical`]: iterative solvers (Newton–Raphson, damped least squares,
+//!   pseudoinverse with a null-space objective) with random restarts.
+//! - [`redundancy`]: the velocity-level pieces a controller can call too:
+//!   damped pseudoinverse, null-space projection, the two-task priority scheme,
+//!   joint-limit and manipulability objectives.
+//! - [`task`]: the targets (position, pose) and the pose error with the SO(3) log.
+//! - [`limits`]: joint limits (projection, margins, random draws).
+//! - [`random`]: a small seeded generator for restarts and tests.
+//! - [`Error`]: bad arguments (non-finite input, inverted limits, bad options).
+
+mod error;
+pub mod limits;
+pub mod numerical;
+pub mod random;
+pub mod redundancy;
+pub mod task;
+
+pub use error::Error;

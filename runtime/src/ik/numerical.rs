@@ -1,0 +1,380 @@
+//! Numerical inverse kinematics over any [`Robot`]: iterate `q ← Π(q + Δq)` on the
+//! task error `e(q)` ([`super::task`]) until `|e_p| ≤ tol_p` and `|e_o| ≤ tol_o`,
+//! `Π` the projection onto the joint limits.
+//!
+//! Steps (`J` the task rows of the tip Jacobian at `q`, `e` the task error):
+//! - [`Method::NewtonRaphson`]: `Δq = J⁻¹ e`, square `J` (task dimension = DoF),
+//!   quadratic convergence near a solution, nothing against singularities.
+//! - [`Method::LevenbergMarquardt`] (the default): damped least squares
+//!   `Δq = Jᵀ (J Jᵀ + λ I)⁻¹ e` with Sugihara's adaptive damping `λ = ½|e|² + λ̄`
+//!   (T. Sugihara, "Solvability-unconcerned inverse kinematics by the
+//!   Levenberg–Marquardt method", IEEE T-RO 2011): strongly damped far from the
+//!   target, nearly Gauss–Newton close to it; any DoF, any rank.
+//! - [`Method::NullSpace`]: `Δq = J⁺ e + (I − J⁺ J) k ∇w` with the damped
+//!   pseudoinverse `J⁺ = Jᵀ (J Jᵀ + λ² I)⁻¹` and Nakamura–Hanafusa's
+//!   manipulability-dependent damping `λ = λ₀ (1 − w/w₀)` for `w = √det(J Jᵀ) < w₀`
+//!   (else 0): the secondary objective `w` ([`Objective`]) climbs in the null space
+//!   of the task on the way.
+//!
+//! Each step is scaled so that no joint moves more than `max_step`. Joint limits
+//! are kept by clamping: for the damped methods a joint whose step would cross a
+//! limit is moved onto it and frozen, and the step of the other joints is solved
+//! again for the rest of the error (Baerlocher and Boulic's clamping loop), so the
+//! solver slides along the limits instead of stalling on them; Newton–Raphson
+//! clamps only. Every iterate, and so every solution, is within the limits.
+//!
+//! Nothing allocates: fixed-size nalgebra types only, `no_std`.
+//!
+//! ```
+//! use articulate_runtime::ik::numerical::{Options, Solver};
+//! use articulate_runtime::ik::task::Target;
+//! # use articulate_runtime::{GenericRobot, Robot, ik::limits};
+//! # let model = articulate_runtime::model::dh::load_str(include_str!("../../../robots/descriptions/puma560.toml")).unwrap();
+//! # let limits = limits::of_model::<6>(&model).unwrap();
+//! # let puma = GenericRobot::<6>::new(model).unwrap();
+//! // `puma` implements `Robot<6>`; `limits` is `[[lower, upper]; 6]`
+//! let target = Target::Pose(puma.fk(&[0.3, -0.5, 0.4, 0.2, 0.6, -0.1]));
+//! let solver = Solver::new(&puma, limits, Options::default())?;
+//! let solution = solver.solve(&target, &[0.0; 6])?;
+//! assert!(solution.converged());
+//! assert!(solution.position_error <= 1e-6 && solution.orientation_error <= 1e-6);
+//! # Ok::<(), articulate_runtime::ik::Error>(())
+//! ```
+
+use super::limits::{self, JointLimits};
+use super::random::Xorshift64;
+use super::redundancy::{
+    damped_pseudo_inverse, manipulability, manipulability_damping, manipulability_gradient, max_abs, null_space_motion,
+};
+use super::task::{pose_error, Target};
+use super::Error;
+use crate::spatial::Transform;
+use crate::{Real, Robot};
+use nalgebra::{ComplexField, RealField, SMatrix, SVector};
+
+/// The secondary objective `w(q)` of [`Method::NullSpace`], climbed by its gradient.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Objective {
+    /// Liégeois' distance from the joint limits ([`limits::centering`]).
+    JointLimits,
+    /// Yoshikawa's manipulability of the task Jacobian, gradient by central differences.
+    Manipulability,
+}
+
+/// How each step is computed (see the module documentation for the equations).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Method<T> {
+    /// `Δq = J⁻¹ e`; the task dimension must equal the DoF.
+    NewtonRaphson,
+    /// `Δq = Jᵀ (J Jᵀ + λ I)⁻¹ e`, `λ = ½|e|² + bias` (`bias > 0`).
+    LevenbergMarquardt { bias: T },
+    /// `Δq = J⁺ e + (I − J⁺ J) gain ∇w`, `J⁺` damped by `λ = max_damping (1 − w/threshold)`
+    /// below the manipulability `threshold`.
+    NullSpace { objective: Objective, gain: T, max_damping: T, threshold: T },
+}
+
+impl<T: RealField + Copy> Method<T> {
+    /// Levenberg–Marquardt with `λ̄ = 1e-3` (Sugihara's value for errors in m and rad).
+    pub fn levenberg_marquardt() -> Self {
+        Method::LevenbergMarquardt { bias: nalgebra::convert(1e-3) }
+    }
+
+    /// The null-space method for `objective` with gain 1, `λ₀ = 0.05`, `w₀ = 1e-3`.
+    pub fn null_space(objective: Objective) -> Self {
+        Method::NullSpace {
+            objective,
+            gain: T::one(),
+            max_damping: nalgebra::convert(0.05),
+            threshold: nalgebra::convert(1e-3),
+        }
+    }
+}
+
+/// Solver settings; [`Options::default`] gives the values in brackets.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Options<T> {
+    /// The step rule [`Method::levenberg_marquardt`].
+    pub method: Method<T>,
+    /// Converged when `|p_t − p| ≤ position_tolerance` [1e-6 m] ...
+    pub position_tolerance: T,
+    /// ... and `|log(R_t Rᵀ)| ≤ orientation_tolerance` [1e-6 rad] (pose targets).
+    pub orientation_tolerance: T,
+    /// Steps before giving up [100].
+    pub max_iterations: usize,
+    /// The largest change of any joint in one step [0.5 rad or m]; larger steps are scaled down.
+    pub max_step: T,
+    /// Stalled when no joint moves more than this in a step [1e-12 rad or m].
+    pub min_step: T,
+}
+
+impl<T: RealField + Copy> Default for Options<T> {
+    fn default() -> Self {
+        Options {
+            method: Method::levenberg_marquardt(),
+            position_tolerance: nalgebra::convert(1e-6),
+            orientation_tolerance: nalgebra::convert(1e-6),
+            max_iterations: 100,
+            max_step: nalgebra::convert(0.5),
+            min_step: nalgebra::convert(1e-12),
+        }
+    }
+}
+
+impl<T: RealField + Copy> Options<T> {
+    /// `Ok` when every setting is in its range.
+    pub fn check(&self) -> Result<(), Error> {
+        let positive = |x: T| x > T::zero() && x.is_finite();
+        let bad = |what| Err(Error::BadOption { what });
+        if !positive(self.position_tolerance) || !positive(self.orientation_tolerance) {
+            return bad("tolerances must be positive and finite");
+        }
+        if !positive(self.max_step) || !(self.min_step >= T::zero() && self.min_step < self.max_step) {
+            return bad("need 0 < max_step (finite) and 0 <= min_step < max_step");
+        }
+        match self.method {
+            Method::LevenbergMarquardt { bias } if !positive(bias) => bad("the Levenberg-Marquardt bias must be > 0"),
+            Method::NullSpace { gain, max_damping, threshold, .. }
+                if !(gain >= T::zero() && gain.is_finite() && positive(max_damping) && positive(threshold)) =>
+            {
+                bad("the null-space method needs gain >= 0 and max_damping, threshold > 0")
+            }
+            _ => Ok(()),
+        }
+    }
+}
+
+/// How a solve ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Status {
+    /// Within both tolerances.
+    Converged,
+    /// `max_iterations` steps without converging.
+    MaxIterations,
+    /// A step moved no joint more than `min_step` (a local minimum of the error, or
+    /// the limits block every useful direction).
+    Stalled,
+    /// Newton–Raphson met a singular Jacobian (the damped methods never do).
+    Singular,
+}
+
+/// The result of a solve: the last iterate, its residuals and how it ended.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Solution<T, const N: usize> {
+    /// The joint positions, within the limits.
+    pub q: [T; N],
+    /// `|p_t − p(q)|`.
+    pub position_error: T,
+    /// `|log(R_t R(q)ᵀ)|` (0 for position targets).
+    pub orientation_error: T,
+    /// Steps taken (over all attempts with restarts).
+    pub iterations: usize,
+    /// Initial guesses tried: 1, plus the restarts used.
+    pub attempts: usize,
+    pub status: Status,
+}
+
+impl<T: RealField + Copy, const N: usize> Solution<T, N> {
+    pub fn converged(&self) -> bool {
+        self.status == Status::Converged
+    }
+
+    /// The residuals' sum, to rank unconverged attempts.
+    fn residual(&self) -> T {
+        self.position_error + self.orientation_error
+    }
+}
+
+/// A robot, its joint limits and the settings: solves any number of targets.
+#[derive(Clone, Copy, Debug)]
+pub struct Solver<'r, R: Robot<N>, const N: usize> {
+    robot: &'r R,
+    limits: JointLimits<R::Scalar, N>,
+    options: Options<R::Scalar>,
+}
+
+impl<'r, T, R, const N: usize> Solver<'r, R, N>
+where
+    T: Real + RealField,
+    R: Robot<N, Scalar = T>,
+{
+    /// The solver of `robot` within `limits` (`[lower, upper]` per joint, e.g. a
+    /// generated robot's `JOINT_LIMITS`, or [`limits::of_model`]).
+    pub fn new(robot: &'r R, limits: JointLimits<T, N>, options: Options<T>) -> Result<Self, Error> {
+        limits::check(&limits)?;
+        options.check()?;
+        Ok(Solver { robot, limits, options })
+    }
+
+    pub fn options(&self) -> &Options<T> {
+        &self.options
+    }
+
+    pub fn limits(&self) -> &JointLimits<T, N> {
+        &self.limits
+    }
+
+    /// Solves for `target` from the initial guess `q0` (projected onto the limits first).
+    pub fn solve(&self, target: &Target<T>, q0: &[T; N]) -> Result<Solution<T, N>, Error> {
+        if !target.is_finite() {
+            return Err(Error::NonFinite { what: "the target" });
+        }
+        if !q0.iter().all(|x| x.is_finite()) {
+            return Err(Error::NonFinite { what: "the initial guess q0" });
+        }
+        if self.options.method == Method::NewtonRaphson && target.dimension() != N {
+            return Err(Error::NotSquare { task: target.dimension(), dof: N });
+        }
+        Ok(match target {
+            Target::Position(p) => self.iterate::<3>(q0, |x| p - x.trans),
+            Target::Pose(t) => self.iterate::<6>(q0, |x| pose_error(t, x)),
+        })
+    }
+
+    /// [`Solver::solve`] from `q0`, then, while not converged, from up to `restarts`
+    /// guesses drawn uniformly within the limits by `rng` (within `[-π, π]` where a
+    /// limit is infinite). Returns the first converged solution, else the one with
+    /// the smallest residual.
+    pub fn solve_with_restarts(
+        &self,
+        target: &Target<T>,
+        q0: &[T; N],
+        restarts: usize,
+        rng: &mut Xorshift64,
+    ) -> Result<Solution<T, N>, Error> {
+        let mut best = self.solve(target, q0)?;
+        let mut iterations = best.iterations;
+        for attempt in 2..=restarts + 1 {
+            if best.converged() {
+                break;
+            }
+            let guess = limits::random_within(rng, &self.limits);
+            let next = self.solve(target, &guess)?;
+            iterations += next.iterations;
+            if next.converged() || next.residual() < best.residual() {
+                best = Solution { attempts: attempt, ..next };
+            }
+        }
+        Ok(Solution { iterations, ..best })
+    }
+
+    /// The iteration on a task of dimension `M` (3: position, 6: pose) with error `error`.
+    fn iterate<const M: usize>(&self, q0: &[T; N], error: impl Fn(&Transform<T>) -> SVector<T, M>) -> Solution<T, N> {
+        let mut q = *q0;
+        limits::clamp(&mut q, &self.limits);
+        let mut e = error(&self.robot.fk(&q));
+        let mut status = Status::MaxIterations;
+        let mut iterations = 0;
+        while !self.within_tolerance(&e) && iterations < self.options.max_iterations {
+            let j = self.robot.jacobian(&q).fixed_rows::<M>(0).into_owned();
+            let Some(dq) = self.step(&j, &e, &q) else {
+                status = Status::Singular;
+                break;
+            };
+            let mut next: [T; N] = core::array::from_fn(|i| q[i] + dq[i]);
+            limits::clamp(&mut next, &self.limits);
+            let moved = (0..N).fold(T::zero(), |m, i| m.max(ComplexField::abs(next[i] - q[i])));
+            q = next;
+            iterations += 1;
+            e = error(&self.robot.fk(&q));
+            if moved <= self.options.min_step {
+                status = Status::Stalled;
+                break;
+            }
+        }
+        if self.within_tolerance(&e) {
+            status = Status::Converged;
+        }
+        let (position_error, orientation_error) = split_norms(&e);
+        Solution { q, position_error, orientation_error, iterations, attempts: 1, status }
+    }
+
+    fn within_tolerance<const M: usize>(&self, e: &SVector<T, M>) -> bool {
+        let (p, o) = split_norms(e);
+        p <= self.options.position_tolerance && o <= self.options.orientation_tolerance
+    }
+
+    /// The step at `q`: Newton–Raphson's, or the damped methods' inside the clamping loop.
+    fn step<const M: usize>(&self, j: &SMatrix<T, M, N>, e: &SVector<T, M>, q: &[T; N]) -> Option<SVector<T, N>> {
+        if self.options.method == Method::NewtonRaphson {
+            // M = N, checked by `solve`
+            let square = SMatrix::<T, N, N>::from_fn(|r, c| j[(r, c)]);
+            let dq = square.try_inverse()? * SVector::<T, N>::from_fn(|r, _| e[r]);
+            return Some(self.scaled(dq));
+        }
+        let gradient = self.objective_gradient::<M>(q);
+        let (mut free, mut fixed, mut rest) = ([true; N], SVector::<T, N>::zeros(), *e);
+        for _ in 0..N {
+            let mut jf = *j;
+            for (c, _) in free.iter().enumerate().filter(|(_, f)| !**f) {
+                jf.column_mut(c).fill(T::zero());
+            }
+            let g = SVector::from_fn(|i, _| if free[i] { gradient[i] } else { T::zero() });
+            let dq = self.scaled(self.damped_step(&jf, &rest, &g)?);
+            let mut crossed = false;
+            for i in 0..N {
+                let [lo, hi] = self.limits[i];
+                let qi = q[i] + dq[i];
+                if free[i] && (qi < lo || qi > hi) {
+                    fixed[i] = qi.clamp(lo, hi) - q[i];
+                    rest -= j.column(i) * fixed[i];
+                    free[i] = false;
+                    crossed = true;
+                }
+            }
+            if !crossed {
+                return Some(fixed + dq);
+            }
+        }
+        Some(fixed)
+    }
+
+    /// The damped step on the free joints' Jacobian `j` for the error `e`, with the
+    /// objective gradient `g` for the null-space method.
+    fn damped_step<const M: usize>(
+        &self,
+        j: &SMatrix<T, M, N>,
+        e: &SVector<T, M>,
+        g: &SVector<T, N>,
+    ) -> Option<SVector<T, N>> {
+        match self.options.method {
+            Method::LevenbergMarquardt { bias } => {
+                let lambda = e.norm_squared() * nalgebra::convert(0.5) + bias;
+                Some(damped_pseudo_inverse(j, ComplexField::sqrt(lambda))? * e)
+            }
+            Method::NullSpace { gain, max_damping, threshold, .. } => {
+                let lambda = manipulability_damping(manipulability(j), threshold, max_damping);
+                let j_pinv = damped_pseudo_inverse(j, lambda)?;
+                Some(null_space_motion(j, &j_pinv, e, g, gain))
+            }
+            Method::NewtonRaphson => None,
+        }
+    }
+
+    /// `∇w` of the null-space method's objective at `q` (zero for the other methods).
+    fn objective_gradient<const M: usize>(&self, q: &[T; N]) -> SVector<T, N> {
+        match self.options.method {
+            Method::NullSpace { objective: Objective::JointLimits, .. } => limits::centering(q, &self.limits).1,
+            Method::NullSpace { objective: Objective::Manipulability, .. } => {
+                manipulability_gradient::<T, R, M, N>(self.robot, q, nalgebra::convert(1e-6))
+            }
+            _ => SVector::zeros(),
+        }
+    }
+
+    /// `dq` scaled down so that `|dq|∞ ≤ max_step`.
+    fn scaled(&self, dq: SVector<T, N>) -> SVector<T, N> {
+        let largest = max_abs(&dq);
+        if largest > self.options.max_step {
+            dq * (self.options.max_step / largest)
+        } else {
+            dq
+        }
+    }
+}
+
+/// `(|e_p|, |e_o|)` of a task error: rows 0–2 position, rows 3.. orientation.
+fn split_norms<T: RealField + Copy, const M: usize>(e: &SVector<T, M>) -> (T, T) {
+    let p = e.rows(0, 3.min(M)).norm();
+    let o = if M > 3 { e.rows(3, M - 3).norm() } else { T::zero() };
+    (p, o)
+}
