@@ -1,0 +1,158 @@
+//! Numerical IK on the generated Panda (7 DoF, redundant) and UR5 (6 DoF):
+//! targets are the FK of seeded random joint vectors within the limits; every
+//! solution is checked independently (FK residuals, joint limits).
+
+use articulate::robots::{models, Panda, Ur5};
+use articulate::runtime::ik::limits::{self, JointLimits};
+use articulate::runtime::ik::numerical::{Method, Objective, Options, Solver, Status};
+use articulate::runtime::ik::random::Xorshift64;
+use articulate::runtime::ik::redundancy::{damped_pseudo_inverse, null_space_motion, task_priority};
+use articulate::runtime::ik::task::{residuals, Target};
+use articulate::runtime::ik::Error;
+use articulate::runtime::nalgebra::{SMatrix, SVector, Vector3};
+use articulate::runtime::{GenericRobot, Robot};
+use std::f64::consts::PI;
+
+/// Panda's "ready" pose (Franka's home).
+const PANDA_HOME: [f64; 7] = [0.0, -PI / 4.0, 0.0, -3.0 * PI / 4.0, 0.0, PI / 2.0, PI / 4.0];
+/// UR5 elbow up, wrist down.
+const UR5_HOME: [f64; 6] = [0.0, -PI / 2.0, PI / 2.0, -PI / 2.0, -PI / 2.0, 0.0];
+/// Restarts allowed after the solve from home.
+const RESTARTS: usize = 20;
+
+/// Solves `count` targets (pose, or position only) from `home` with restarts,
+/// checks every solution, and returns the success rate.
+fn success_rate<const N: usize, R: Robot<N, Scalar = f64>>(
+    robot: &R,
+    limits: JointLimits<f64, N>,
+    home: &[f64; N],
+    count: usize,
+    position_only: bool,
+) -> f64 {
+    let solver = Solver::new(robot, limits, Options::default()).unwrap();
+    let (mut targets, mut restarts) = (Xorshift64::new(42), Xorshift64::new(7));
+    let mut converged = 0;
+    for _ in 0..count {
+        let x = robot.fk(&limits::random_within(&mut targets, &limits));
+        let target = if position_only { Target::Position(x.trans) } else { Target::Pose(x) };
+        let s = solver.solve_with_restarts(&target, home, RESTARTS, &mut restarts).unwrap();
+        assert!(limits::contains(&s.q, &limits), "solution outside the limits: {:?}", s.q);
+        let (dp, dr) = residuals(&target, &robot.fk(&s.q));
+        assert_eq!((dp, dr), (s.position_error, s.orientation_error));
+        if s.converged() {
+            assert!(dp <= 1e-6 && dr <= 1e-6, "converged at {dp:e} m, {dr:e} rad");
+            converged += 1;
+        }
+    }
+    converged as f64 / count as f64
+}
+
+#[test]
+fn panda_and_ur5_pose_targets_from_home_with_restarts() {
+    // 200 targets each keeps the dev-profile test short; `cargo bench --bench ik` measures 1000
+    let panda = success_rate(&Panda, Panda::JOINT_LIMITS, &PANDA_HOME, 200, false);
+    let ur5 = success_rate(&Ur5, Ur5::JOINT_LIMITS, &UR5_HOME, 200, false);
+    assert!(panda >= 0.995 && ur5 >= 0.995, "success: Panda {panda}, UR5 {ur5}");
+}
+
+#[test]
+fn position_only_targets() {
+    let rate = success_rate(&Panda, Panda::JOINT_LIMITS, &PANDA_HOME, 100, true);
+    assert!(rate >= 0.995, "success {rate}");
+}
+
+#[test]
+fn every_method_reaches_a_nearby_target_within_the_limits() {
+    let target = Target::Pose(Ur5::fk(&[0.3, -1.2, 1.3, -1.8, -1.2, 0.4]));
+    let methods = [
+        Method::NewtonRaphson,
+        Method::levenberg_marquardt(),
+        Method::null_space(Objective::JointLimits),
+        Method::null_space(Objective::Manipulability),
+    ];
+    for method in methods {
+        let solver = Solver::new(&Ur5, Ur5::JOINT_LIMITS, Options { method, ..Options::default() }).unwrap();
+        let s = solver.solve(&target, &UR5_HOME).unwrap();
+        assert!(s.converged(), "{method:?}: {s:?}");
+        assert!(s.iterations < 30, "{method:?}: {} iterations", s.iterations);
+    }
+}
+
+#[test]
+fn the_generic_engine_solves_the_same_targets() {
+    let panda = GenericRobot::<7>::new(models::panda()).unwrap();
+    let limits = limits::of_model::<7>(panda.model()).unwrap();
+    assert_eq!(limits, Panda::JOINT_LIMITS);
+    let target = Target::Pose(Panda::fk(&[0.4, -0.2, 0.3, -2.0, 0.1, 1.8, 0.2]));
+    let s = Solver::new(&panda, limits, Options::default()).unwrap().solve(&target, &PANDA_HOME).unwrap();
+    let g = Solver::new(&Panda, limits, Options::default()).unwrap().solve(&target, &PANDA_HOME).unwrap();
+    assert!(s.converged() && g.converged());
+    assert_eq!(s.iterations, g.iterations);
+}
+
+#[test]
+fn bad_arguments_are_errors() {
+    let solver = Solver::new(&Panda, Panda::JOINT_LIMITS, Options::default()).unwrap();
+    let nan = Target::Position(Vector3::new(0.3, f64::NAN, 0.5));
+    assert_eq!(solver.solve(&nan, &PANDA_HOME), Err(Error::NonFinite { what: "the target" }));
+    let target = Target::Position(Vector3::new(0.3, 0.1, 0.5));
+    let mut q0 = PANDA_HOME;
+    q0[2] = f64::INFINITY;
+    assert_eq!(solver.solve(&target, &q0), Err(Error::NonFinite { what: "the initial guess q0" }));
+    let mut inverted = Panda::JOINT_LIMITS;
+    inverted[3] = [1.0, -1.0];
+    assert_eq!(Solver::new(&Panda, inverted, Options::default()).err(), Some(Error::BadLimits { joint: 3 }));
+    let newton = Options { method: Method::NewtonRaphson, ..Options::default() };
+    let e = Solver::new(&Panda, Panda::JOINT_LIMITS, newton).unwrap().solve(&target, &PANDA_HOME).unwrap_err();
+    assert_eq!(e, Error::NotSquare { task: 3, dof: 7 });
+    assert!(e.to_string().contains("square Jacobian"), "{e}");
+    let bad = Options { position_tolerance: 0.0, ..Options::default() };
+    assert!(matches!(Solver::new(&Panda, Panda::JOINT_LIMITS, bad), Err(Error::BadOption { .. })));
+}
+
+#[test]
+fn an_unreachable_target_is_reported_not_converged() {
+    let far = Target::Position(Vector3::new(3.0, 0.0, 0.5));
+    let s = Solver::new(&Panda, Panda::JOINT_LIMITS, Options::default()).unwrap().solve(&far, &PANDA_HOME).unwrap();
+    assert!(!s.converged() && matches!(s.status, Status::Stalled | Status::MaxIterations), "{s:?}");
+    assert!(s.position_error > 1.5 && limits::contains(&s.q, &Panda::JOINT_LIMITS));
+}
+
+#[test]
+fn null_space_motion_moves_away_from_the_limits_without_moving_the_tip() {
+    // task: the tip position (4-dimensional null space on the Panda)
+    // near the limits of joints 4 and 6 (upper −0.0698 and lower −0.0175)
+    let mut q = [0.2, 0.3, -0.1, -0.1, 0.2, 0.01, 0.4];
+    let start = Panda::fk(&q);
+    let (w0, _) = limits::centering(&q, &Panda::JOINT_LIMITS);
+    let dt = 0.01;
+    for _ in 0..100 {
+        let j: SMatrix<f64, 3, 7> = Panda::jacobian(&q).fixed_rows::<3>(0).into_owned();
+        let j_pinv = damped_pseudo_inverse(&j, 0.0).unwrap();
+        let (_, gradient) = limits::centering(&q, &Panda::JOINT_LIMITS);
+        let qd = null_space_motion(&j, &j_pinv, &Vector3::zeros(), &gradient, 50.0);
+        assert!((j * qd).norm() < 1e-12 * qd.norm().max(1.0));
+        q = core::array::from_fn(|i| q[i] + qd[i] * dt);
+    }
+    let (w1, _) = limits::centering(&q, &Panda::JOINT_LIMITS);
+    let end = Panda::fk(&q);
+    assert!(w1 > w0 + 0.5 * w0.abs(), "objective {w0} -> {w1}");
+    // explicit Euler: the tip drifts by O(dt²) per step only (seen: 4.2e-4 m in all)
+    assert!((end.trans - start.trans).norm() < 1e-3, "tip moved {}", (end.trans - start.trans).norm());
+    assert!(q[3] < -0.2 && q[5] > 0.1, "joints 4 and 6 left their limits: {q:?}");
+}
+
+#[test]
+fn task_priority_on_the_panda_position_first_orientation_second() {
+    let q = [0.3, -0.4, 0.2, -2.1, 0.3, 1.7, 0.6];
+    let j = Panda::jacobian(&q);
+    let j1: SMatrix<f64, 3, 7> = j.fixed_rows::<3>(0).into_owned();
+    // secondary: the whole twist, which cannot be met together with a different primary
+    let (xd1, xd2) = (Vector3::new(0.05, -0.02, 0.03), SVector::<f64, 6>::new(0.0, 0.0, 0.0, 0.1, -0.2, 0.05));
+    let qd = task_priority(&j1, &xd1, &j, &xd2, 1e-4).unwrap();
+    assert!((j1 * qd - xd1).norm() < 1e-12);
+    // least squares in the primary's null space: the residual is orthogonal to J₂ P₁
+    let p1 = SMatrix::<f64, 7, 7>::identity() - damped_pseudo_inverse(&j1, 0.0).unwrap() * j1;
+    let normal = (j * p1).transpose() * (j * qd - xd2);
+    assert!(normal.norm() < 1e-6, "normal equations {:e}", normal.norm());
+}
