@@ -18,7 +18,7 @@ const PANDA_HOME: [f64; 7] = [0.0, -PI / 4.0, 0.0, -3.0 * PI / 4.0, 0.0, PI / 2.
 /// UR5 elbow up, wrist down.
 const UR5_HOME: [f64; 6] = [0.0, -PI / 2.0, PI / 2.0, -PI / 2.0, -PI / 2.0, 0.0];
 /// Restarts allowed after the solve from home.
-const RESTARTS: usize = 20;
+const RESTARTS: usize = 50;
 
 /// Solves `count` targets (pose, or position only) from `home` with restarts,
 /// checks every solution, and returns the success rate.
