@@ -6,7 +6,6 @@ use articulate::runtime::ik::numerical::{Method, Objective, Options, Solver};
 use articulate::runtime::ik::random::Xorshift64;
 use articulate::runtime::ik::task::Target;
 use articulate::runtime::nalgebra::Vector3;
-use articulate::runtime::Robot;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 

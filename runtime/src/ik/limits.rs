@@ -11,7 +11,7 @@ pub type JointLimits<T, const N: usize> = [[T; 2]; N];
 
 /// `Ok` when every joint has `lower ≤ upper` (infinite bounds allowed, NaN not).
 pub fn check<T: RealField + Copy, const N: usize>(limits: &JointLimits<T, N>) -> Result<(), Error> {
-    match limits.iter().position(|[lo, hi]| !(lo <= hi)) {
+    match limits.iter().position(|[lo, hi]| lo.partial_cmp(hi).is_none_or(|o| o.is_gt())) {
         Some(joint) => Err(Error::BadLimits { joint }),
         None => Ok(()),
     }

@@ -130,7 +130,7 @@ impl<T: RealField + Copy> Options<T> {
         if !positive(self.position_tolerance) || !positive(self.orientation_tolerance) {
             return bad("tolerances must be positive and finite");
         }
-        if !positive(self.max_step) || !(self.min_step >= T::zero() && self.min_step < self.max_step) {
+        if !(positive(self.max_step) && self.min_step >= T::zero() && self.min_step < self.max_step) {
             return bad("need 0 < max_step (finite) and 0 <= min_step < max_step");
         }
         match self.method {
