@@ -49,9 +49,9 @@ fn success_rate<const N: usize, R: Robot<N, Scalar = f64>>(
 
 #[test]
 fn panda_and_ur5_pose_targets_from_home_with_restarts() {
-    // 200 targets each keeps the dev-profile test short; `cargo bench --bench ik` measures 1000
-    let panda = success_rate(&Panda, Panda::JOINT_LIMITS, &PANDA_HOME, 200, false);
-    let ur5 = success_rate(&Ur5, Ur5::JOINT_LIMITS, &UR5_HOME, 200, false);
+    // 500 targets each keeps the dev-profile test at seconds; `cargo bench --bench ik` measures 1000
+    let panda = success_rate(&Panda, Panda::JOINT_LIMITS, &PANDA_HOME, 500, false);
+    let ur5 = success_rate(&Ur5, Ur5::JOINT_LIMITS, &UR5_HOME, 500, false);
     assert!(panda >= 0.995 && ur5 >= 0.995, "success: Panda {panda}, UR5 {ur5}");
 }
 

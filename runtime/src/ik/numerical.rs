@@ -8,8 +8,12 @@
 //! - [`Method::LevenbergMarquardt`] (the default): damped least squares
 //!   `Δq = Jᵀ (J Jᵀ + λ I)⁻¹ e` with Sugihara's adaptive damping `λ = ½|e|² + λ̄`
 //!   (T. Sugihara, "Solvability-unconcerned inverse kinematics by the
-//!   Levenberg–Marquardt method", IEEE T-RO 2011): strongly damped far from the
-//!   target, nearly Gauss–Newton close to it; any DoF, any rank.
+//!   Levenberg–Marquardt method", IEEE T-RO 2011), the floor `λ̄` scaled by
+//!   `min(1, |e|)`: `λ = ½|e|² + λ̄ min(1, |e|)`. Strongly damped far from the
+//!   target, Gauss–Newton (quadratic convergence) close to it, also at targets
+//!   near a singularity, where a fixed floor converges only linearly (on the UR5,
+//!   the fixed floor left 9 of 1000 random targets at 1e-6..5e-5 after 100
+//!   iterations even with 50 restarts; the scaled floor leaves none). Any DoF, any rank.
 //! - [`Method::NullSpace`]: `Δq = J⁺ e + (I − J⁺ J) k ∇w` with the damped
 //!   pseudoinverse `J⁺ = Jᵀ (J Jᵀ + λ² I)⁻¹` and Nakamura–Hanafusa's
 //!   manipulability-dependent damping `λ = λ₀ (1 − w/w₀)` for `w = √det(J Jᵀ) < w₀`
@@ -66,7 +70,7 @@ pub enum Objective {
 pub enum Method<T> {
     /// `Δq = J⁻¹ e`; the task dimension must equal the DoF.
     NewtonRaphson,
-    /// `Δq = Jᵀ (J Jᵀ + λ I)⁻¹ e`, `λ = ½|e|² + bias` (`bias > 0`).
+    /// `Δq = Jᵀ (J Jᵀ + λ I)⁻¹ e`, `λ = ½|e|² + bias · min(1, |e|)` (`bias > 0`).
     LevenbergMarquardt { bias: T },
     /// `Δq = J⁺ e + (I − J⁺ J) gain ∇w`, `J⁺` damped by `λ = max_damping (1 − w/threshold)`
     /// below the manipulability `threshold`.
@@ -74,11 +78,10 @@ pub enum Method<T> {
 }
 
 impl<T: RealField + Copy> Method<T> {
-    /// Levenberg–Marquardt with `λ̄ = 1e-4` (Sugihara suggests 1e-3 for errors in m and
-    /// rad; 1e-4 converges more often on the Panda and the UR5: 85.7% and 76.9% of random
-    /// pose targets from home in 1000 iterations, against 84.7% and 74.8%).
+    /// Levenberg–Marquardt with `λ̄ = 1e-3`, Sugihara's value for errors in m and rad
+    /// (1e-4 and 1e-2 gave the same success rates within 0.6 % on the Panda and the UR5).
     pub fn levenberg_marquardt() -> Self {
-        Method::LevenbergMarquardt { bias: nalgebra::convert(1e-4) }
+        Method::LevenbergMarquardt { bias: nalgebra::convert(1e-3) }
     }
 
     /// The null-space method for `objective` with gain 1, `λ₀ = 0.05`, `w₀ = 1e-3`.
@@ -105,8 +108,11 @@ pub struct Options<T> {
     pub max_iterations: usize,
     /// The largest change of any joint in one step [0.5 rad or m]; larger steps are scaled down.
     pub max_step: T,
-    /// Stalled when no joint moves more than this in a step [1e-12 rad or m].
+    /// Stalled when no joint moves more than this in a step [1e-12 rad or m] ...
     pub min_step: T,
+    /// ... or when `|e|` has not halved over this many steps [20]: a local minimum,
+    /// better left for a restart than iterated to `max_iterations`.
+    pub stall_window: usize,
 }
 
 impl<T: RealField + Copy> Default for Options<T> {
@@ -118,6 +124,7 @@ impl<T: RealField + Copy> Default for Options<T> {
             max_iterations: 100,
             max_step: nalgebra::convert(0.5),
             min_step: nalgebra::convert(1e-12),
+            stall_window: 20,
         }
     }
 }
@@ -132,6 +139,9 @@ impl<T: RealField + Copy> Options<T> {
         }
         if !(positive(self.max_step) && self.min_step >= T::zero() && self.min_step < self.max_step) {
             return bad("need 0 < max_step (finite) and 0 <= min_step < max_step");
+        }
+        if self.stall_window == 0 {
+            return bad("stall_window must be at least 1");
         }
         match self.method {
             Method::LevenbergMarquardt { bias } if !positive(bias) => bad("the Levenberg-Marquardt bias must be > 0"),
@@ -152,8 +162,9 @@ pub enum Status {
     Converged,
     /// `max_iterations` steps without converging.
     MaxIterations,
-    /// A step moved no joint more than `min_step` (a local minimum of the error, or
-    /// the limits block every useful direction).
+    /// A step moved no joint more than `min_step`, or `|e|` did not halve in
+    /// `stall_window` steps (a local minimum of the error, or the limits block every
+    /// useful direction).
     Stalled,
     /// Newton–Raphson met a singular Jacobian (the damped methods never do).
     Singular,
@@ -266,6 +277,7 @@ where
         let mut e = error(&self.robot.fk(&q));
         let mut status = Status::MaxIterations;
         let mut iterations = 0;
+        let mut checkpoint = e.norm();
         while !self.within_tolerance(&e) && iterations < self.options.max_iterations {
             let j = self.robot.jacobian(&q).fixed_rows::<M>(0).into_owned();
             let Some(dq) = self.step(&j, &e, &q) else {
@@ -278,6 +290,14 @@ where
             q = next;
             iterations += 1;
             e = error(&self.robot.fk(&q));
+            if iterations % self.options.stall_window == 0 {
+                let progress = e.norm() <= checkpoint * nalgebra::convert(0.5);
+                checkpoint = e.norm();
+                if !progress && !self.within_tolerance(&e) {
+                    status = Status::Stalled;
+                    break;
+                }
+            }
             if moved <= self.options.min_step {
                 status = Status::Stalled;
                 break;
@@ -340,7 +360,7 @@ where
     ) -> Option<SVector<T, N>> {
         match self.options.method {
             Method::LevenbergMarquardt { bias } => {
-                let lambda = e.norm_squared() * nalgebra::convert(0.5) + bias;
+                let lambda = e.norm_squared() * nalgebra::convert(0.5) + bias * e.norm().min(T::one());
                 Some(damped_pseudo_inverse(j, ComplexField::sqrt(lambda))? * e)
             }
             Method::NullSpace { gain, max_damping, threshold, .. } => {
