@@ -3,7 +3,9 @@
 //! (default `target/plots/ik_convergence.svg`).
 //!
 //! The solver is deterministic, so the residual after `k` iterations is that of
-//! a solve capped at `max_iterations = k`.
+//! a solve capped at `max_iterations = k`; a line ends where its solve stopped
+//! (converged, or stalled: `|e|` not halved in 20 steps). The UR5 has no null
+//! space (6 DoF, 6 task rows), so the two null-space objectives draw the same lines.
 
 use articulate::robots::Ur5;
 use articulate::runtime::ik::limits;
@@ -17,7 +19,7 @@ use std::path::PathBuf;
 const ITERATIONS: usize = 40;
 const TARGETS: usize = 3;
 /// The plotted floor: residuals below it (exact zeros included) are drawn on it.
-const FLOOR: f64 = 1e-16;
+const FLOOR: f64 = 1e-14;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let out = std::env::args().nth(1).map_or_else(|| PathBuf::from("target/plots/ik_convergence.svg"), PathBuf::from);
@@ -26,10 +28,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let home = [0.0, -PI / 2.0, PI / 2.0, -PI / 2.0, -PI / 2.0, 0.0];
     let methods = [
-        ("Newton-Raphson", Method::NewtonRaphson, RED),
-        ("Levenberg-Marquardt", Method::levenberg_marquardt(), BLUE),
-        ("null space, joint limits", Method::null_space(Objective::JointLimits), GREEN),
-        ("null space, manipulability", Method::null_space(Objective::Manipulability), MAGENTA),
+        ("Newton-Raphson", Method::NewtonRaphson, RED, 2),
+        ("Levenberg-Marquardt", Method::levenberg_marquardt(), BLUE, 2),
+        ("null space, joint limits", Method::null_space(Objective::JointLimits), GREEN, 5),
+        ("null space, manipulability", Method::null_space(Objective::Manipulability), MAGENTA, 2),
     ];
     let mut rng = Xorshift64::new(42);
     let targets: Vec<Target<f64>> =
@@ -41,18 +43,27 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .caption("UR5 numerical IK: residual |e_p| + |e_o| per iteration (3 random pose targets)", ("sans-serif", 20))
         .margin(15)
         .x_label_area_size(40)
-        .y_label_area_size(60)
+        .y_label_area_size(70)
         .build_cartesian_2d(0..ITERATIONS, (FLOOR..10.0).log_scale())?;
-    chart.configure_mesh().x_desc("iteration").y_desc("residual (m + rad)").draw()?;
-    for (name, method, color) in methods {
+    chart
+        .configure_mesh()
+        .x_desc("iteration")
+        .y_desc("residual (m + rad)")
+        .y_label_formatter(&|y| format!("{y:.0e}"))
+        .draw()?;
+    for (name, method, color, width) in methods {
         for (t, target) in targets.iter().enumerate() {
-            let residual = |k: usize| -> Result<f64, Box<dyn std::error::Error>> {
+            // a series ends where its solve stopped (converged or stalled)
+            let mut points = Vec::new();
+            for k in 0..=ITERATIONS {
                 let options = Options { method, max_iterations: k, ..Options::default() };
                 let s = Solver::new(&Ur5, Ur5::JOINT_LIMITS, options)?.solve(target, &home)?;
-                Ok((s.position_error + s.orientation_error).max(FLOOR))
-            };
-            let points = (0..=ITERATIONS).map(|k| residual(k).map(|r| (k, r))).collect::<Result<Vec<_>, _>>()?;
-            let series = chart.draw_series(LineSeries::new(points, color.stroke_width(2)))?;
+                if s.iterations < k {
+                    break;
+                }
+                points.push((k, (s.position_error + s.orientation_error).max(FLOOR)));
+            }
+            let series = chart.draw_series(LineSeries::new(points, color.stroke_width(width)))?;
             if t == 0 {
                 series.label(name).legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], color));
             }
