@@ -2,9 +2,12 @@
 //! generic (interpreted) kinematics and dynamics engine.
 #![cfg_attr(not(feature = "std"), no_std)]
 
+pub mod control;
 mod robot;
 pub mod scalar;
+pub mod sim;
 pub mod spatial;
+pub mod trajectory;
 mod trig;
 
 #[cfg(feature = "std")]

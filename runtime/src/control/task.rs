@@ -1,0 +1,304 @@
+//! Task-space controllers on the tip's pose, `[linear; angular]` in the base
+//! frame: the pose error, the operational-space dynamics (Khatib) and the
+//! controllers built on them.
+
+use super::error::{check_each, check_value, Error, Rule};
+use super::{array, ImpedanceGains, JointState, TaskGains};
+use crate::spatial::Transform;
+use crate::{Real, Robot};
+use nalgebra::{Matrix6, RealField, Rotation3, SMatrix, SVector, UnitQuaternion, Vector6};
+
+/// The pose error `[p_d − p; log(R_d Rᵀ)]` of `actual` from `desired`, in the
+/// base frame: the position difference and the rotation vector (SO(3) log,
+/// angle in `[0, π]`) that turns `actual` into `desired`.
+pub fn pose_error<T: Real + RealField>(desired: &Transform<T>, actual: &Transform<T>) -> Vector6<T> {
+    let turn = Rotation3::from_matrix_unchecked(desired.rot * actual.rot.transpose());
+    let log = UnitQuaternion::from_rotation_matrix(&turn).scaled_axis();
+    let p = desired.trans - actual.trans;
+    Vector6::new(p.x, p.y, p.z, log.x, log.y, log.z)
+}
+
+/// A desired tip motion at one instant: pose `x_d`, twist `ẋ_d` and its rate
+/// `ẍ_d` (`[linear; angular]`, base frame).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TaskReference<T: Real + RealField> {
+    pub pose: Transform<T>,
+    pub velocity: Vector6<T>,
+    pub acceleration: Vector6<T>,
+}
+
+impl<T: Real + RealField> TaskReference<T> {
+    /// Hold `pose`: `ẋ_d = ẍ_d = 0`.
+    pub fn set_point(pose: Transform<T>) -> Self {
+        TaskReference { pose, velocity: Vector6::zeros(), acceleration: Vector6::zeros() }
+    }
+}
+
+/// Damped inversion of a symmetric positive semi-definite 6×6 matrix `A`
+/// (`Λ⁻¹ = J M⁻¹ Jᵀ`, or `J Jᵀ`) near singularities. With `A = Σ σᵢ vᵢ vᵢᵀ`,
+/// `A⁺ = Σ σᵢ / (σᵢ² + λᵢ²) vᵢ vᵢᵀ`, where `λᵢ² = λ_max² (1 − (σᵢ/ε)²)` for
+/// `σᵢ < ε` and 0 otherwise: the exact inverse away from singularities,
+/// damped continuously below the threshold `ε`, and 0 along directions the
+/// robot cannot move in (so `N < 6` joints are fine).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Damping<T: RealField + Copy> {
+    threshold: T,
+    max: T,
+}
+
+impl<T: RealField + Copy> Damping<T> {
+    /// Threshold `ε` (> 0) and largest damping `λ_max` (≥ 0), in the units of `A`'s eigenvalues.
+    pub fn new(threshold: T, max: T) -> Result<Self, Error> {
+        check_value("threshold", None, threshold, Rule::Positive)?;
+        check_value("max", None, max, Rule::NonNegative)?;
+        Ok(Damping { threshold, max })
+    }
+
+    /// `A⁺` as above, for `A` symmetrised first.
+    pub fn inverse(&self, a: &Matrix6<T>) -> Matrix6<T> {
+        let half: T = nalgebra::convert(0.5);
+        let eigen = ((a + a.transpose()) * half).symmetric_eigen();
+        let inverse = eigen.eigenvalues.map(|s| {
+            let s = s.max(T::zero());
+            let ratio = s / self.threshold;
+            let lambda2 = if ratio < T::one() { self.max * self.max * (T::one() - ratio * ratio) } else { T::zero() };
+            let denominator = s * s + lambda2;
+            if denominator > T::zero() {
+                s / denominator
+            } else {
+                T::zero()
+            }
+        });
+        let v = &eigen.eigenvectors;
+        v * Matrix6::from_diagonal(&inverse) * v.transpose()
+    }
+}
+
+impl<T: RealField + Copy> Default for Damping<T> {
+    /// `ε = 10⁻²`, `λ_max = 10⁻²`.
+    fn default() -> Self {
+        Damping { threshold: nalgebra::convert(1e-2), max: nalgebra::convert(1e-2) }
+    }
+}
+
+/// The tip's operational-space dynamics at a state (Khatib 1987):
+/// `Λ ẍ + μ + p = F` for joint torques `τ = Jᵀ F`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TaskDynamics<T: RealField + Copy, const N: usize> {
+    /// The tip Jacobian `J`.
+    pub jacobian: SMatrix<T, 6, N>,
+    /// `J̇ q̇`.
+    pub jacobian_dot_times_qd: Vector6<T>,
+    /// The task-space inertia `Λ = (J M⁻¹ Jᵀ)⁻¹`, inverted by [`Damping`].
+    pub inertia: Matrix6<T>,
+    /// The dynamically consistent generalised inverse `J̄ = M⁻¹ Jᵀ Λ`.
+    pub jacobian_bar: SMatrix<T, N, 6>,
+    /// Coriolis and centrifugal forces `μ = J̄ᵀ C q̇ − Λ J̇ q̇`.
+    pub coriolis: Vector6<T>,
+    /// Gravity forces `p = J̄ᵀ g`.
+    pub gravity: Vector6<T>,
+    /// The null-space projector of torques `N = I − Jᵀ J̄ᵀ`: `N τ₀` causes no
+    /// tip acceleration (`J M⁻¹ N = 0` where `Λ` is not damped).
+    pub null_space: SMatrix<T, N, N>,
+}
+
+impl<T: Real + RealField, const N: usize> TaskDynamics<T, N> {
+    /// The dynamics of `robot`'s tip at `state`; an error for a non-finite
+    /// joint position or a mass matrix that is not positive definite.
+    pub fn new<R: Robot<N, Scalar = T>>(
+        robot: &R,
+        state: &JointState<T, N>,
+        damping: &Damping<T>,
+    ) -> Result<Self, Error> {
+        check_each("q", state.q.as_slice(), Rule::Finite)?;
+        let (q, qd) = (array(&state.q), array(&state.qd));
+        let jacobian = robot.jacobian(q);
+        let m_inv_jt = robot.mass_matrix(q).cholesky().ok_or(Error::SingularMassMatrix)?.solve(&jacobian.transpose());
+        let inertia = damping.inverse(&(jacobian * m_inv_jt));
+        let jacobian_bar = m_inv_jt * inertia;
+        let jacobian_dot_times_qd = robot.jacobian_dot_times_qd(q, qd);
+        let g = robot.gravity(q);
+        let coriolis_torque = robot.rnea(q, qd, &[T::zero(); N]) - g;
+        Ok(TaskDynamics {
+            jacobian,
+            jacobian_dot_times_qd,
+            inertia,
+            jacobian_bar,
+            coriolis: jacobian_bar.tr_mul(&coriolis_torque) - inertia * jacobian_dot_times_qd,
+            gravity: jacobian_bar.tr_mul(&g),
+            null_space: SMatrix::identity() - jacobian.tr_mul(&jacobian_bar.transpose()),
+        })
+    }
+
+    /// `τ = Jᵀ (Λ a + μ + p) + N τ₀`: the torque that gives the tip the
+    /// acceleration `a` (where `Λ` is not damped), plus `τ₀` projected into the null space.
+    pub fn torque(&self, acceleration: &Vector6<T>, null_torque: &SVector<T, N>) -> SVector<T, N> {
+        let force = self.inertia * acceleration + self.coriolis + self.gravity;
+        self.jacobian.tr_mul(&force) + self.null_space * null_torque
+    }
+}
+
+/// The tip's pose error `e = x_d − x` and twist error `ė = ẋ_d − J q̇`.
+fn task_errors<T: Real + RealField, const N: usize, R: Robot<N, Scalar = T>>(
+    robot: &R,
+    jacobian: &SMatrix<T, 6, N>,
+    state: &JointState<T, N>,
+    reference: &TaskReference<T>,
+) -> (Vector6<T>, Vector6<T>) {
+    let e = pose_error(&reference.pose, &robot.fk(array(&state.q)));
+    (e, reference.velocity - jacobian * state.qd)
+}
+
+/// Operational-space control (Khatib): `τ = Jᵀ (Λ a + μ + p) + N τ₀` with
+/// `a = ẍ_d + K_d ė + K_p e`; the pose error obeys `ë + K_d ė + K_p e = 0`
+/// away from singularities, whatever the null-space torque `τ₀`.
+///
+/// ```
+/// use articulate_runtime::control::{Damping, JointState, OperationalSpace, TaskGains, TaskReference};
+/// use articulate_runtime::{nalgebra::SVector, spatial::Transform, Robot};
+/// # let model = articulate_runtime::model::dh::load_str(include_str!("../../../robots/descriptions/puma560.toml")).unwrap();
+/// # let puma = articulate_runtime::GenericRobot::<6>::new(model).unwrap();
+/// let control = OperationalSpace::new(TaskGains::from_natural_frequency(20.0, 1.0)?, Damping::default());
+/// let state = JointState::at_rest([0.0, 0.8, -0.6, 0.0, 0.5, 0.0]);
+/// let pose = puma.fk(&[0.0, 0.8, -0.6, 0.0, 0.5, 0.0]);
+/// let goal = TaskReference::set_point(Transform::new(pose.rot, pose.trans + pose.rot.column(2) * 0.01));
+/// let tau = control.torque(&puma, &state, &goal, &SVector::zeros())?;
+/// assert!(tau.iter().all(|t| t.is_finite()));
+/// # Ok::<(), articulate_runtime::control::Error>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OperationalSpace<T: RealField + Copy> {
+    pub gains: TaskGains<T>,
+    pub damping: Damping<T>,
+}
+
+impl<T: Real + RealField> OperationalSpace<T> {
+    pub fn new(gains: TaskGains<T>, damping: Damping<T>) -> Self {
+        OperationalSpace { gains, damping }
+    }
+
+    /// `τ = Jᵀ (Λ (ẍ_d + K_d ė + K_p e) + μ + p) + N τ₀`.
+    pub fn torque<const N: usize, R: Robot<N, Scalar = T>>(
+        &self,
+        robot: &R,
+        state: &JointState<T, N>,
+        reference: &TaskReference<T>,
+        null_torque: &SVector<T, N>,
+    ) -> Result<SVector<T, N>, Error> {
+        let dynamics = TaskDynamics::new(robot, state, &self.damping)?;
+        let (e, ed) = task_errors(robot, &dynamics.jacobian, state, reference);
+        Ok(dynamics.torque(&(reference.acceleration + self.gains.apply(&e, &ed)), null_torque))
+    }
+}
+
+/// Jacobian-transpose control: `τ = Jᵀ (K_p e + K_d ė) + g(q) + N τ₀`, a
+/// spring-damper at the tip (regulation: `e → 0` for constant `x_d`); the
+/// null-space torque `τ₀` causes no tip acceleration.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JacobianTranspose<T: RealField + Copy> {
+    pub gains: TaskGains<T>,
+    /// For the projector `N` (which needs `Λ`).
+    pub damping: Damping<T>,
+}
+
+impl<T: Real + RealField> JacobianTranspose<T> {
+    pub fn new(gains: TaskGains<T>, damping: Damping<T>) -> Self {
+        JacobianTranspose { gains, damping }
+    }
+
+    /// `τ = Jᵀ (K_p e + K_d ė) + g(q) + N τ₀`.
+    pub fn torque<const N: usize, R: Robot<N, Scalar = T>>(
+        &self,
+        robot: &R,
+        state: &JointState<T, N>,
+        reference: &TaskReference<T>,
+        null_torque: &SVector<T, N>,
+    ) -> Result<SVector<T, N>, Error> {
+        let dynamics = TaskDynamics::new(robot, state, &self.damping)?;
+        let (e, ed) = task_errors(robot, &dynamics.jacobian, state, reference);
+        let spring = dynamics.jacobian.tr_mul(&self.gains.apply(&e, &ed));
+        Ok(spring + robot.gravity(array(&state.q)) + dynamics.null_space * null_torque)
+    }
+}
+
+/// Jacobian-pseudoinverse (resolved-acceleration) control:
+/// `q̈ = J⁺ (ẍ_d + K_d ė + K_p e − J̇ q̇)`, `τ = M q̈ + C q̇ + g + N τ₀` (by RNEA),
+/// with `J⁺ = Jᵀ (J Jᵀ)⁺` inverted by [`Damping`]. Where `J` has full row
+/// rank the error obeys `ë + K_d ė + K_p e = 0`, as under
+/// [`OperationalSpace`]; `q̈` is the least-norm joint acceleration rather
+/// than the least-kinetic-energy one.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JacobianPseudoinverse<T: RealField + Copy> {
+    pub gains: TaskGains<T>,
+    pub damping: Damping<T>,
+}
+
+impl<T: Real + RealField> JacobianPseudoinverse<T> {
+    pub fn new(gains: TaskGains<T>, damping: Damping<T>) -> Self {
+        JacobianPseudoinverse { gains, damping }
+    }
+
+    /// `τ = rnea(q, q̇, J⁺ (ẍ_d + K_d ė + K_p e − J̇ q̇)) + N τ₀`.
+    pub fn torque<const N: usize, R: Robot<N, Scalar = T>>(
+        &self,
+        robot: &R,
+        state: &JointState<T, N>,
+        reference: &TaskReference<T>,
+        null_torque: &SVector<T, N>,
+    ) -> Result<SVector<T, N>, Error> {
+        let dynamics = TaskDynamics::new(robot, state, &self.damping)?;
+        let j = &dynamics.jacobian;
+        let (e, ed) = task_errors(robot, j, state, reference);
+        let a = reference.acceleration + self.gains.apply(&e, &ed) - dynamics.jacobian_dot_times_qd;
+        let qdd = j.tr_mul(&(self.damping.inverse(&(j * j.transpose())) * a));
+        let tau = robot.rnea(array(&state.q), array(&state.qd), array(&qdd));
+        Ok(tau + dynamics.null_space * null_torque)
+    }
+}
+
+/// Impedance control with force feedback: the tip behaves as
+/// `M_d ë + D_d ė + K_d e = F_ext` with `e = x − x_d` ([`ImpedanceGains`]),
+/// `F_ext` the measured external wrench on the tip (`τ_ext = Jᵀ F_ext`):
+/// `τ = Jᵀ (Λ a + μ + p − F_ext) + N τ₀`, `a = ẍ_d + M_d⁻¹ (F_ext − D_d ė − K_d e)`.
+/// At rest under a constant `F_ext` the tip is deflected by `e = K_d⁻¹ F_ext`.
+///
+/// ```
+/// use articulate_runtime::control::{Damping, Impedance, ImpedanceGains, JointState, TaskReference};
+/// use articulate_runtime::{nalgebra::{SVector, Vector6}, Robot};
+/// # let model = articulate_runtime::model::dh::load_str(include_str!("../../../robots/descriptions/puma560.toml")).unwrap();
+/// # let puma = articulate_runtime::GenericRobot::<6>::new(model).unwrap();
+/// let gains = ImpedanceGains::new([2.0; 6], [60.0, 60.0, 60.0, 6.0, 6.0, 6.0], [500.0, 500.0, 500.0, 50.0, 50.0, 50.0])?;
+/// let control = Impedance::new(gains, Damping::default());
+/// let q = [0.0, 0.8, -0.6, 0.0, 0.5, 0.0];
+/// let goal = TaskReference::set_point(puma.fk(&q));
+/// let push = Vector6::new(0.0, 0.0, -10.0, 0.0, 0.0, 0.0);
+/// let tau = control.torque(&puma, &JointState::at_rest(q), &goal, &push, &SVector::zeros())?;
+/// assert!(tau.iter().all(|t| t.is_finite()));
+/// # Ok::<(), articulate_runtime::control::Error>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Impedance<T: RealField + Copy> {
+    pub gains: ImpedanceGains<T>,
+    pub damping: Damping<T>,
+}
+
+impl<T: Real + RealField> Impedance<T> {
+    pub fn new(gains: ImpedanceGains<T>, damping: Damping<T>) -> Self {
+        Impedance { gains, damping }
+    }
+
+    /// `τ = Jᵀ (Λ a + μ + p − F_ext) + N τ₀`, `a = ẍ_d + M_d⁻¹ (F_ext − D_d ė − K_d e)`.
+    pub fn torque<const N: usize, R: Robot<N, Scalar = T>>(
+        &self,
+        robot: &R,
+        state: &JointState<T, N>,
+        reference: &TaskReference<T>,
+        external_force: &Vector6<T>,
+        null_torque: &SVector<T, N>,
+    ) -> Result<SVector<T, N>, Error> {
+        let dynamics = TaskDynamics::new(robot, state, &self.damping)?;
+        let (e, ed) = task_errors(robot, &dynamics.jacobian, state, reference);
+        let a = self.gains.acceleration(&reference.acceleration, &-e, &-ed, external_force);
+        Ok(dynamics.torque(&a, null_torque) - dynamics.jacobian.tr_mul(external_force))
+    }
+}
