@@ -1,0 +1,321 @@
+//! Each controller's documented property, in closed-loop simulation on the
+//! generated robots (and the generic engine where noted), plus the energy
+//! drift of the integrators.
+
+use articulate::robots::{Panda, Puma560};
+use articulate::runtime::control::*;
+use articulate::runtime::nalgebra::{SVector, Vector3, Vector6};
+use articulate::runtime::sim::{energy, simulate, step, Integrator};
+use articulate::runtime::spatial::Transform;
+use articulate::runtime::trajectory::JointTrajectory;
+use articulate::runtime::{GenericRobot, Robot};
+
+const DT: f64 = 1e-3;
+
+/// A PUMA 560 configuration away from its singularities, near Corke's
+/// nominal `qn = (0, π/4, π, 0, π/4, 0)`: the smallest eigenvalue of `Λ⁻¹`
+/// stays above 0.1 along the test circle.
+const PUMA_Q: [f64; 6] = [0.1, 0.8, 3.0, 0.2, 0.7, -0.1];
+/// A Panda configuration near its usual ready pose.
+const PANDA_Q: [f64; 7] = [0.1, -0.4, 0.2, -2.0, 0.1, 1.7, 0.6];
+
+/// `K_p = ω² Mᵢᵢ`, `K_d = 2ω Mᵢᵢ` from the mass matrix at `q`: each joint
+/// about critically damped at `ω` when the coupling is small.
+fn scaled_gains<const N: usize>(robot: &impl Robot<N, Scalar = f64>, q: &[f64; N], omega: f64) -> JointGains<f64, N> {
+    let m = robot.mass_matrix(q);
+    JointGains::new(
+        core::array::from_fn(|i| omega * omega * m[(i, i)]),
+        core::array::from_fn(|i| 2.0 * omega * m[(i, i)]),
+    )
+    .unwrap()
+}
+
+/// The plain-PD equilibrium `K_p (q* − q) = g(q)`, by the fixed point `q ← q* − K_p⁻¹ g(q)`.
+fn pd_equilibrium<const N: usize>(
+    robot: &impl Robot<N, Scalar = f64>,
+    target: &[f64; N],
+    kp: &SVector<f64, N>,
+) -> SVector<f64, N> {
+    let target = SVector::from(*target);
+    let mut q = target;
+    for _ in 0..200 {
+        q = target - robot.gravity(&q.into()).component_div(kp);
+    }
+    assert!((target - q - robot.gravity(&q.into()).component_div(kp)).norm() < 1e-12, "the fixed point converged");
+    q
+}
+
+#[test]
+fn pd_with_gravity_reaches_the_set_point_and_plain_pd_sags_as_predicted() {
+    let target = [0.3, 0.5, -0.8, 0.2, 0.4, -0.3];
+    let gains = scaled_gains(&Puma560, &target, 10.0);
+    let goal = JointReference::set_point(target);
+    let run = |torque: &dyn Fn(&JointState<f64, 6>) -> SVector<f64, 6>| {
+        let mut state = JointState::at_rest([0.0; 6]);
+        simulate(&Puma560, Integrator::Rk4, (0.0, DT, 4000), &mut state, |_, s| torque(s), |_, _| {});
+        state
+    };
+
+    let compensated = run(&|s| PdGravity::new(gains).torque(&Puma560, s, &goal));
+    assert!((compensated.q - goal.q).norm() < 1e-6, "PD + gravity: {:?}", compensated.q - goal.q);
+
+    let plain = run(&|s| Pd::new(gains).torque(s, &goal));
+    let predicted = pd_equilibrium(&Puma560, &target, gains.kp());
+    let sag = (goal.q - predicted).norm();
+    assert!(sag > 0.05, "gravity makes plain PD sag: {sag}");
+    assert!((plain.q - predicted).norm() < 1e-6, "plain PD at {:?}, predicted {:?}", plain.q, predicted);
+    println!("plain PD steady-state error {sag:.4} rad (predicted and simulated agree to 1e-6)");
+}
+
+/// The computed-torque error against `e(t) = (e₀ + (ė₀ + ω e₀) t) e^{−ωt}`, the
+/// critically damped solution of `ë + 2ω ė + ω² e = 0`, along a quintic.
+fn computed_torque_follows_its_error_dynamics(robot: &impl Robot<6, Scalar = f64>, steps: usize) -> f64 {
+    let omega = 10.0;
+    let control = ComputedTorque::new(JointGains::from_natural_frequency(omega, 1.0).unwrap());
+    let start = JointReference::set_point([0.0, 0.4, -0.6, 0.0, 0.5, 0.0]);
+    let end = JointReference::set_point([0.8, 0.9, -1.2, 0.6, 1.0, -0.5]);
+    let trajectory = JointTrajectory::quintic(&start, &end, 1.5).unwrap();
+    let (e0, ed0) =
+        (SVector::from([0.05, -0.03, 0.04, 0.1, -0.08, 0.02]), SVector::from([0.2, 0.0, -0.1, 0.3, 0.0, 0.1]));
+    let mut state = JointState { q: start.q - e0, qd: start.qd - ed0 };
+    let mut worst = 0.0f64;
+    simulate(
+        robot,
+        Integrator::Rk4,
+        (0.0, DT, steps),
+        &mut state,
+        |t, s| control.torque(robot, s, &trajectory.sample(t)),
+        |t, s| {
+            let expected = (e0 + (ed0 + e0 * omega) * t) * (-omega * t).exp();
+            worst = worst.max((trajectory.sample(t).q - s.q - expected).amax());
+        },
+    );
+    worst
+}
+
+#[test]
+fn computed_torque_error_obeys_its_linear_dynamics() {
+    let generated = computed_torque_follows_its_error_dynamics(&Puma560, 2000);
+    let generic = GenericRobot::<6>::new(articulate::robots::models::puma560()).unwrap();
+    // the engine is slower in the dev profile: a shorter run
+    let interpreted = computed_torque_follows_its_error_dynamics(&generic, 300);
+    println!("computed torque: largest deviation from the analytic error {generated:e} (generated), {interpreted:e} (engine)");
+    assert!(generated < 1e-9 && interpreted < 1e-9, "{generated:e} {interpreted:e}");
+}
+
+/// A circle of radius `r` and period `period` about `centre` in the plane of
+/// `u`, `v` (orthonormal), orientation fixed: pose, twist and its rate at `t`.
+fn circle(
+    centre: Vector3<f64>,
+    (u, v): (Vector3<f64>, Vector3<f64>),
+    r: f64,
+    period: f64,
+    rot: Transform<f64>,
+) -> impl Fn(f64) -> TaskReference<f64> {
+    move |t| {
+        let w = 2.0 * std::f64::consts::PI / period;
+        let (s, c) = (w * t).sin_cos();
+        let p = centre + (u * c + v * s) * r;
+        let velocity = (v * c - u * s) * (r * w);
+        let acceleration = -(u * c + v * s) * (r * w * w);
+        let lin = |x: Vector3<f64>| Vector6::new(x.x, x.y, x.z, 0.0, 0.0, 0.0);
+        TaskReference { pose: Transform::new(rot.rot, p), velocity: lin(velocity), acceleration: lin(acceleration) }
+    }
+}
+
+/// The largest position and orientation errors of operational-space control
+/// along half a circle after a 0.6 s transient, with the torque recomputed at
+/// each RK4 stage (`continuous`) or once a step and held (a 1 kHz controller).
+fn track_circle(continuous: bool) -> (f64, f64) {
+    let control = OperationalSpace::new(TaskGains::from_natural_frequency(30.0, 1.0).unwrap(), Damping::default());
+    let home = Puma560.fk(&PUMA_Q);
+    let (u, v) = (Vector3::y(), Vector3::z());
+    // the circle starts 1 cm from the tip and moving at 0.31 m/s: a transient
+    let reference = circle(home.trans - u * 0.09, (u, v), 0.1, 2.0, home);
+    let torque =
+        |t: f64, s: &JointState<f64, 6>| control.torque(&Puma560, s, &reference(t), &SVector::zeros()).unwrap();
+    let mut state = JointState::at_rest(PUMA_Q);
+    let (mut worst_position, mut worst_orientation) = (0.0f64, 0.0f64);
+    for k in 0..1600 {
+        let t = k as f64 * DT;
+        if continuous {
+            step(&Puma560, Integrator::Rk4, t, DT, &mut state, torque);
+        } else {
+            let tau = torque(t, &state);
+            step(&Puma560, Integrator::Rk4, t, DT, &mut state, |_, _| tau);
+        }
+        let e = pose_error(&reference(t + DT).pose, &Puma560.fk(&state.q.into()));
+        if t >= 0.6 {
+            worst_position = worst_position.max(e.fixed_rows::<3>(0).norm());
+            worst_orientation = worst_orientation.max(e.fixed_rows::<3>(3).norm());
+        }
+    }
+    (worst_position, worst_orientation)
+}
+
+#[test]
+fn operational_space_control_tracks_a_circle() {
+    let (position, orientation) = track_circle(true);
+    println!("OSC circle (r 0.1 m, 2 s period), continuous: after 0.6 s position error ≤ {position:.1e} m, orientation ≤ {orientation:.1e} rad");
+    assert!(position < 1e-6 && orientation < 1e-6, "{position:e} m, {orientation:e} rad");
+}
+
+#[test]
+fn operational_space_control_sampled_at_1khz_tracks_to_microns() {
+    let (position, orientation) = track_circle(false);
+    println!("OSC circle (r 0.1 m, 2 s period), 1 kHz: after 0.6 s position error ≤ {position:.1e} m, orientation ≤ {orientation:.1e} rad");
+    assert!(position < 1e-5 && orientation < 2e-5, "{position:e} m, {orientation:e} rad");
+}
+
+#[test]
+fn impedance_deflects_by_the_compliance_times_the_force() {
+    let (stiffness, inertia): ([f64; 6], [f64; 6]) =
+        ([500.0, 800.0, 300.0, 40.0, 40.0, 40.0], [2.0, 2.0, 2.0, 0.5, 0.5, 0.5]);
+    let damping: [f64; 6] = core::array::from_fn(|i| 2.0 * (stiffness[i] * inertia[i]).sqrt());
+    let control = Impedance::new(ImpedanceGains::new(inertia, damping, stiffness).unwrap(), Damping::default());
+    let goal = TaskReference::set_point(Puma560.fk(&PUMA_Q));
+    let force = Vector6::new(10.0, -8.0, 6.0, 0.0, 0.0, 0.0);
+    let mut state = JointState::at_rest(PUMA_Q);
+    for k in 0..2000 {
+        // a 1 kHz controller; the push acts continuously
+        let tau = control.torque(&Puma560, &state, &goal, &force, &SVector::zeros()).unwrap();
+        let push = |s: &JointState<f64, 6>| Puma560.jacobian(&s.q.into()).tr_mul(&force);
+        step(&Puma560, Integrator::Rk4, k as f64 * DT, DT, &mut state, |_, s| tau + push(s));
+    }
+    let deflection = -pose_error(&goal.pose, &Puma560.fk(&state.q.into()));
+    let expected = force.component_div(&Vector6::from(stiffness));
+    println!("impedance deflection {:?} m, K⁻¹F {:?}", deflection.as_slice(), expected.as_slice());
+    assert!((deflection - expected).amax() < 1e-8, "{deflection:?} vs {expected:?}");
+}
+
+/// A joint-space posture torque `τ₀ = K (q_rest − q) − D q̇`: it would move the whole arm.
+fn posture(s: &JointState<f64, 7>) -> SVector<f64, 7> {
+    (SVector::from([0.8, 0.3, -0.5, -1.5, 0.6, 1.2, -0.4]) - s.q) * 40.0 - s.qd * 5.0
+}
+
+#[test]
+fn the_null_space_torque_causes_no_tip_acceleration() {
+    let gains = TaskGains::from_natural_frequency(15.0, 1.0).unwrap();
+    let goal = TaskReference::set_point(Transform::new(
+        Panda.fk(&PANDA_Q).rot,
+        Panda.fk(&PANDA_Q).trans + Vector3::new(0.05, -0.03, 0.02),
+    ));
+    let transpose = JacobianTranspose::new(gains, Damping::default());
+    let pseudoinverse = JacobianPseudoinverse::new(gains, Damping::default());
+    let operational = OperationalSpace::new(gains, Damping::default());
+    let tip_acceleration = |s: &JointState<f64, 7>, tau: &SVector<f64, 7>| {
+        let qdd = Panda.forward_dynamics(&s.q.into(), &s.qd.into(), &(*tau).into());
+        Panda.jacobian(&s.q.into()) * qdd + Panda.jacobian_dot_times_qd(&s.q.into(), &s.qd.into())
+    };
+    let mut largest_projection = 0.0f64;
+    for k in 0..20 {
+        let x = k as f64;
+        let s = JointState::new(
+            core::array::from_fn(|i| PANDA_Q[i] + 0.3 * (x + i as f64).sin()),
+            core::array::from_fn(|i| 0.5 * (2.0 * x - i as f64).cos()),
+        );
+        let tau0 = posture(&s) * 3.0;
+        type Law<'a> = &'a dyn Fn(&SVector<f64, 7>) -> SVector<f64, 7>;
+        let laws: [(&str, Law); 3] = [
+            ("transpose", &|n| transpose.torque(&Panda, &s, &goal, n).unwrap()),
+            ("pseudoinverse", &|n| pseudoinverse.torque(&Panda, &s, &goal, n).unwrap()),
+            ("operational space", &|n| operational.torque(&Panda, &s, &goal, n).unwrap()),
+        ];
+        for (name, law) in laws {
+            let (without, with) = (law(&SVector::zeros()), law(&tau0));
+            let change = (tip_acceleration(&s, &with) - tip_acceleration(&s, &without)).amax();
+            let unprojected = (tip_acceleration(&s, &(without + tau0)) - tip_acceleration(&s, &without)).amax();
+            assert!(unprojected > 1.0, "{name} at state {k}: τ₀ alone accelerates the tip by {unprojected:e}");
+            largest_projection = largest_projection.max((with - without).norm() / tau0.norm());
+            assert!(change < 1e-9, "{name} at state {k}: the null-space torque accelerates the tip by {change:e}");
+        }
+    }
+    assert!(largest_projection > 0.1, "N τ₀ is not zero: {largest_projection}");
+}
+
+#[test]
+fn the_null_space_torque_leaves_the_task_trajectory_alone() {
+    let control = JacobianPseudoinverse::new(TaskGains::from_natural_frequency(15.0, 1.0).unwrap(), Damping::default());
+    let home = Panda.fk(&PANDA_Q);
+    let goal = TaskReference::set_point(Transform::new(home.rot, home.trans + Vector3::new(0.05, -0.03, 0.02)));
+    let run = |null: &dyn Fn(&JointState<f64, 7>) -> SVector<f64, 7>| {
+        let mut state = JointState::at_rest(PANDA_Q);
+        let mut tip = Vec::new();
+        let torque = |_: f64, s: &JointState<f64, 7>| control.torque(&Panda, s, &goal, &null(s)).unwrap();
+        simulate(&Panda, Integrator::Rk4, (0.0, DT, 800), &mut state, torque, |_, s| tip.push(Panda.fk(&s.q.into())));
+        (state, tip)
+    };
+    let (free, free_tip) = run(&|_| SVector::zeros());
+    let (postured, postured_tip) = run(&posture);
+    let joints_moved = (free.q - postured.q).amax();
+    let tip_moved = free_tip.iter().zip(&postured_tip).map(|(a, b)| pose_error(a, b).amax()).fold(0.0, f64::max);
+    println!("null-space posture torque: joints differ by {joints_moved:.3} rad, the tip by {tip_moved:.1e}");
+    assert!(joints_moved > 0.1, "the posture torque moves the joints: {joints_moved}");
+    assert!(tip_moved < 1e-8, "the posture torque disturbs the tip by {tip_moved:e}");
+    assert!(pose_error(&goal.pose, free_tip.last().unwrap()).amax() < 1e-5, "the task converged");
+}
+
+/// The largest `|E(t) − E(0)|` relative to the initial kinetic energy over
+/// 2 s of torque-free motion from `q` with joint rates `qd`.
+fn energy_drift<const N: usize>(
+    robot: &impl Robot<N, Scalar = f64>,
+    method: Integrator,
+    q: [f64; N],
+    qd: [f64; N],
+) -> f64 {
+    let mut state = JointState::new(q, qd);
+    let (e0, k0) = (energy(robot, &state), robot.kinetic_energy(&q, &qd));
+    let mut worst = 0.0f64;
+    simulate(
+        robot,
+        method,
+        (0.0, DT, 2000),
+        &mut state,
+        |_, _| SVector::zeros(),
+        |_, s| worst = worst.max((energy(robot, s) - e0).abs()),
+    );
+    worst / k0
+}
+
+#[test]
+fn rk4_conserves_the_energy_of_free_motion() {
+    let puma = energy_drift(&Puma560, Integrator::Rk4, PUMA_Q, [1.0, -0.8, 0.6, 1.5, -1.2, 2.0]);
+    let panda = energy_drift(&Panda, Integrator::Rk4, PANDA_Q, [0.8, -0.6, 0.9, 0.5, -1.0, 1.2, -1.5]);
+    let puma_euler = energy_drift(&Puma560, Integrator::SemiImplicitEuler, PUMA_Q, [1.0, -0.8, 0.6, 1.5, -1.2, 2.0]);
+    println!("energy drift over 2 s at dt = 1 ms, relative to the kinetic energy: RK4 PUMA {puma:.1e}, Panda {panda:.1e}; semi-implicit Euler PUMA {puma_euler:.1e}");
+    assert!(puma < 1e-7 && panda < 3e-5, "RK4 drift {puma:e} {panda:e}");
+    assert!(puma_euler > 1e-2, "semi-implicit Euler drifts: {puma_euler:e}");
+}
+
+#[test]
+fn bad_gains_are_errors_with_messages() {
+    let message = |e: Error| e.to_string();
+    assert_eq!(
+        message(JointGains::new([1.0, -2.0], [1.0, 1.0]).unwrap_err()),
+        "kp[1] is -2: it must be finite and ≥ 0"
+    );
+    assert_eq!(
+        message(JointGains::new([1.0, 2.0], [f64::NAN, 1.0]).unwrap_err()),
+        "kd[0] is NaN: it must be finite and ≥ 0"
+    );
+    assert_eq!(
+        message(JointGains::<f64, 3>::from_natural_frequency(-1.0, 1.0).unwrap_err()),
+        "omega is -1: it must be finite and ≥ 0"
+    );
+    assert_eq!(
+        message(TaskGains::new([1.0; 6], [1.0, 1.0, f64::INFINITY, 1.0, 1.0, 1.0]).unwrap_err()),
+        "kd[2] is inf: it must be finite and ≥ 0"
+    );
+    assert_eq!(
+        message(ImpedanceGains::new([1.0, 0.0, 1.0, 1.0, 1.0, 1.0], [1.0; 6], [1.0; 6]).unwrap_err()),
+        "inertia[1] is 0: it must be finite and > 0"
+    );
+    assert_eq!(message(Damping::new(0.0, 1e-3).unwrap_err()), "threshold is 0: it must be finite and > 0");
+    let control = OperationalSpace::new(TaskGains::from_natural_frequency(1.0, 1.0).unwrap(), Damping::default());
+    let nan = JointState::at_rest([0.0, f64::NAN, 0.0, 0.0, 0.0, 0.0]);
+    let goal = TaskReference::set_point(Puma560.fk(&PUMA_Q));
+    assert_eq!(
+        message(control.torque(&Puma560, &nan, &goal, &SVector::zeros()).unwrap_err()),
+        "q[1] is NaN: it must be finite"
+    );
+}
