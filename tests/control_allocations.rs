@@ -1,0 +1,95 @@
+//! The control loop allocates nothing: every controller, the integrators and
+//! the trajectory, on a generated robot and on the generic engine, watched
+//! by a counting global allocator (this test binary's own).
+
+use articulate::robots::{Panda, Puma560};
+use articulate::runtime::control::*;
+use articulate::runtime::nalgebra::{SVector, Vector6};
+use articulate::runtime::sim::{simulate, Integrator};
+use articulate::runtime::trajectory::{JointTrajectory, Limits};
+use articulate::runtime::{GenericRobot, Robot};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+/// Counts the allocations of each thread (tests run in parallel).
+struct Counting;
+
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn count() {
+    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        count();
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        count();
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// How many allocations `f` makes on this thread.
+fn allocations(f: impl FnOnce()) -> usize {
+    let before = ALLOCATIONS.with(Cell::get);
+    f();
+    ALLOCATIONS.with(Cell::get) - before
+}
+
+/// Every controller in turn drives `robot` along a quintic for a few steps of
+/// both integrators; returns how many allocations that made.
+fn closed_loop_allocations<const N: usize>(robot: &impl Robot<N, Scalar = f64>) -> usize {
+    // set-up: gains, trajectory and task goal
+    let q0: [f64; N] = core::array::from_fn(|i| 0.1 * i as f64 + 0.2);
+    let q1: [f64; N] = core::array::from_fn(|i| 0.3 - 0.05 * i as f64);
+    let trajectory = JointTrajectory::quintic_rest_to_rest(q0, q1, &Limits::new([1.0; N], [4.0; N]).unwrap()).unwrap();
+    let joint = JointGains::from_natural_frequency(10.0, 1.0).unwrap();
+    let task = TaskGains::from_natural_frequency(10.0, 1.0).unwrap();
+    let impedance = ImpedanceGains::new([1.0; 6], [20.0; 6], [100.0; 6]).unwrap();
+    let damping = Damping::default();
+    let goal = TaskReference::set_point(robot.fk(&q0));
+    let (pd, pd_gravity, computed) = (Pd::new(joint), PdGravity::new(joint), ComputedTorque::new(joint));
+    let (operational, transpose) = (OperationalSpace::new(task, damping), JacobianTranspose::new(task, damping));
+    let (pseudoinverse, compliant) = (JacobianPseudoinverse::new(task, damping), Impedance::new(impedance, damping));
+    let null = SVector::<f64, N>::repeat(0.1);
+    let force = Vector6::new(1.0, 0.0, -2.0, 0.0, 0.0, 0.0);
+    let laws: [&dyn Fn(f64, &JointState<f64, N>) -> SVector<f64, N>; 7] = [
+        &|t, s| pd.torque(s, &trajectory.sample(t)),
+        &|t, s| pd_gravity.torque(robot, s, &trajectory.sample(t)),
+        &|t, s| computed.torque(robot, s, &trajectory.sample(t)),
+        &|_, s| operational.torque(robot, s, &goal, &null).unwrap(),
+        &|_, s| transpose.torque(robot, s, &goal, &null).unwrap(),
+        &|_, s| pseudoinverse.torque(robot, s, &goal, &null).unwrap(),
+        &|_, s| compliant.torque(robot, s, &goal, &force, &null).unwrap(),
+    ];
+    allocations(|| {
+        for law in laws {
+            for method in [Integrator::Rk4, Integrator::SemiImplicitEuler] {
+                // short steps: the light wrists (the PUMA's M₆₆ is 4e-5) make uniform gains stiff
+                let mut state = JointState::at_rest(q0);
+                simulate(robot, method, (0.0, 1e-5, 5), &mut state, law, |_, _| {});
+                assert!(state.q.iter().all(|q| q.is_finite()));
+            }
+        }
+    })
+}
+
+#[test]
+fn the_control_loop_does_not_allocate() {
+    assert_eq!(closed_loop_allocations(&Panda), 0, "Panda allocated");
+    assert_eq!(closed_loop_allocations(&Puma560), 0, "Puma560 allocated");
+    let generic = GenericRobot::<6>::new(articulate::robots::models::puma560()).unwrap();
+    assert_eq!(closed_loop_allocations(&generic), 0, "GenericRobot allocated");
+    // the counter does count
+    assert!(allocations(|| drop(GenericRobot::<6>::new(articulate::robots::models::puma560()))) > 0);
+}
