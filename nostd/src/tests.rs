@@ -33,13 +33,14 @@ fn outputs<const N: usize, R: Robot<N>>(
     u: &[R::Scalar; N],
 ) -> Outputs
 where
-    R::Scalar: Into<f64>,
+    R::Scalar: Into<f64> + RealField,
 {
     let flat = |x: &[R::Scalar]| x.iter().map(|&v| v.into()).collect::<Vec<f64>>();
     let pose = |x: &Transform<R::Scalar>| flat(x.to_homogeneous().as_slice());
     let mut poses = vec![Transform::identity(); frames];
     r.frame_poses(q, &mut poses);
-    let gains = [R::Scalar::from_f64(50.0); N];
+    let gains = JointGains::new([R::Scalar::from_f64(50.0); N], [R::Scalar::from_f64(50.0); N]).unwrap();
+    let pd_gravity = PdGravity::new(gains).torque(r, &JointState::new(*q, *qd), &JointReference::set_point(*u));
     vec![
         ("fk", pose(&r.fk(q))),
         ("frame_poses", poses.iter().flat_map(pose).collect()),
@@ -52,7 +53,7 @@ where
         ("forward_dynamics", flat(r.forward_dynamics(q, qd, u).as_slice())),
         ("kinetic_energy", flat(&[r.kinetic_energy(q, qd)])),
         ("potential_energy", flat(&[r.potential_energy(q)])),
-        ("pd_gravity", flat(&pd_gravity(r, q, qd, u, &gains, &gains))),
+        ("pd_gravity", flat(pd_gravity.as_slice())),
     ]
 }
 
@@ -140,25 +141,23 @@ fn constants_are_rounded_f64_constants() {
 #[test]
 fn pd_gravity_regulates_to_the_set_point() {
     // Gains from the diagonal of M at the start: ω = 10 rad/s, critically damped.
-    fn gains<const N: usize>(m: [f32; N]) -> ([f32; N], [f32; N]) {
-        (m.map(|m| 100.0 * m), m.map(|m| 20.0 * m))
+    fn gains<const N: usize>(m: [f32; N]) -> JointGains<f32, N> {
+        JointGains::new(m.map(|m| 100.0 * m), m.map(|m| 20.0 * m)).unwrap()
     }
 
-    let target = [0.6, -0.4];
-    let (mut q, mut qd) = ([0.0f32; 2], [0.0f32; 2]);
-    let m = Planar2RF32::mass_matrix(&q);
-    let (kp, kd) = gains(core::array::from_fn(|i| m[(i, i)]));
-    planar2r_regulate((&mut q, &mut qd), &target, (&kp, &kd), 1e-3, 3_000);
+    let target = JointReference::set_point([0.6, -0.4]);
+    let mut state = JointState::at_rest([0.0f32; 2]);
+    let m = Planar2RF32::mass_matrix(&[0.0; 2]);
+    planar2r_regulate(&mut state, &target, &gains(core::array::from_fn(|i| m[(i, i)])), 1e-3, 3_000);
     for i in 0..2 {
-        assert!((q[i] - target[i]).abs() < 1e-3 && qd[i].abs() < 1e-3, "planar2r joint {i}: {q:?} {qd:?}");
+        assert!((state.q[i] - target.q[i]).abs() < 1e-3 && state.qd[i].abs() < 1e-3, "planar2r joint {i}: {state:?}");
     }
 
-    let target = [0.3, 0.5, -0.8, 0.2, 0.4, -0.3];
-    let (mut q, mut qd) = ([0.0f32; 6], [0.0f32; 6]);
-    let m = Puma560F32::mass_matrix(&q);
-    let (kp, kd) = gains(core::array::from_fn(|i| m[(i, i)]));
-    puma560_regulate((&mut q, &mut qd), &target, (&kp, &kd), 1e-3, 3_000);
+    let target = JointReference::set_point([0.3, 0.5, -0.8, 0.2, 0.4, -0.3]);
+    let mut state = JointState::at_rest([0.0f32; 6]);
+    let m = Puma560F32::mass_matrix(&[0.0; 6]);
+    puma560_regulate(&mut state, &target, &gains(core::array::from_fn(|i| m[(i, i)])), 1e-3, 3_000);
     for i in 0..6 {
-        assert!((q[i] - target[i]).abs() < 1e-3 && qd[i].abs() < 1e-3, "puma560 joint {i}: {q:?} {qd:?}");
+        assert!((state.q[i] - target.q[i]).abs() < 1e-3 && state.qd[i].abs() < 1e-3, "puma560 joint {i}: {state:?}");
     }
 }
