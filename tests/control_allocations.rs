@@ -1,6 +1,6 @@
 //! The control loop allocates nothing: every controller, the integrators and
 //! the trajectory, on a generated robot and on the generic engine, watched
-//! by a counting global allocator (this test binary's own).
+//! by the counting global allocator of `tests/counting`.
 
 use articulate::robots::{Panda, Puma560};
 use articulate::runtime::control::*;
@@ -8,43 +8,12 @@ use articulate::runtime::nalgebra::{SVector, Vector6};
 use articulate::runtime::sim::{simulate, Integrator};
 use articulate::runtime::trajectory::{JointTrajectory, Limits};
 use articulate::runtime::{GenericRobot, Robot};
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 
-/// Counts the allocations of each thread (tests run in parallel).
-struct Counting;
+mod counting;
+use counting::allocations;
 
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn count() {
-    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
-
-/// How many allocations `f` makes on this thread.
-fn allocations(f: impl FnOnce()) -> usize {
-    let before = ALLOCATIONS.with(Cell::get);
-    f();
-    ALLOCATIONS.with(Cell::get) - before
-}
+/// A torque law `τ(t, x)`.
+type Law<'a, const N: usize> = &'a dyn Fn(f64, &JointState<f64, N>) -> SVector<f64, N>;
 
 /// Every controller in turn drives `robot` along a quintic for a few steps of
 /// both integrators; returns how many allocations that made.
@@ -63,7 +32,7 @@ fn closed_loop_allocations<const N: usize>(robot: &impl Robot<N, Scalar = f64>) 
     let (pseudoinverse, compliant) = (JacobianPseudoinverse::new(task, damping), Impedance::new(impedance, damping));
     let null = SVector::<f64, N>::repeat(0.1);
     let force = Vector6::new(1.0, 0.0, -2.0, 0.0, 0.0, 0.0);
-    let laws: [&dyn Fn(f64, &JointState<f64, N>) -> SVector<f64, N>; 7] = [
+    let laws: [Law<N>; 7] = [
         &|t, s| pd.torque(s, &trajectory.sample(t)),
         &|t, s| pd_gravity.torque(robot, s, &trajectory.sample(t)),
         &|t, s| computed.torque(robot, s, &trajectory.sample(t)),

@@ -138,15 +138,20 @@ impl<T: Real + RealField, const N: usize> TaskDynamics<T, N> {
     }
 }
 
-/// The tip's pose error `e = x_d − x` and twist error `ė = ẋ_d − J q̇`.
-fn task_errors<T: Real + RealField, const N: usize, R: Robot<N, Scalar = T>>(
+/// The tip's dynamics at `state`, its pose error `e = x_d − x` and twist
+/// error `ė = ẋ_d − J q̇`.
+type TaskState<T, const N: usize> = (TaskDynamics<T, N>, Vector6<T>, Vector6<T>);
+
+fn task_state<T: Real + RealField, const N: usize, R: Robot<N, Scalar = T>>(
     robot: &R,
-    jacobian: &SMatrix<T, 6, N>,
     state: &JointState<T, N>,
     reference: &TaskReference<T>,
-) -> (Vector6<T>, Vector6<T>) {
+    damping: &Damping<T>,
+) -> Result<TaskState<T, N>, Error> {
+    let dynamics = TaskDynamics::new(robot, state, damping)?;
     let e = pose_error(&reference.pose, &robot.fk(array(&state.q)));
-    (e, reference.velocity - jacobian * state.qd)
+    let ed = reference.velocity - dynamics.jacobian * state.qd;
+    Ok((dynamics, e, ed))
 }
 
 /// Operational-space control (Khatib): `τ = Jᵀ (Λ a + μ + p) + N τ₀` with
@@ -185,8 +190,7 @@ impl<T: Real + RealField> OperationalSpace<T> {
         reference: &TaskReference<T>,
         null_torque: &SVector<T, N>,
     ) -> Result<SVector<T, N>, Error> {
-        let dynamics = TaskDynamics::new(robot, state, &self.damping)?;
-        let (e, ed) = task_errors(robot, &dynamics.jacobian, state, reference);
+        let (dynamics, e, ed) = task_state(robot, state, reference, &self.damping)?;
         Ok(dynamics.torque(&(reference.acceleration + self.gains.apply(&e, &ed)), null_torque))
     }
 }
@@ -214,8 +218,7 @@ impl<T: Real + RealField> JacobianTranspose<T> {
         reference: &TaskReference<T>,
         null_torque: &SVector<T, N>,
     ) -> Result<SVector<T, N>, Error> {
-        let dynamics = TaskDynamics::new(robot, state, &self.damping)?;
-        let (e, ed) = task_errors(robot, &dynamics.jacobian, state, reference);
+        let (dynamics, e, ed) = task_state(robot, state, reference, &self.damping)?;
         let spring = dynamics.jacobian.tr_mul(&self.gains.apply(&e, &ed));
         Ok(spring + robot.gravity(array(&state.q)) + dynamics.null_space * null_torque)
     }
@@ -246,9 +249,8 @@ impl<T: Real + RealField> JacobianPseudoinverse<T> {
         reference: &TaskReference<T>,
         null_torque: &SVector<T, N>,
     ) -> Result<SVector<T, N>, Error> {
-        let dynamics = TaskDynamics::new(robot, state, &self.damping)?;
+        let (dynamics, e, ed) = task_state(robot, state, reference, &self.damping)?;
         let j = &dynamics.jacobian;
-        let (e, ed) = task_errors(robot, j, state, reference);
         let a = reference.acceleration + self.gains.apply(&e, &ed) - dynamics.jacobian_dot_times_qd;
         let qdd = j.tr_mul(&(self.damping.inverse(&(j * j.transpose())) * a));
         let tau = robot.rnea(array(&state.q), array(&state.qd), array(&qdd));
@@ -296,8 +298,7 @@ impl<T: Real + RealField> Impedance<T> {
         external_force: &Vector6<T>,
         null_torque: &SVector<T, N>,
     ) -> Result<SVector<T, N>, Error> {
-        let dynamics = TaskDynamics::new(robot, state, &self.damping)?;
-        let (e, ed) = task_errors(robot, &dynamics.jacobian, state, reference);
+        let (dynamics, e, ed) = task_state(robot, state, reference, &self.damping)?;
         let a = self.gains.acceleration(&reference.acceleration, &-e, &-ed, external_force);
         Ok(dynamics.torque(&a, null_torque) - dynamics.jacobian.tr_mul(external_force))
     }
