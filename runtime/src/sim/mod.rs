@@ -6,9 +6,11 @@
 //! each of its four stages (a continuous-time controller). A sampled-data
 //! controller computes `τ` once per step and passes `|_, _| tau` (zero-order hold).
 //!
-//! Energy: the RK4 step of a torque-free robot drifts, over 2 s at `dt = 1 ms`
-//! from a moving state, by less than 10⁻⁷ of the kinetic energy on the PUMA 560
-//! and the Panda (measured in `tests/control.rs`).
+//! Energy: over 2 s of torque-free motion at `dt = 1 ms` from a moving state,
+//! RK4 keeps `T + V` within 3.2·10⁻⁸ of the initial kinetic energy on the
+//! PUMA 560 and 9.3·10⁻⁶ on the Panda (its light wrist turns fastest);
+//! semi-implicit Euler drifts by 23 % on the PUMA (`tests/control.rs` bounds
+//! these by 10⁻⁷, 3·10⁻⁵ and checks the Euler drift is visible).
 
 use crate::control::{array, JointState};
 use crate::{Real, Robot};
@@ -19,8 +21,9 @@ use nalgebra::{RealField, SVector};
 pub enum Integrator {
     /// Classical fourth-order Runge–Kutta on `(q, q̇)`: local error `O(dt⁵)`.
     Rk4,
-    /// `q̇ ← q̇ + dt q̈(q, q̇)`, then `q ← q + dt q̇`: first order, symplectic
-    /// (bounded energy error on conservative systems), one dynamics call a step.
+    /// `q̇ ← q̇ + dt q̈(q, q̇)`, then `q ← q + dt q̇`: first order, one dynamics
+    /// call a step. Symplectic for a constant mass matrix; stepping `(q, q̇)`
+    /// with a configuration-dependent `M(q)` it is not, and its energy drifts (see above).
     SemiImplicitEuler,
 }
 
