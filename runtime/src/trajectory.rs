@@ -22,16 +22,19 @@ pub struct Limits<T: RealField + Copy, const N: usize> {
 }
 
 impl<T: RealField + Copy, const N: usize> Limits<T, N> {
+    /// The limits `v̄ = velocity`, `ā = acceleration`; an error unless all are finite and > 0.
     pub fn new(velocity: [T; N], acceleration: [T; N]) -> Result<Self, Error> {
         check_each("velocity limit", &velocity, Rule::Positive)?;
         check_each("acceleration limit", &acceleration, Rule::Positive)?;
         Ok(Limits { velocity, acceleration })
     }
 
+    /// `v̄`.
     pub fn velocity(&self) -> &[T; N] {
         &self.velocity
     }
 
+    /// `ā`.
     pub fn acceleration(&self) -> &[T; N] {
         &self.acceleration
     }
@@ -119,6 +122,7 @@ impl<T: RealField + Copy, const N: usize> JointTrajectory<T, N> {
         JointTrajectory { coefficients, duration: T::zero() }
     }
 
+    /// The duration `T` (0 for a motion of zero length).
     pub fn duration(&self) -> T {
         self.duration
     }

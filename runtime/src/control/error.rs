@@ -7,7 +7,16 @@ use nalgebra::RealField;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Error {
     /// `name[index]` is `value`, which breaks `requirement`.
-    Parameter { name: &'static str, index: Option<usize>, value: f64, requirement: &'static str },
+    Parameter {
+        /// The parameter's name.
+        name: &'static str,
+        /// Its entry, for a vector parameter.
+        index: Option<usize>,
+        /// The offending value.
+        value: f64,
+        /// What it must be, e.g. "finite and ≥ 0".
+        requirement: &'static str,
+    },
     /// The mass matrix is not positive definite (a model with massless moving links?).
     SingularMassMatrix,
 }

@@ -28,10 +28,12 @@ impl<T: RealField + Copy, const N: usize> JointGains<T, N> {
         Ok(JointGains { kp: SVector::repeat(omega * omega), kd: SVector::repeat(two * zeta * omega) })
     }
 
+    /// The stiffness `K_p` (diagonal).
     pub fn kp(&self) -> &SVector<T, N> {
         &self.kp
     }
 
+    /// The damping `K_d` (diagonal).
     pub fn kd(&self) -> &SVector<T, N> {
         &self.kd
     }
@@ -66,10 +68,12 @@ impl<T: RealField + Copy> TaskGains<T> {
         Ok(TaskGains { kp: Vector6::repeat(omega * omega), kd: Vector6::repeat(two * zeta * omega) })
     }
 
+    /// The stiffness `K_p` (diagonal).
     pub fn kp(&self) -> &Vector6<T> {
         &self.kp
     }
 
+    /// The damping `K_d` (diagonal).
     pub fn kd(&self) -> &Vector6<T> {
         &self.kd
     }
@@ -98,14 +102,17 @@ impl<T: RealField + Copy> ImpedanceGains<T> {
         Ok(ImpedanceGains { inertia: inertia.into(), damping: damping.into(), stiffness: stiffness.into() })
     }
 
+    /// The desired inertia `M_d` (diagonal).
     pub fn inertia(&self) -> &Vector6<T> {
         &self.inertia
     }
 
+    /// The desired damping `D_d` (diagonal).
     pub fn damping(&self) -> &Vector6<T> {
         &self.damping
     }
 
+    /// The desired stiffness `K_d` (diagonal).
     pub fn stiffness(&self) -> &Vector6<T> {
         &self.stiffness
     }

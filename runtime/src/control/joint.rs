@@ -8,10 +8,12 @@ use nalgebra::{RealField, SVector};
 /// `K_p (q_d − q) = g(q)`: a steady-state error of about `K_p⁻¹ g(q_d)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Pd<T: RealField + Copy, const N: usize> {
+    /// `K_p`, `K_d`.
     pub gains: JointGains<T, N>,
 }
 
 impl<T: RealField + Copy, const N: usize> Pd<T, N> {
+    /// The controller with `gains`.
     pub fn new(gains: JointGains<T, N>) -> Self {
         Pd { gains }
     }
@@ -42,10 +44,12 @@ impl<T: RealField + Copy, const N: usize> Pd<T, N> {
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PdGravity<T: RealField + Copy, const N: usize> {
+    /// `K_p`, `K_d`.
     pub gains: JointGains<T, N>,
 }
 
 impl<T: RealField + Copy, const N: usize> PdGravity<T, N> {
+    /// The controller with `gains`.
     pub fn new(gains: JointGains<T, N>) -> Self {
         PdGravity { gains }
     }
@@ -83,10 +87,12 @@ impl<T: RealField + Copy, const N: usize> PdGravity<T, N> {
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ComputedTorque<T: RealField + Copy, const N: usize> {
+    /// `K_p`, `K_d`.
     pub gains: JointGains<T, N>,
 }
 
 impl<T: RealField + Copy, const N: usize> ComputedTorque<T, N> {
+    /// The controller with `gains`.
     pub fn new(gains: JointGains<T, N>) -> Self {
         ComputedTorque { gains }
     }

@@ -30,11 +30,14 @@ use nalgebra::{RealField, SVector};
 /// The joint state `(q, q̇)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct JointState<T: RealField + Copy, const N: usize> {
+    /// Joint positions `q`.
     pub q: SVector<T, N>,
+    /// Joint velocities `q̇`.
     pub qd: SVector<T, N>,
 }
 
 impl<T: RealField + Copy, const N: usize> JointState<T, N> {
+    /// The state `(q, q̇)`.
     pub fn new(q: [T; N], qd: [T; N]) -> Self {
         JointState { q: q.into(), qd: qd.into() }
     }
@@ -48,8 +51,11 @@ impl<T: RealField + Copy, const N: usize> JointState<T, N> {
 /// A desired joint motion at one instant: `(q_d, q̇_d, q̈_d)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct JointReference<T: RealField + Copy, const N: usize> {
+    /// Desired positions `q_d`.
     pub q: SVector<T, N>,
+    /// Desired velocities `q̇_d`.
     pub qd: SVector<T, N>,
+    /// Desired accelerations `q̈_d`.
     pub qdd: SVector<T, N>,
 }
 

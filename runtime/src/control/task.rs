@@ -22,8 +22,11 @@ pub fn pose_error<T: Real + RealField>(desired: &Transform<T>, actual: &Transfor
 /// `ẍ_d` (`[linear; angular]`, base frame).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TaskReference<T: Real + RealField> {
+    /// Desired pose `x_d` of the tip in the base frame.
     pub pose: Transform<T>,
+    /// Desired twist `ẋ_d = [v; ω]`.
     pub velocity: Vector6<T>,
+    /// Desired twist rate `ẍ_d`.
     pub acceleration: Vector6<T>,
 }
 
@@ -173,11 +176,14 @@ fn task_state<T: Real + RealField, const N: usize, R: Robot<N, Scalar = T>>(
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct OperationalSpace<T: RealField + Copy> {
+    /// `K_p`, `K_d` on the pose error.
     pub gains: TaskGains<T>,
+    /// How `Λ` (and `J⁺`) are inverted near singularities.
     pub damping: Damping<T>,
 }
 
 impl<T: Real + RealField> OperationalSpace<T> {
+    /// The controller with `gains` and `damping`.
     pub fn new(gains: TaskGains<T>, damping: Damping<T>) -> Self {
         OperationalSpace { gains, damping }
     }
@@ -200,12 +206,14 @@ impl<T: Real + RealField> OperationalSpace<T> {
 /// null-space torque `τ₀` causes no tip acceleration.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct JacobianTranspose<T: RealField + Copy> {
+    /// `K_p`, `K_d` on the pose error.
     pub gains: TaskGains<T>,
     /// For the projector `N` (which needs `Λ`).
     pub damping: Damping<T>,
 }
 
 impl<T: Real + RealField> JacobianTranspose<T> {
+    /// The controller with `gains` and `damping`.
     pub fn new(gains: TaskGains<T>, damping: Damping<T>) -> Self {
         JacobianTranspose { gains, damping }
     }
@@ -232,11 +240,14 @@ impl<T: Real + RealField> JacobianTranspose<T> {
 /// than the least-kinetic-energy one.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct JacobianPseudoinverse<T: RealField + Copy> {
+    /// `K_p`, `K_d` on the pose error.
     pub gains: TaskGains<T>,
+    /// How `Λ` (and `J⁺`) are inverted near singularities.
     pub damping: Damping<T>,
 }
 
 impl<T: Real + RealField> JacobianPseudoinverse<T> {
+    /// The controller with `gains` and `damping`.
     pub fn new(gains: TaskGains<T>, damping: Damping<T>) -> Self {
         JacobianPseudoinverse { gains, damping }
     }
@@ -280,11 +291,14 @@ impl<T: Real + RealField> JacobianPseudoinverse<T> {
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Impedance<T: RealField + Copy> {
+    /// The desired `M_d`, `D_d`, `K_d`.
     pub gains: ImpedanceGains<T>,
+    /// How `Λ` is inverted near singularities.
     pub damping: Damping<T>,
 }
 
 impl<T: Real + RealField> Impedance<T> {
+    /// The controller with `gains` and `damping`.
     pub fn new(gains: ImpedanceGains<T>, damping: Damping<T>) -> Self {
         Impedance { gains, damping }
     }
