@@ -78,9 +78,10 @@ impl<T: RealField + Copy> Damping<T> {
 }
 
 impl<T: RealField + Copy> Default for Damping<T> {
-    /// `ε = 10⁻²`, `λ_max = 10⁻²`.
+    /// `ε = λ_max = 10⁻³`: for `A = Λ⁻¹`, exact up to task inertias of
+    /// 1000 kg (kg m²), and `A⁺` stays below about `1/ε` as `σ → 0`.
     fn default() -> Self {
-        Damping { threshold: nalgebra::convert(1e-2), max: nalgebra::convert(1e-2) }
+        Damping { threshold: nalgebra::convert(1e-3), max: nalgebra::convert(1e-3) }
     }
 }
 
@@ -107,13 +108,14 @@ pub struct TaskDynamics<T: RealField + Copy, const N: usize> {
 
 impl<T: Real + RealField, const N: usize> TaskDynamics<T, N> {
     /// The dynamics of `robot`'s tip at `state`; an error for a non-finite
-    /// joint position or a mass matrix that is not positive definite.
+    /// state or a mass matrix that is not positive definite.
     pub fn new<R: Robot<N, Scalar = T>>(
         robot: &R,
         state: &JointState<T, N>,
         damping: &Damping<T>,
     ) -> Result<Self, Error> {
         check_each("q", state.q.as_slice(), Rule::Finite)?;
+        check_each("qd", state.qd.as_slice(), Rule::Finite)?;
         let (q, qd) = (array(&state.q), array(&state.qd));
         let jacobian = robot.jacobian(q);
         let m_inv_jt = robot.mass_matrix(q).cholesky().ok_or(Error::SingularMassMatrix)?.solve(&jacobian.transpose());
