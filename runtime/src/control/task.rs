@@ -319,3 +319,41 @@ impl<T: Real + RealField> Impedance<T> {
         Ok(dynamics.torque(&a, null_torque) - dynamics.jacobian.tr_mul(external_force))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Matrix3, Vector3};
+
+    #[test]
+    fn the_pose_error_is_the_position_difference_and_the_rotation_vector() {
+        let turn = |axis: Vector3<f64>, angle: f64| *Rotation3::new(axis * angle).matrix();
+        let actual = Transform::new(turn(Vector3::new(1.0, 2.0, -1.0).normalize(), 0.4), Vector3::new(0.1, 0.2, 0.3));
+        let axis = Vector3::new(0.0, 0.6, 0.8);
+        for angle in [0.3, 3.1] {
+            let desired = Transform::new(turn(axis, angle) * actual.rot, actual.trans + Vector3::new(0.5, -0.5, 0.25));
+            let e = pose_error(&desired, &actual);
+            assert!((e.fixed_rows::<3>(0) - Vector3::new(0.5, -0.5, 0.25)).norm() < 1e-15);
+            assert!((e.fixed_rows::<3>(3) - axis * angle).norm() < 1e-12, "{angle}: {e:?}");
+        }
+        assert_eq!(pose_error(&actual, &actual), Vector6::zeros());
+    }
+
+    #[test]
+    fn damping_inverts_exactly_above_the_threshold_and_boundedly_below() {
+        let damping = Damping::new(1e-2, 1e-2).unwrap();
+        let v = *Rotation3::new(Vector3::new(0.3, -0.2, 0.5)).matrix();
+        let mut basis = Matrix6::zeros();
+        basis.fixed_view_mut::<3, 3>(0, 0).copy_from(&v);
+        basis.fixed_view_mut::<3, 3>(3, 3).copy_from(&Matrix3::identity());
+        let spd = |s: [f64; 6]| basis * Matrix6::from_diagonal(&Vector6::from(s)) * basis.transpose();
+        let well = spd([2.0, 0.5, 0.1, 0.05, 3.0, 0.02]);
+        assert!((damping.inverse(&well) * well - Matrix6::identity()).norm() < 1e-12);
+        // rank 4 and one direction below ε: no blow-up, σ / ε² there (λ_max = ε)
+        let near = spd([2.0, 0.5, 0.0, 0.0, 3.0, 5e-3]);
+        let inverse = damping.inverse(&near);
+        let along = |k: usize| (basis.column(k).transpose() * inverse * basis.column(k))[0];
+        assert!((along(0) - 0.5).abs() < 1e-12 && along(2).abs() < 1e-12 && along(3).abs() < 1e-12);
+        assert!((along(5) - 5e-3 / 1e-4).abs() < 1e-9, "{}", along(5));
+    }
+}
