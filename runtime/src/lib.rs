@@ -6,6 +6,7 @@
 
 pub mod affine;
 pub mod cbf;
+pub mod control;
 pub mod ik;
 pub mod manipulability;
 pub mod mobile;
@@ -13,7 +14,9 @@ pub mod qp;
 mod robot;
 pub mod rotation;
 pub mod scalar;
+pub mod sim;
 pub mod spatial;
+pub mod trajectory;
 mod trig;
 
 #[cfg(feature = "std")]
