@@ -16,7 +16,7 @@ use nalgebra::{Rotation3, SVector, Vector3};
 fn planar_2r_manipulability_is_l1_l2_sin_q2() {
     let table = parse_toml(descriptions::PLANAR2R_TOML).unwrap();
     let (l1, l2) = (table.joints[0].a, table.joints[1].a);
-    for q in [[0.0f64, 0.3], [1.2, -2.0], [-2.5, 1.5708], [0.4, 3.0], [0.1, 0.0]] {
+    for q in [[0.0f64, 0.3], [1.2, -2.0], [-2.5, 1.57], [0.4, 3.0], [0.1, 0.0]] {
         let expected = l1 * l2 * q[1].sin().abs();
         let j = Planar2R.jacobian(&q);
         assert!((manipulability_of(&j.fixed_view::<2, 2>(0, 0).into_owned()) - expected).abs() < 1e-12);
