@@ -1,48 +1,13 @@
 //! The IK solvers allocate nothing, per iteration or per solve: a counting
-//! global allocator (as in `tests/allocations.rs`) watches whole solves.
+//! global allocator (`tests/counting`) watches whole solves.
 
 use articulate::robots::Panda;
 use articulate::runtime::ik::numerical::{Method, Objective, Options, Solver};
 use articulate::runtime::ik::random::Xorshift64;
 use articulate::runtime::ik::task::Target;
 use articulate::runtime::nalgebra::Vector3;
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
-/// Counts the allocations of each thread (tests run in parallel).
-struct Counting;
-
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn count() {
-    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        count();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        count();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
-
-/// How many allocations `f` makes on this thread.
-fn allocations(f: impl FnOnce()) -> usize {
-    let before = ALLOCATIONS.with(Cell::get);
-    f();
-    ALLOCATIONS.with(Cell::get) - before
-}
+mod counting;
+use counting::allocations;
 
 #[test]
 fn solving_does_not_allocate() {
@@ -69,4 +34,16 @@ fn solving_does_not_allocate() {
     }
     // the counter does count
     assert!(allocations(|| drop(std::hint::black_box(vec![1u8; 8]))) > 0);
+}
+
+#[test]
+fn closed_form_ik_does_not_allocate() {
+    use articulate::robots::{descriptions, Puma560};
+    use articulate::runtime::ik::closed_form::SphericalWristIk;
+    use articulate::runtime::model::dh::parse_toml;
+    let ik = SphericalWristIk::from_dh(&parse_toml(descriptions::PUMA560_TOML).unwrap()).unwrap();
+    let target = Puma560::fk(&[0.3, 0.5, -0.4, 0.8, 0.6, -1.1]).to_isometry();
+    let mut found = 0;
+    assert_eq!(allocations(|| found = ik.solve(&target).unwrap().len()), 0, "closed-form IK allocated");
+    assert_eq!(found, 8);
 }
