@@ -8,15 +8,22 @@
 //!   `ḣ ≥ −α(h)`, in closed form for one barrier and as a QP for several.
 //! - [`ClfCbfQp`]: the CLF-CBF QP (relaxed CLF, hard CBFs, input bounds) on the
 //!   small solver, with a braking fallback when the hard constraints conflict.
+//! - [`LieDerivatives`] (with `std`): `V`, `∇V`, `L_f V`, `L_g V` of a
+//!   [`StateFunction`] along a [`ControlAffine`](crate::affine::ControlAffine)
+//!   system, exact by dual numbers.
 
 mod barrier;
 mod clf_cbf;
 mod filter;
+#[cfg(feature = "std")]
+mod lie;
 mod min_norm;
 mod sontag;
 
 pub use barrier::{Barrier, Lyapunov, SafeInput, TooManyBarriers};
 pub use clf_cbf::ClfCbfQp;
 pub use filter::{filter_one, SafetyFilter};
+#[cfg(feature = "std")]
+pub use lie::{LieDerivatives, NotFinite, StateFunction};
 pub use min_norm::min_norm;
 pub use sontag::sontag;
