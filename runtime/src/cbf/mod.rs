@@ -11,6 +11,8 @@
 //! - [`LieDerivatives`] (with `std`): `V`, `∇V`, `L_f V`, `L_g V` of a
 //!   [`StateFunction`] along a [`ControlAffine`](crate::affine::ControlAffine)
 //!   system, exact by dual numbers.
+//! - [`BarrierCertificate`]: pairwise collision barriers for a team of
+//!   single-integrator robots, one centralised QP.
 
 mod barrier;
 mod clf_cbf;
@@ -19,6 +21,7 @@ mod filter;
 mod lie;
 mod min_norm;
 mod sontag;
+mod team;
 
 pub use barrier::{Barrier, Lyapunov, SafeInput, TooManyBarriers};
 pub use clf_cbf::ClfCbfQp;
@@ -27,3 +30,4 @@ pub use filter::{filter_one, SafetyFilter};
 pub use lie::{LieDerivatives, NotFinite, StateFunction};
 pub use min_norm::min_norm;
 pub use sontag::sontag;
+pub use team::{BarrierCertificate, InvalidParameter};
