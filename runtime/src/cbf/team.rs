@@ -57,7 +57,7 @@ impl<T: RealField + Copy, const V: usize, const M: usize> BarrierCertificate<T, 
     pub fn new(safety_distance: T, gamma: T, max_speed: T) -> Result<Self, InvalidParameter> {
         const {
             assert!(
-                V % 2 == 0 && M == V / 2 * (V / 2).saturating_sub(1) / 2,
+                V.is_multiple_of(2) && M == V / 2 * (V / 2).saturating_sub(1) / 2,
                 "V = 2R inputs and M = R (R − 1) / 2 pairs"
             )
         };
