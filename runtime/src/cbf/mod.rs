@@ -13,7 +13,11 @@
 //!   system, exact by dual numbers.
 //! - [`BarrierCertificate`]: pairwise collision barriers for a team of
 //!   single-integrator robots, one centralised QP.
+//! - [`ArmAcceleration`] and [`SecondOrderBarrier`]: joint-limit and tip-obstacle
+//!   barriers of relative degree two for a torque-controlled arm, as
+//!   exponential CBFs affine in the torques.
 
+mod arm;
 mod barrier;
 mod clf_cbf;
 mod filter;
@@ -23,6 +27,7 @@ mod min_norm;
 mod sontag;
 mod team;
 
+pub use arm::{ArmAcceleration, SecondOrderBarrier, SingularMassMatrix};
 pub use barrier::{Barrier, Lyapunov, SafeInput, TooManyBarriers};
 pub use clf_cbf::ClfCbfQp;
 pub use filter::{filter_one, SafetyFilter};
