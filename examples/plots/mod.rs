@@ -38,7 +38,17 @@ pub type PlaneChart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<Range
 pub fn plane_chart<'a, 'b>(
     area: &'a DrawingArea<SVGBackend<'b>, Shift>,
     caption: &str,
+    ranges: (Range<f64>, Range<f64>),
+) -> Result<PlaneChart<'a, 'b>> {
+    chart(area, caption, ranges, ("x (m)", "y (m)"))
+}
+
+/// A captioned chart on `area` over the given ranges with axis labels, its mesh drawn.
+pub fn chart<'a, 'b>(
+    area: &'a DrawingArea<SVGBackend<'b>, Shift>,
+    caption: &str,
     (xs, ys): (Range<f64>, Range<f64>),
+    (x_desc, y_desc): (&str, &str),
 ) -> Result<PlaneChart<'a, 'b>> {
     let mut chart = ChartBuilder::on(area)
         .caption(caption, ("sans-serif", 22))
@@ -46,7 +56,7 @@ pub fn plane_chart<'a, 'b>(
         .x_label_area_size(30)
         .y_label_area_size(40)
         .build_cartesian_2d(xs, ys)?;
-    chart.configure_mesh().x_desc("x (m)").y_desc("y (m)").draw()?;
+    chart.configure_mesh().x_desc(x_desc).y_desc(y_desc).draw()?;
     Ok(chart)
 }
 

@@ -3,10 +3,10 @@
 //! [`LieDerivatives`]: each `hᵢ(x(t)) ≥ 0` at every step.
 
 use articulate_runtime::affine::rk4_step;
-use articulate_runtime::cbf::{Barrier, ClfCbfQp, LieDerivatives, StateFunction};
+use articulate_runtime::cbf::{Barrier, ClfCbfQp, DiscAhead, LieDerivatives, StateFunction};
 use articulate_runtime::mobile::Unicycle;
 use articulate_runtime::qp::Status;
-use nalgebra::{convert, Matrix2, RealField, SVector, Vector2, Vector3};
+use nalgebra::{Matrix2, RealField, SVector, Vector2, Vector3};
 
 /// `V = x² + y² + θ²`
 struct Squared;
@@ -16,39 +16,14 @@ impl StateFunction<3> for Squared {
     }
 }
 
-/// How far ahead of the axle the barriers look.
+/// How far ahead of the axle the barriers look ([`DiscAhead`]).
 const AHEAD: f64 = 0.2;
-
-/// A disc of centre `o` and radius `r`, kept clear by the point
-/// `p = (x, y) + l (cos θ, sin θ)` ahead of the axle:
-/// `hₚ = ‖p − o‖² − (r + l)²` (through `p` the barrier can steer, not only
-/// brake; `hₚ ≥ 0` implies the axle's `‖(x, y) − o‖ ≥ r`).
-struct Disc {
-    centre: Vector2<f64>,
-    radius: f64,
-}
-
-impl StateFunction<3> for Disc {
-    fn value<T: RealField + Copy>(&self, x: &SVector<T, 3>) -> T {
-        let (s, c) = x[2].sin_cos();
-        let ahead: T = convert(AHEAD);
-        let p = x.xy() + Vector2::new(c, s) * ahead;
-        (p - self.centre.map(convert::<f64, T>)).norm_squared() - convert((self.radius + AHEAD).powi(2))
-    }
-}
-
-impl Disc {
-    /// The axle's clearance `‖(x, y) − o‖² − r²`, the safety the test checks.
-    fn clearance(&self, x: &Vector3<f64>) -> f64 {
-        (x.xy() - self.centre).norm_squared() - self.radius * self.radius
-    }
-}
 
 const DISCS: [(f64, f64, f64); 3] = [(-3.0, 0.1, 0.4), (-1.8, -0.25, 0.35), (-0.9, -0.55, 0.25)];
 
 #[test]
 fn the_unicycle_passes_three_discs_safely() {
-    let discs = DISCS.map(|(x, y, radius)| Disc { centre: Vector2::new(x, y), radius });
+    let discs = DISCS.map(|(x, y, radius)| DiscAhead { centre: Vector2::new(x, y), radius, ahead: AHEAD });
     let bounds = (Vector2::new(-1.0, -3.0), Vector2::new(1.0, 3.0));
     let mut controller =
         ClfCbfQp::<f64, 2, 3, 4>::new(Matrix2::new(1.0, 0.0, 0.0, 0.5), 10.0, 1.0, bounds, Vector2::zeros());

@@ -10,7 +10,7 @@
 //!   small solver, with a braking fallback when the hard constraints conflict.
 //! - [`LieDerivatives`] (with `std`): `V`, `∇V`, `L_f V`, `L_g V` of a
 //!   [`StateFunction`] along a [`ControlAffine`](crate::affine::ControlAffine)
-//!   system, exact by dual numbers.
+//!   system, exact by dual numbers; [`DiscAhead`], a disc obstacle for a unicycle.
 //! - [`BarrierCertificate`]: pairwise collision barriers for a team of
 //!   single-integrator robots, one centralised QP.
 //! - [`ArmAcceleration`] and [`SecondOrderBarrier`]: joint-limit and tip-obstacle
@@ -20,6 +20,8 @@
 mod arm;
 mod barrier;
 mod clf_cbf;
+#[cfg(feature = "std")]
+mod disc;
 mod filter;
 #[cfg(feature = "std")]
 mod lie;
@@ -30,6 +32,8 @@ mod team;
 pub use arm::{ArmAcceleration, SecondOrderBarrier, SingularMassMatrix};
 pub use barrier::{Barrier, Lyapunov, SafeInput, TooManyBarriers};
 pub use clf_cbf::ClfCbfQp;
+#[cfg(feature = "std")]
+pub use disc::DiscAhead;
 pub use filter::{filter_one, SafetyFilter};
 #[cfg(feature = "std")]
 pub use lie::{LieDerivatives, NotFinite, StateFunction};
