@@ -21,12 +21,14 @@
 mod bicycle;
 mod diff_drive;
 pub mod flatness;
+mod manipulator;
 #[cfg(feature = "std")]
 pub mod steering;
 mod unicycle;
 
 pub use bicycle::Bicycle;
 pub use diff_drive::DiffDrive;
+pub use manipulator::MobileManipulator;
 pub use unicycle::Unicycle;
 
 use core::fmt;
