@@ -45,7 +45,7 @@ impl<R: Robot<N, Scalar = f64>, const N: usize, const U: usize> MobileManipulato
     pub fn jacobian(&self, pose: &Vector3<f64>, q: &[f64; N]) -> SMatrix<f64, 3, U> {
         let rotation = Rotation3::from_axis_angle(&Vector3::z_axis(), pose.z);
         let mut j = SMatrix::<f64, 3, U>::zeros();
-        j.set_column(0, &Vector3::new(pose.z.cos(), pose.z.sin(), 0.0));
+        j.set_column(0, &(rotation * Vector3::x()));
         j.set_column(1, &Vector3::z().cross(&self.reach(pose.z, q)));
         let arm = rotation * self.arm.jacobian(q).fixed_rows::<3>(0);
         j.fixed_columns_mut::<N>(2).copy_from(&arm);
