@@ -6,7 +6,7 @@ use articulate_runtime::affine::rk4_step;
 use articulate_runtime::cbf::BarrierCertificate;
 use articulate_runtime::mobile::flatness::OffsetPoint;
 use articulate_runtime::mobile::Unicycle;
-use articulate_runtime::qp::Status;
+use articulate_runtime::qp::{ClarabelQp, Status};
 use nalgebra::{SVector, Vector2, Vector3};
 
 const ROBOTS: usize = 8;
@@ -62,15 +62,30 @@ fn single_integrators_swap_without_collision() {
     let goals = stack(|i| start_and_goal(i).1);
     let mut positions = stack(|i| start_and_goal(i).0);
     let mut closest = min_distance(&positions);
+    let settings = ClarabelQp::<16, 28>::default_settings();
+    let mut clarabel = ClarabelQp::new(&certificate.problem(&positions, &goals), settings).unwrap();
+    let mut disagreement = 0.0f64;
     for k in 0..STEPS {
-        let safe = certificate.filter(&positions, &nominal(&goals, &positions));
+        let u_nom = nominal(&goals, &positions);
+        let safe = certificate.filter(&positions, &u_nom);
         assert_eq!(safe.status, Status::Solved, "step {k}");
+        if k % 50 == 0 {
+            // the interior-point solver agrees with the small one
+            clarabel.update(&certificate.problem(&positions, &u_nom));
+            let other = clarabel.solve();
+            assert_eq!(other.status, Status::Solved, "clarabel at step {k}");
+            disagreement = disagreement.max((other.x - safe.u).amax());
+        }
         positions += safe.u * DT;
         closest = closest.min(min_distance(&positions));
         assert!(closest >= SAFETY, "two robots {closest} m apart at step {k}");
     }
     let error = (0..ROBOTS).map(|i| (Certificate::robot(&(goals - positions), i)).norm()).fold(0.0, f64::max);
-    eprintln!("single integrators: closest approach {closest:.6} m (Dₛ = {SAFETY}), worst final error {error:.2e} m");
+    eprintln!(
+        "single integrators: closest approach {closest:.6} m (Dₛ = {SAFETY}), worst final error {error:.2e} m, \
+         clarabel's inputs within {disagreement:.1e}"
+    );
+    assert!(disagreement < 1e-5, "clarabel's inputs differ by {disagreement}");
     assert!(error < 1e-4, "a robot is {error} m from its goal");
 }
 
