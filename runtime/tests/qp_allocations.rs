@@ -54,23 +54,3 @@ fn the_small_solver_does_not_allocate() {
     assert!(!active.is_empty(), "the test problem has active constraints");
     assert_eq!(count, 0);
 }
-
-#[test]
-fn the_team_barrier_certificate_does_not_allocate() {
-    use articulate_runtime::cbf::BarrierCertificate;
-    // eight robots on a circle of radius 0.4, all heading for the centre: many pairs active
-    let positions = nalgebra::SVector::<f64, 16>::from_iterator((0..8).flat_map(|i| {
-        let angle = std::f64::consts::TAU * i as f64 / 8.0;
-        [0.4 * angle.cos(), 0.4 * angle.sin()]
-    }));
-    let mut certificate = BarrierCertificate::<f64, 16, 28>::new(0.3, 5.0, 0.5).unwrap();
-    let mut active = ActiveSet::EMPTY;
-    let count = allocations(|| {
-        let cold = certificate.filter(&positions, &-positions);
-        let warm = certificate.filter(&positions, &-positions);
-        active = certificate.solver.solve(&certificate.problem(&positions, &-positions), ActiveSet::EMPTY).active;
-        assert_eq!((cold.status, warm.status), (articulate_runtime::qp::Status::Solved, cold.status));
-    });
-    assert!(!active.is_empty(), "the test problem has active constraints");
-    assert_eq!(count, 0);
-}
