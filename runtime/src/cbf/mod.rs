@@ -8,15 +8,35 @@
 //!   `ḣ ≥ −α(h)`, in closed form for one barrier and as a QP for several.
 //! - [`ClfCbfQp`]: the CLF-CBF QP (relaxed CLF, hard CBFs, input bounds) on the
 //!   small solver, with a braking fallback when the hard constraints conflict.
+//! - [`LieDerivatives`] (with `std`): `V`, `∇V`, `L_f V`, `L_g V` of a
+//!   [`StateFunction`] along a [`ControlAffine`](crate::affine::ControlAffine)
+//!   system, exact by dual numbers; [`DiscAhead`], a disc obstacle for a unicycle.
+//! - [`BarrierCertificate`]: pairwise collision barriers for a team of
+//!   single-integrator robots, one centralised QP.
+//! - [`ArmAcceleration`] and [`SecondOrderBarrier`]: joint-limit and tip-obstacle
+//!   barriers of relative degree two for a torque-controlled arm, as
+//!   exponential CBFs affine in the torques.
 
+mod arm;
 mod barrier;
 mod clf_cbf;
+#[cfg(feature = "std")]
+mod disc;
 mod filter;
+#[cfg(feature = "std")]
+mod lie;
 mod min_norm;
 mod sontag;
+mod team;
 
+pub use arm::{ArmAcceleration, SecondOrderBarrier, SingularMassMatrix};
 pub use barrier::{Barrier, Lyapunov, SafeInput, TooManyBarriers};
 pub use clf_cbf::ClfCbfQp;
+#[cfg(feature = "std")]
+pub use disc::DiscAhead;
 pub use filter::{filter_one, SafetyFilter};
+#[cfg(feature = "std")]
+pub use lie::{LieDerivatives, NotFinite, StateFunction};
 pub use min_norm::min_norm;
 pub use sontag::sontag;
+pub use team::{BarrierCertificate, InvalidParameter};
