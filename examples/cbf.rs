@@ -30,7 +30,7 @@ impl StateFunction<3> for Squared {
 const DT: f64 = 0.01;
 const COLORS: [RGBColor; 8] = [RED, BLUE, GREEN, MAGENTA, CYAN, BLACK, RGBColor(255, 140, 0), RGBColor(128, 0, 128)];
 
-fn main() -> Result<()> {
+pub fn main() -> Result<()> {
     let dir = plots::output_dir()?;
     let discs = [(-3.0, 0.1, 0.4), (-1.8, -0.25, 0.35), (-0.9, -0.55, 0.25)].map(|(x, y, radius)| DiscAhead {
         centre: Vector2::new(x, y),

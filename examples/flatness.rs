@@ -17,7 +17,7 @@ use plotters::prelude::*;
 
 use plots::Result;
 
-fn main() -> Result<()> {
+pub fn main() -> Result<()> {
     let dir = plots::output_dir()?;
     let start = BoundaryPose { pose: Vector3::new(0.0, 0.0, 0.3), speed: 0.8 };
     let goal = BoundaryPose { pose: Vector3::new(6.0, 1.0, -0.5), speed: 0.5 };

@@ -21,7 +21,7 @@ const TARGETS: usize = 3;
 /// The plotted floor: residuals below it (exact zeros included) are drawn on it.
 const FLOOR: f64 = 1e-14;
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
+pub fn main() -> Result<(), Box<dyn std::error::Error>> {
     let out = std::env::args().nth(1).map_or_else(|| PathBuf::from("target/plots/ik_convergence.svg"), PathBuf::from);
     if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir)?;

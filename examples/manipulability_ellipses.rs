@@ -22,7 +22,7 @@ fn closed_curve(f: impl Fn(f64) -> (f64, f64)) -> Vec<(f64, f64)> {
     (0..=96).map(|k| f(2.0 * PI * k as f64 / 96.0)).collect()
 }
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
+pub fn main() -> Result<(), Box<dyn std::error::Error>> {
     let path = match std::env::args().nth(1) {
         Some(path) => PathBuf::from(path),
         None => {

@@ -15,7 +15,7 @@ use plotters::prelude::*;
 
 use plots::Result;
 
-fn main() -> Result<()> {
+pub fn main() -> Result<()> {
     let dir = plots::output_dir()?;
     let (start, goal) = (Vector3::new(0.0, 0.0, 0.0), Vector3::new(1.0, 2.0, 0.0));
     let primitives = rotate_drive_rotate(&start, &goal, 0.5, 1.0)?.simulate(&Unicycle, &start, 1e-3)?;

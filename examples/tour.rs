@@ -3,12 +3,39 @@
 //! Loads every bundled robot, evaluates its kinematics and dynamics at one
 //! state with the generic engine, and times each algorithm (fastest of 20 batch means;
 //! for real measurements run `cargo bench`); then the same robots compiled by
-//! `robot!`, checked against the engine and timed beside it.
+//! `robot!`, checked against the engine and timed beside it; then what the
+//! runtime does with them: inverse kinematics, control, mobile robots, CLF/CBF safe control, with the
+//! pictures of the examples it runs (into `target/plots/`).
+
+// The examples that draw, run from here too (each brings its own copy of
+// their shared `plots` module, as it does when built alone).
+#![allow(clippy::duplicate_mod)]
+#[path = "cbf.rs"]
+mod cbf;
+#[path = "flatness.rs"]
+mod flatness;
+#[path = "ik_convergence.rs"]
+mod ik_convergence;
+#[path = "manipulability_ellipses.rs"]
+mod manipulability_ellipses;
+#[path = "steering.rs"]
+mod steering;
+#[path = "tracking.rs"]
+mod tracking;
 
 use articulate::robots::{self, models};
+use articulate::runtime::affine::lie::{lie_algebra_rank, Generators};
 use articulate::runtime::algorithms::*;
+use articulate::runtime::ik::closed_form::SphericalWristIk;
+use articulate::runtime::ik::numerical::{Options, Solver};
+use articulate::runtime::ik::random::Xorshift64;
+use articulate::runtime::ik::{limits, task::Target};
+use articulate::runtime::mobile::Bicycle;
+use articulate::runtime::model::dh::parse_toml;
 use articulate::runtime::model::SNAP_TOLERANCE;
+use articulate::runtime::nalgebra::Vector4;
 use articulate::runtime::{Data, Model, Robot};
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -138,7 +165,54 @@ fn generated<const N: usize, R: Robot<N, Scalar = f64>>(name: &str, robot: R, mo
     println!("   generated: {}", line.join(", "));
 }
 
-fn main() -> Result<(), articulate::runtime::Error> {
+/// Inverse kinematics: the PUMA's eight closed-form solutions of one pose, and
+/// the Panda's numerical IK from its home pose on random reachable targets.
+fn inverse_kinematics() -> Result<(), Box<dyn std::error::Error>> {
+    let ik = SphericalWristIk::from_dh(&parse_toml(robots::descriptions::PUMA560_TOML)?)?;
+    let q = [0.3, 0.5, -0.4, 0.8, 0.6, -1.1];
+    let target = robots::Puma560::fk(&q).to_isometry();
+    let solutions = ik.solve(&target)?;
+    let worst = solutions
+        .iter()
+        .map(|s| (robots::Puma560::fk(&s.q).to_isometry().inverse() * target).translation.vector.norm())
+        .fold(0.0, f64::max);
+    let inside = solutions.iter().filter(|s| s.within_limits).count();
+    let t = timed(|| ik.solve(black_box(&target)).map(|s| s.len()));
+    println!(
+        "── PUMA 560 closed-form IK: {} solutions ({inside} within the limits), FK error ≤ {worst:.1e} m, {:.2} µs for all",
+        solutions.len(),
+        t
+    );
+
+    let solver = Solver::new(&robots::Panda, robots::Panda::JOINT_LIMITS, Options::default())?;
+    let home = [0.0, -FRAC_PI_4, 0.0, -3.0 * FRAC_PI_4, 0.0, FRAC_PI_2, FRAC_PI_4];
+    let mut rng = Xorshift64::new(7);
+    let (mut from_home, mut with_restarts, n) = (0, 0, 200);
+    let start = Instant::now();
+    for _ in 0..n {
+        let q: [f64; 7] = limits::random_within(&mut rng, &robots::Panda::JOINT_LIMITS);
+        let target = Target::Pose(robots::Panda::fk(&q));
+        from_home += usize::from(solver.solve(&target, &home)?.converged());
+        with_restarts += usize::from(solver.solve_with_restarts(&target, &home, 50, &mut rng)?.converged());
+    }
+    let each = start.elapsed().as_secs_f64() * 1e6 / n as f64;
+    println!(
+        "── Panda numerical IK (Levenberg–Marquardt, 1e-6 m / 1e-6 rad) on {n} random poses: {from_home} from home, \
+         {with_restarts} with restarts ({each:.0} µs for both solves of a target)"
+    );
+    Ok(())
+}
+
+/// Controllability of the car: the Lie brackets that span at a state.
+fn controllability() -> Result<(), Box<dyn std::error::Error>> {
+    let car = Bicycle::new(2.7, 0.55)?;
+    let rank = lie_algebra_rank(&car, &Vector4::new(0.0, 0.0, 0.3, 0.1), Generators::Inputs, 3)?;
+    let words: Vec<String> = rank.basis.iter().map(|b| b.to_string()).collect();
+    println!("── bicycle, Lie algebra rank {} of 4, spanned by {}", rank.rank, words.join(", "));
+    Ok(())
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("articulate tour: the bundled robots through the generic engine\n");
     for (name, model) in models::all() {
         show(name, &model)?;
@@ -149,6 +223,24 @@ fn main() -> Result<(), articulate::runtime::Error> {
     generated("ur5", robots::Ur5, &models::ur5());
     generated("iiwa", robots::Iiwa, &models::iiwa());
     generated("puma560", robots::Puma560, &models::puma560());
-    println!("\nFor measurements: `cargo bench --bench generated` (see the README's speed table).");
+    println!("\nFor measurements: `cargo bench --bench generated` (see the README's speed table).\n");
+
+    println!("What the runtime does with them (pictures in target/plots/)\n");
+    inverse_kinematics()?;
+    println!("── manipulability ellipses of the planar 2R:");
+    manipulability_ellipses::main()?;
+    println!("── IK convergence:");
+    ik_convergence::main()?;
+    println!("── PD + gravity against computed torque on the PUMA 560:");
+    tracking::main()?;
+    controllability()?;
+    println!("── steering a unicycle and parking a car:");
+    steering::main()?;
+    println!("── flatness-based tracking of a unicycle:");
+    flatness::main()?;
+    println!(
+        "── safe control: a unicycle past obstacles (CLF-CBF QP), eight robots swapping places (barrier certificates):"
+    );
+    cbf::main()?;
     Ok(())
 }
