@@ -52,9 +52,12 @@ fn bench<const N: usize, R>(
 ) {
     let mut k = 0;
     g.bench_function(id, |b| {
+        // One black_box on the result: returning it to `iter`, which black-boxes it
+        // again, would copy a by-value matrix through memory twice (+26 ns for the
+        // Panda's 6×7 Jacobian), a cost no caller pays.
         b.iter(|| {
             k = (k + 1) % STATES;
-            black_box(f(black_box(&s.q[k]), black_box(&s.qd[k]), black_box(&s.u[k])))
+            black_box(f(black_box(&s.q[k]), black_box(&s.qd[k]), black_box(&s.u[k])));
         })
     });
 }
