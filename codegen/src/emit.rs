@@ -205,7 +205,11 @@ impl Target {
                     .collect();
                 match f.shape {
                     Shape::Pose => poses[0].clone(),
-                    _ => quote!([#(#poses),*]),
+                    // each frame stored straight into the caller's array
+                    _ => {
+                        let i = 0..poses.len();
+                        quote!(#(out[#i] = #poses;)*)
+                    }
                 }
             }
         }
@@ -219,7 +223,7 @@ impl Target {
             Shape::Vector(n) => quote!(#krate::nalgebra::SVector<#t, #n>),
             Shape::Matrix(r, c) => quote!(#krate::nalgebra::SMatrix<#t, #r, #c>),
             Shape::Pose => quote!(#krate::spatial::Transform<#t>),
-            Shape::Poses(k) => quote!([#krate::spatial::Transform<#t>; #k]),
+            Shape::Poses(_) => quote!(()),
         }
     }
 
@@ -243,6 +247,14 @@ impl Target {
             if c.sqrt > 0 { format!(", {} square roots", c.sqrt) } else { String::new() }
         );
         let (body, result, ret) = (self.statements(f), self.result(f), self.return_type(f));
+        let out = match f.shape {
+            Shape::Poses(k) => {
+                let krate = &self.krate;
+                Some(quote!(out: &mut [#krate::spatial::Transform<#t>; #k]))
+            }
+            _ => None,
+        };
+        let args = args.chain(out);
         quote! {
             #[doc = #doc]
             #[allow(unused_variables, clippy::all)]

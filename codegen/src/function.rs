@@ -75,7 +75,7 @@ impl Kind {
     pub fn doc(self) -> &'static str {
         match self {
             Kind::Fk => "Pose of the tip frame in the base frame, `⁰T_tip(q)`.",
-            Kind::FramePoses => "Poses of every frame in the base frame, in the model's frame order.",
+            Kind::FramePoses => "Poses of every frame in the base frame, in the model's frame order, stored into `out`.",
             Kind::Jacobian => {
                 "Geometric Jacobian of the tip, `[v; ω] = J(q) q̇` (linear velocity of the tip's origin, then angular velocity, in the base frame)."
             }

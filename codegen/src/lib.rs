@@ -89,7 +89,7 @@ pub fn expand_functions(model: &Model, spec: &Spec, functions: &[Function]) -> T
         )
     });
     let all = Kind::ALL.iter().all(|k| spec.functions.contains(k));
-    let robot_impl = all.then(|| robot_impl(&name, n, &t, krate));
+    let robot_impl = all.then(|| robot_impl(&name, n, model.frames.len(), &t, krate));
     let doc = format!(
         " The robot `{}` ({} DoF, tip frame `{}`), compiled by `robot!`: every function is straight-line code for this model alone.",
         model.name,
@@ -125,7 +125,7 @@ pub fn expand_functions(model: &Model, spec: &Spec, functions: &[Function]) -> T
     }
 }
 
-fn robot_impl(name: &Ident, n: usize, t: &TokenStream, krate: &TokenStream) -> TokenStream {
+fn robot_impl(name: &Ident, n: usize, frames: usize, t: &TokenStream, krate: &TokenStream) -> TokenStream {
     let v = quote!(&[#t; #n]);
     quote! {
         impl #krate::Robot<#n> for #name {
@@ -137,8 +137,15 @@ fn robot_impl(name: &Ident, n: usize, t: &TokenStream, krate: &TokenStream) -> T
                 Self::fk(q)
             }
             fn frame_poses(&self, q: #v, out: &mut [#krate::spatial::Transform<#t>]) {
-                for (o, p) in out.iter_mut().zip(Self::frame_poses(q)) {
-                    *o = p;
+                match <&mut [#krate::spatial::Transform<#t>; #frames]>::try_from(&mut *out) {
+                    Ok(all) => Self::frame_poses(q, all),
+                    Err(_) => {
+                        let mut all = [#krate::spatial::Transform::identity(); #frames];
+                        Self::frame_poses(q, &mut all);
+                        for (o, p) in out.iter_mut().zip(all) {
+                            *o = p;
+                        }
+                    }
                 }
             }
             fn jacobian(&self, q: #v) -> #krate::nalgebra::SMatrix<#t, 6, #n> {
