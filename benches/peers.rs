@@ -19,11 +19,11 @@ use articulate::runtime::algorithms::*;
 use articulate::runtime::model::SNAP_TOLERANCE;
 use articulate::runtime::spatial::Transform;
 use articulate::runtime::{Model, Robot};
-use criterion::{criterion_group, criterion_main, BenchmarkGroup, Criterion};
-use std::hint::black_box;
-use std::path::{Path, PathBuf};
+use criterion::{criterion_group, criterion_main, Criterion};
 
-const STATES: usize = 512;
+mod common;
+use common::{bench, states, States, STATES};
+
 /// dynibo's gravity, fixed in its source (`GRAVITY`, along −z of the root link).
 const DYNIBO_G: f64 = 9.80665;
 const TOL: f64 = 1e-9;
@@ -35,56 +35,7 @@ const TOL: f64 = 1e-9;
 /// (the file's model) every dynamics quantity is checked to `TOL_FILE`.
 const TOL_FD: f64 = 1e-8;
 const TOL_FILE: f64 = 1e-12;
-
-struct States<const N: usize> {
-    q: Vec<[f64; N]>,
-    qd: Vec<[f64; N]>,
-    u: Vec<[f64; N]>,
-}
-
-/// xorshift in [0, 1) (as in `benches/generated.rs`).
-fn uniform(x: &mut u64) -> f64 {
-    *x ^= *x << 13;
-    *x ^= *x >> 7;
-    *x ^= *x << 17;
-    (*x >> 11) as f64 / (1u64 << 53) as f64
-}
-
-/// The states of `benches/generated.rs` (same seed, same order of draws, and its
-/// ±3.14 for joints without limits).
-#[allow(clippy::approx_constant)]
-fn states<const N: usize>(model: &Model) -> States<N> {
-    let mut x = 0x9E3779B97F4A7C15u64;
-    let mut draw = |lo: f64, hi: f64| lo + (hi - lo) * uniform(&mut x);
-    let v =
-        |f: &mut dyn FnMut(usize) -> f64| (0..STATES).map(|_| core::array::from_fn(&mut *f)).collect::<Vec<[f64; N]>>();
-    let q = v(&mut |i| {
-        let l = model.joints[i].limits.map_or((-3.14, 3.14), |l| (l.lower, l.upper));
-        draw(l.0, l.1)
-    });
-    let qd = v(&mut |_| draw(-2.0, 2.0));
-    let u = v(&mut |_| draw(-2.0, 2.0));
-    States { q, qd, u }
-}
-
-/// Benchmarks `f` over the states, cycling (as in `benches/generated.rs`).
-fn bench<const N: usize, R>(
-    g: &mut BenchmarkGroup<criterion::measurement::WallTime>,
-    id: &str,
-    s: &States<N>,
-    mut f: impl FnMut(&[f64; N], &[f64; N], &[f64; N]) -> R,
-) {
-    let mut k = 0;
-    g.bench_function(id, |b| {
-        // One black_box on the result: returning it to `iter`, which black-boxes it
-        // again, would copy a by-value matrix through memory twice (+26 ns for the
-        // Panda's 6×7 Jacobian), a cost no caller pays.
-        b.iter(|| {
-            k = (k + 1) % STATES;
-            black_box(f(black_box(&s.q[k]), black_box(&s.qd[k]), black_box(&s.u[k])));
-        })
-    });
-}
+use std::path::{Path, PathBuf};
 
 /// Largest deviation seen per quantity, printed after the checks.
 #[derive(Default)]
