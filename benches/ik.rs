@@ -6,9 +6,10 @@
 //! orientation within 1e-6 rad, checked with our FK for every solver. Before
 //! timing, each configuration solves all 1000 targets and its success rate is
 //! printed; then criterion times one solve, cycling through the targets.
-//! Configurations: ours from home (Levenberg–Marquardt, the defaults), ours with
-//! up to 50 random restarts after home, k from home (tolerances 1e-6, its
-//! default step multiplier 0.5, 100 iterations).
+//! Configurations, all from the same home pose: ours (Levenberg–Marquardt, the
+//! defaults: up to 50 restarts when the descent from home stops short), our
+//! descent from home alone (`restarts: 0`), k (tolerances 1e-6, its default step
+//! multiplier 0.5, 100 iterations).
 
 use articulate::robots::{self, Panda, Ur5};
 use articulate::runtime::ik::limits::{self, JointLimits};
@@ -23,7 +24,6 @@ use std::hint::black_box;
 use std::path::Path;
 
 const TARGETS: usize = 1000;
-const RESTARTS: usize = 50;
 const TOL: f64 = 1e-6;
 
 /// Solves target `i` from home, in place of the solver's own state.
@@ -73,16 +73,16 @@ fn robot<const N: usize, R: Robot<N, Scalar = f64>>(
 ) {
     let targets = targets(&robot, &limits);
     let solver = Solver::new(&robot, limits, Options::default()).unwrap();
+    let descent = Solver::new(&robot, limits, Options { restarts: 0, ..Options::default() }).unwrap();
     let chain = k::Chain::<f64>::from_urdf_file(urdf).unwrap_or_else(|e| panic!("k loads {}: {e}", urdf.display()));
     let arm = k::SerialChain::from_end(chain.find_link(tip).unwrap_or_else(|| panic!("k: no link {tip}")));
     let k_names: Vec<String> = arm.iter_joints().map(|j| j.name.clone()).collect();
     assert_eq!(k_names, robot.joint_names(), "{name}: k's joint order");
     let k_solver = k::JacobianIkSolver::new(TOL, TOL, 0.5, 100);
-    let mut rng = Xorshift64::new(7);
 
     let configurations: [(&str, Solve<N>); 3] = [
-        ("ours_from_home", Box::new(|t| solver.solve(t, &home).unwrap().q)),
-        ("ours_with_restarts", Box::new(|t| solver.solve_with_restarts(t, &home, RESTARTS, &mut rng).unwrap().q)),
+        ("ours", Box::new(|t| solver.solve(t, &home).unwrap().q)),
+        ("ours_descent_only", Box::new(|t| descent.solve(t, &home).unwrap().q)),
         (
             "k_from_home",
             Box::new(|t| {
@@ -93,6 +93,12 @@ fn robot<const N: usize, R: Robot<N, Scalar = f64>>(
             }),
         ),
     ];
+    let (iterations, attempts) = targets.iter().fold((0, 0), |(i, a), t| {
+        let s = solver.solve(t, &home).unwrap();
+        (i + s.iterations, a + s.attempts)
+    });
+    let per = |n: usize| n as f64 / TARGETS as f64;
+    eprintln!("{name} ours: {:.1} iterations and {:.2} attempts per target", per(iterations), per(attempts));
     let mut g = c.benchmark_group(format!("ik_{name}"));
     for (id, mut solve) in configurations {
         let rate = success(&robot, &limits, &targets, &mut solve);

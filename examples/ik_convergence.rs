@@ -4,7 +4,7 @@
 //!
 //! The solver is deterministic, so the residual after `k` iterations is that of
 //! a solve capped at `max_iterations = k`; a line ends where its solve stopped
-//! (converged, or stalled: `|e|` not halved in 20 steps). The UR5 has no null
+//! (converged, or stalled: `|e|` not halved in 8 steps; the descent alone, `restarts: 0`). The UR5 has no null
 //! space (6 DoF, 6 task rows), so the two null-space objectives draw the same lines.
 
 use articulate::robots::Ur5;
@@ -56,7 +56,7 @@ pub fn main() -> Result<(), Box<dyn std::error::Error>> {
             // a series ends where its solve stopped (converged or stalled)
             let mut points = Vec::new();
             for k in 0..=ITERATIONS {
-                let options = Options { method, max_iterations: k, ..Options::default() };
+                let options = Options { method, max_iterations: k, restarts: 0, ..Options::default() };
                 let s = Solver::new(&Ur5, Ur5::JOINT_LIMITS, options)?.solve(target, &home)?;
                 if s.iterations < k {
                     break;

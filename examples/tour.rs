@@ -185,20 +185,22 @@ fn inverse_kinematics() -> Result<(), Box<dyn std::error::Error>> {
     );
 
     let solver = Solver::new(&robots::Panda, robots::Panda::JOINT_LIMITS, Options::default())?;
+    let local =
+        Solver::new(&robots::Panda, robots::Panda::JOINT_LIMITS, Options { restarts: 0, ..Options::default() })?;
     let home = [0.0, -FRAC_PI_4, 0.0, -3.0 * FRAC_PI_4, 0.0, FRAC_PI_2, FRAC_PI_4];
     let mut rng = Xorshift64::new(7);
-    let (mut from_home, mut with_restarts, n) = (0, 0, 200);
+    let (mut descent, mut solved, n) = (0, 0, 200);
     let start = Instant::now();
     for _ in 0..n {
         let q: [f64; 7] = limits::random_within(&mut rng, &robots::Panda::JOINT_LIMITS);
         let target = Target::Pose(robots::Panda::fk(&q));
-        from_home += usize::from(solver.solve(&target, &home)?.converged());
-        with_restarts += usize::from(solver.solve_with_restarts(&target, &home, 50, &mut rng)?.converged());
+        descent += usize::from(local.solve(&target, &home)?.converged());
+        solved += usize::from(solver.solve(&target, &home)?.converged());
     }
     let each = start.elapsed().as_secs_f64() * 1e6 / n as f64;
     println!(
-        "── Panda numerical IK (Levenberg–Marquardt, 1e-6 m / 1e-6 rad) on {n} random poses: {from_home} from home, \
-         {with_restarts} with restarts ({each:.0} µs for both solves of a target)"
+        "── Panda numerical IK (Levenberg–Marquardt, 1e-6 m / 1e-6 rad) from home on {n} random poses: {solved} \
+         solved, {descent} by the first descent alone ({each:.0} µs for both solves of a target)"
     );
     Ok(())
 }

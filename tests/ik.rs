@@ -17,10 +17,7 @@ use std::f64::consts::PI;
 const PANDA_HOME: [f64; 7] = [0.0, -PI / 4.0, 0.0, -3.0 * PI / 4.0, 0.0, PI / 2.0, PI / 4.0];
 /// UR5 elbow up, wrist down.
 const UR5_HOME: [f64; 6] = [0.0, -PI / 2.0, PI / 2.0, -PI / 2.0, -PI / 2.0, 0.0];
-/// Restarts allowed after the solve from home.
-const RESTARTS: usize = 50;
-
-/// Solves `count` targets (pose, or position only) from `home` with restarts,
+/// Solves `count` targets (pose, or position only) from `home` with `restarts`,
 /// checks every solution, and returns the success rate.
 fn success_rate<const N: usize, R: Robot<N, Scalar = f64>>(
     robot: &R,
@@ -28,14 +25,16 @@ fn success_rate<const N: usize, R: Robot<N, Scalar = f64>>(
     home: &[f64; N],
     count: usize,
     position_only: bool,
+    restarts: usize,
 ) -> f64 {
-    let solver = Solver::new(robot, limits, Options::default()).unwrap();
-    let (mut targets, mut restarts) = (Xorshift64::new(42), Xorshift64::new(7));
+    let solver = Solver::new(robot, limits, Options { restarts, ..Options::default() }).unwrap();
+    let mut targets = Xorshift64::new(42);
     let mut converged = 0;
     for _ in 0..count {
         let x = robot.fk(&limits::random_within(&mut targets, &limits));
         let target = if position_only { Target::Position(x.trans) } else { Target::Pose(x) };
-        let s = solver.solve_with_restarts(&target, home, RESTARTS, &mut restarts).unwrap();
+        let s = solver.solve(&target, home).unwrap();
+        assert!(s.attempts <= restarts + 1);
         assert!(limits::contains(&s.q, &limits), "solution outside the limits: {:?}", s.q);
         let (dp, dr) = residuals(&target, &robot.fk(&s.q));
         assert_eq!((dp, dr), (s.position_error, s.orientation_error));
@@ -48,16 +47,19 @@ fn success_rate<const N: usize, R: Robot<N, Scalar = f64>>(
 }
 
 #[test]
-fn panda_and_ur5_pose_targets_from_home_with_restarts() {
+fn panda_and_ur5_pose_targets_from_home() {
     // 500 targets each keeps the dev-profile test at seconds; `cargo bench --bench ik` measures 1000
-    let panda = success_rate(&Panda, Panda::JOINT_LIMITS, &PANDA_HOME, 500, false);
-    let ur5 = success_rate(&Ur5, Ur5::JOINT_LIMITS, &UR5_HOME, 500, false);
+    let panda = success_rate(&Panda, Panda::JOINT_LIMITS, &PANDA_HOME, 500, false, 50);
+    let ur5 = success_rate(&Ur5, Ur5::JOINT_LIMITS, &UR5_HOME, 500, false, 50);
     assert!(panda >= 0.995 && ur5 >= 0.995, "success: Panda {panda}, UR5 {ur5}");
+    // the restarts are what reaches them: the descent from home alone stops in local minima
+    let local = success_rate(&Ur5, Ur5::JOINT_LIMITS, &UR5_HOME, 200, false, 0);
+    assert!(local < 0.9, "the local descent alone: {local}");
 }
 
 #[test]
 fn position_only_targets() {
-    let rate = success_rate(&Panda, Panda::JOINT_LIMITS, &PANDA_HOME, 100, true);
+    let rate = success_rate(&Panda, Panda::JOINT_LIMITS, &PANDA_HOME, 100, true, 50);
     assert!(rate >= 0.995, "success {rate}");
 }
 
@@ -108,6 +110,26 @@ fn bad_arguments_are_errors() {
     assert!(e.to_string().contains("square Jacobian"), "{e}");
     let bad = Options { position_tolerance: 0.0, ..Options::default() };
     assert!(matches!(Solver::new(&Panda, Panda::JOINT_LIMITS, bad), Err(Error::BadOption { .. })));
+    let method = Method::LevenbergMarquardt { error_weight: -0.1, bias: 1e-3 };
+    let bad = Options { method, ..Options::default() };
+    assert!(matches!(Solver::new(&Panda, Panda::JOINT_LIMITS, bad), Err(Error::BadOption { .. })));
+}
+
+#[test]
+fn restarts_are_reproducible_and_seeded() {
+    // a target the descent from home does not reach: found among the first random ones
+    let local = Solver::new(&Ur5, Ur5::JOINT_LIMITS, Options { restarts: 0, ..Options::default() }).unwrap();
+    let mut rng = Xorshift64::new(42);
+    let target = (0..100)
+        .map(|_| Target::Pose(Ur5::fk(&limits::random_within(&mut rng, &Ur5::JOINT_LIMITS))))
+        .find(|t| !local.solve(t, &UR5_HOME).unwrap().converged())
+        .expect("a local minimum among 100 targets");
+    let solver = Solver::new(&Ur5, Ur5::JOINT_LIMITS, Options::default()).unwrap();
+    let s = solver.solve(&target, &UR5_HOME).unwrap();
+    assert!(s.converged() && s.attempts > 1, "{s:?}");
+    assert_eq!(solver.solve(&target, &UR5_HOME).unwrap(), s, "the same solve twice");
+    let reseeded = Solver::new(&Ur5, Ur5::JOINT_LIMITS, Options { seed: 2, ..Options::default() }).unwrap();
+    assert_ne!(reseeded.solve(&target, &UR5_HOME).unwrap().q, s.q, "another seed, other guesses");
 }
 
 #[test]

@@ -3,7 +3,6 @@
 
 use articulate::robots::Panda;
 use articulate::runtime::ik::numerical::{Method, Objective, Options, Solver};
-use articulate::runtime::ik::random::Xorshift64;
 use articulate::runtime::ik::task::Target;
 use articulate::runtime::nalgebra::Vector3;
 mod counting;
@@ -20,12 +19,12 @@ fn solving_does_not_allocate() {
         Method::null_space(Objective::Manipulability),
     ];
     for method in methods {
-        let solver = Solver::new(&Panda, Panda::JOINT_LIMITS, Options { method, ..Options::default() }).unwrap();
-        let mut rng = Xorshift64::new(1);
+        let solver =
+            Solver::new(&Panda, Panda::JOINT_LIMITS, Options { method, restarts: 5, ..Options::default() }).unwrap();
         for target in [pose, position] {
             let mut iterations = 0;
             let n = allocations(|| {
-                let s = solver.solve_with_restarts(&target, &home, 5, &mut rng).unwrap();
+                let s = solver.solve(&target, &home).unwrap();
                 iterations = s.iterations;
             });
             assert_eq!(n, 0, "{method:?} allocated {n} times in {iterations} iterations");

@@ -8,6 +8,7 @@ pub mod affine;
 pub mod cbf;
 pub mod control;
 pub mod ik;
+pub mod linalg;
 pub mod manipulability;
 pub mod mobile;
 pub mod qp;

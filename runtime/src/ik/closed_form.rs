@@ -323,6 +323,10 @@ pub struct SphericalWristIk {
     forearm: (f64, f64),
     /// `Rx(α₁)`, `Rx(α₃)` and `Rx(α₄ + α₅ + α₆)ᵀ`.
     twists: [Rotation3<f64>; 3],
+    /// The wrist centre from the flange in frame {6}: `−d₆ (0, sin α₆, cos α₆)`.
+    flange_to_wrist: Vector3<f64>,
+    /// `sin α₁`, `sin α₄` (each ±1) and the sign of `cos(α₄ + α₅)`.
+    signs: [f64; 3],
 }
 
 /// `Rz(θ)` of `(sin θ, cos θ)`.
@@ -372,17 +376,20 @@ impl SphericalWristIk {
         let rot_x = |alpha| Rotation3::from_axis_angle(&Vector3::x_axis(), alpha);
         let twists =
             [rot_x(rows[0].alpha), rot_x(rows[2].alpha), rot_x(-(rows[3].alpha + rows[4].alpha + rows[5].alpha))];
-        Ok(SphericalWristIk { rows, tool_inverse: tool.inverse(), forearm, twists })
+        let r6 = rows[5];
+        let flange_to_wrist = -Vector3::new(0.0, r6.alpha.sin(), r6.alpha.cos()) * r6.d;
+        let signs = [rows[0].alpha.sin(), rows[3].alpha.sin(), (rows[3].alpha + rows[4].alpha).cos().signum()];
+        Ok(SphericalWristIk { rows, tool_inverse: tool.inverse(), forearm, twists, flange_to_wrist, signs })
     }
 
     /// Every solution reaching the tip pose `target` (base frame): up to 8.
     pub fn solve(&self, target: &Isometry3<f64>) -> Result<Solutions<6>, IkError> {
-        let [r1, r2, r3, r4, r5, r6] = &self.rows;
+        let [r1, r2, r3, ..] = &self.rows;
         let [rx1, rx3, wrist_rest] = &self.twists;
+        let [s1, s4, sixth_sign] = self.signs;
         let flange = target * self.tool_inverse;
         let r06 = flange.rotation.to_rotation_matrix();
-        let wrist = flange.translation.vector - r06 * Vector3::new(0.0, r6.alpha.sin(), r6.alpha.cos()) * r6.d;
-        let (s1, s4) = (r1.alpha.sin(), r4.alpha.sin());
+        let wrist = flange.translation.vector + r06 * self.flange_to_wrist;
         let shoulder_offset = r2.d + r3.d;
         let r2_xy = wrist.x * wrist.x + wrist.y * wrist.y;
         let discriminant = r2_xy - shoulder_offset * shoulder_offset;
@@ -394,11 +401,16 @@ impl SphericalWristIk {
         }
         let x1 = discriminant.max(0.0).sqrt();
         let shoulder_singular = x1 < SINGULARITY_TOLERANCE;
-        let sixth_sign = (r4.alpha + r5.alpha).cos().signum();
         let mut solutions = Solutions::new();
         let mut unreachable = None;
         for x1 in [x1, -x1] {
-            let t1 = angle_between([wrist.x, wrist.y], [x1, -s1 * shoulder_offset]);
+            let b = [x1, -s1 * shoulder_offset];
+            let t1 = angle_between([wrist.x, wrist.y], b);
+            // |b| = |(p_x, p_y)| = r: cos θ₁, sin θ₁ as b · p / r², b × p / r², no trig
+            let sin_cos_t1 = match r2_xy > 0.0 {
+                true => ((b[0] * wrist.y - b[1] * wrist.x) / r2_xy, (b[0] * wrist.x + b[1] * wrist.y) / r2_xy),
+                false => (0.0, 1.0),
+            };
             let (elbows, elbow_singular) = match two_link(r2.a, self.forearm.0, x1 - r1.a, s1 * (wrist.z - r1.d)) {
                 Ok(elbows) => elbows,
                 Err(e) => {
@@ -406,7 +418,7 @@ impl SphericalWristIk {
                     continue;
                 }
             };
-            let r01 = rot_z(t1.sin_cos()) * rx1;
+            let r01 = rot_z(sin_cos_t1) * rx1;
             for [t2, gamma] in elbows {
                 let t3 = gamma - self.forearm.1;
                 let r03 = r01 * rot_z((t2 + t3).sin_cos()) * rx3;

@@ -39,6 +39,22 @@ pub fn random_within<T: RealField + Copy, const N: usize>(rng: &mut Xorshift64, 
     })
 }
 
+/// An initial guess for a restart: uniform within each joint's limits intersected
+/// with the middle `2π` of its range (`[c − π, c + π]`, `c` the middle, 0 where a
+/// bound is infinite). A revolute joint's pose repeats every `2π`, so a wider
+/// range adds no new poses, only guesses far out against the limits, where
+/// clamped steps are short (UR5, limits ±2π: 24.8 against 32.3 iterations per
+/// solve with up to 50 restarts, 1000 random targets).
+pub fn random_guess<T: RealField + Copy, const N: usize>(rng: &mut Xorshift64, limits: &JointLimits<T, N>) -> [T; N] {
+    let pi: T = nalgebra::convert(core::f64::consts::PI);
+    let window: JointLimits<T, N> = core::array::from_fn(|i| {
+        let [lo, hi] = limits[i];
+        let middle = if lo.is_finite() && hi.is_finite() { (lo + hi) * nalgebra::convert(0.5) } else { T::zero() };
+        [lo.max(middle - pi), hi.min(middle + pi)]
+    });
+    random_within(rng, &window)
+}
+
 /// The limits of a model's joints (infinite where a joint has none).
 #[cfg(feature = "std")]
 pub fn of_model<const N: usize>(model: &crate::Model) -> Result<JointLimits<f64, N>, crate::Error> {
@@ -110,6 +126,12 @@ mod tests {
         for _ in 0..1000 {
             let q = random_within(&mut rng, &limits);
             assert!(contains(&q, &limits) && q[2].abs() <= core::f64::consts::PI);
+        }
+        let wide = [[-7.0, 7.0], [1.0, 9.0], [f64::NEG_INFINITY, 2.0]];
+        let pi = core::f64::consts::PI;
+        for _ in 0..1000 {
+            let q = random_guess(&mut rng, &wide);
+            assert!(q[0].abs() <= pi && (q[1] - 5.0).abs() <= pi && (-pi..=2.0).contains(&q[2]), "{q:?}");
         }
     }
 }

@@ -6,14 +6,19 @@
 //! - [`Method::NewtonRaphson`]: `Δq = J⁻¹ e`, square `J` (task dimension = DoF),
 //!   quadratic convergence near a solution, nothing against singularities.
 //! - [`Method::LevenbergMarquardt`] (the default): damped least squares
-//!   `Δq = Jᵀ (J Jᵀ + λ I)⁻¹ e` with Sugihara's adaptive damping `λ = ½|e|² + λ̄`
+//!   `Δq = Jᵀ (J Jᵀ + λ I)⁻¹ e` with Sugihara's adaptive damping `λ = w|e|² + λ̄`
 //!   (T. Sugihara, "Solvability-unconcerned inverse kinematics by the
-//!   Levenberg–Marquardt method", IEEE T-RO 2011), the floor `λ̄` scaled by
-//!   `min(1, |e|)`: `λ = ½|e|² + λ̄ min(1, |e|)`. Strongly damped far from the
-//!   target, Gauss–Newton (quadratic convergence) close to it, also at targets
+//!   Levenberg–Marquardt method", IEEE T-RO 2011; his `w` is ½, here 0.05), the
+//!   floor `λ̄` scaled by `min(1, |e|)`: `λ = w|e|² + λ̄ min(1, |e|)`. Damped far
+//!   from the target, Gauss–Newton (quadratic convergence) close to it, also at targets
 //!   near a singularity, where a fixed floor converges only linearly (on the UR5,
 //!   the fixed floor left 9 of 1000 random targets at 1e-6..5e-5 after 100
-//!   iterations even with 50 restarts; the scaled floor leaves none). Any DoF, any rank.
+//!   iterations even with 50 restarts; the scaled floor leaves none). Any DoF, any
+//!   rank. Sugihara's `w = ½` damps the long first steps from a distant home
+//!   pose more than they need: on 1000 random targets from home (Panda / UR5),
+//!   `w = 0.05` solves 81.6 % / 80.0 % by the first descent against 78.4 % /
+//!   66.9 % for `w = ½`, and all of them in 18.4 / 18.0 iterations per target with
+//!   restarts against 23.7 / 24.7 (0.02 and 0.1 within 1 iteration of 0.05).
 //! - [`Method::NullSpace`]: `Δq = J⁺ e + (I − J⁺ J) k ∇w` with the damped
 //!   pseudoinverse `J⁺ = Jᵀ (J Jᵀ + λ² I)⁻¹` and Nakamura–Hanafusa's
 //!   manipulability-dependent damping `λ = λ₀ (1 − w/w₀)` for `w = √det(J Jᵀ) < w₀`
@@ -26,6 +31,15 @@
 //! again for the rest of the error (Baerlocher and Boulic's clamping loop), so the
 //! solver slides along the limits instead of stalling on them; Newton–Raphson
 //! clamps only. Every iterate, and so every solution, is within the limits.
+//!
+//! A descent can end in a local minimum of `|e|` (the arm would have to pass
+//! through a singularity or a limit to reach the target's branch): about one
+//! random target in five from a fixed home pose on the Panda and the UR5. The
+//! solver then restarts from guesses drawn within the limits (`Options::restarts`,
+//! seeded, so a solve is reproducible), and a descent that stops halving `|e|`
+//! is abandoned after `stall_window` steps, so a failed attempt costs a few
+//! iterations only. `restarts: 0` gives the local descent alone (the nearest
+//! solution, for tracking a moving target).
 //!
 //! Nothing allocates: fixed-size nalgebra types only, `no_std`.
 //!
@@ -48,7 +62,8 @@
 use super::limits::{self, JointLimits};
 use super::random::Xorshift64;
 use super::redundancy::{
-    damped_pseudo_inverse, manipulability, manipulability_damping, manipulability_gradient, max_abs, null_space_motion,
+    damped_least_squares, damped_pseudo_inverse, manipulability, manipulability_damping, manipulability_gradient,
+    max_abs, null_space_motion,
 };
 use super::task::{pose_error, Target};
 use super::Error;
@@ -70,8 +85,9 @@ pub enum Objective {
 pub enum Method<T> {
     /// `Δq = J⁻¹ e`; the task dimension must equal the DoF.
     NewtonRaphson,
-    /// `Δq = Jᵀ (J Jᵀ + λ I)⁻¹ e`, `λ = ½|e|² + bias · min(1, |e|)` (`bias > 0`).
-    LevenbergMarquardt { bias: T },
+    /// `Δq = Jᵀ (J Jᵀ + λ I)⁻¹ e`, `λ = error_weight |e|² + bias · min(1, |e|)`
+    /// (`error_weight ≥ 0`, `bias > 0`).
+    LevenbergMarquardt { error_weight: T, bias: T },
     /// `Δq = J⁺ e + (I − J⁺ J) gain ∇w`, `J⁺` damped by `λ = max_damping (1 − w/threshold)`
     /// below the manipulability `threshold`.
     NullSpace { objective: Objective, gain: T, max_damping: T, threshold: T },
@@ -81,7 +97,7 @@ impl<T: RealField + Copy> Method<T> {
     /// Levenberg–Marquardt with `λ̄ = 1e-3`, Sugihara's value for errors in m and rad
     /// (1e-4 and 1e-2 gave the same success rates within 0.6 % on the Panda and the UR5).
     pub fn levenberg_marquardt() -> Self {
-        Method::LevenbergMarquardt { bias: nalgebra::convert(1e-3) }
+        Method::LevenbergMarquardt { error_weight: nalgebra::convert(0.05), bias: nalgebra::convert(1e-3) }
     }
 
     /// The null-space method for `objective` with gain 1, `λ₀ = 0.05`, `w₀ = 1e-3`.
@@ -110,9 +126,16 @@ pub struct Options<T> {
     pub max_step: T,
     /// Stalled when no joint moves more than this in a step [1e-12 rad or m] ...
     pub min_step: T,
-    /// ... or when `|e|` has not halved over this many steps [20]: a local minimum,
+    /// ... or when `|e|` has not halved over this many steps [8]: a local minimum,
     /// better left for a restart than iterated to `max_iterations`.
     pub stall_window: usize,
+    /// Further initial guesses tried, one after another, while the descent from
+    /// the caller's guess has not converged [50]; 0: the local descent alone.
+    pub restarts: usize,
+    /// The seed of the guesses' generator [1], mixed with the target's numbers, so
+    /// that different targets try different guesses while `solve` stays a pure
+    /// function of the target, the initial guess and the options.
+    pub seed: u64,
 }
 
 impl<T: RealField + Copy> Default for Options<T> {
@@ -124,7 +147,9 @@ impl<T: RealField + Copy> Default for Options<T> {
             max_iterations: 100,
             max_step: nalgebra::convert(0.5),
             min_step: nalgebra::convert(1e-12),
-            stall_window: 20,
+            stall_window: 8,
+            restarts: 50,
+            seed: 1,
         }
     }
 }
@@ -144,7 +169,11 @@ impl<T: RealField + Copy> Options<T> {
             return bad("stall_window must be at least 1");
         }
         match self.method {
-            Method::LevenbergMarquardt { bias } if !positive(bias) => bad("the Levenberg-Marquardt bias must be > 0"),
+            Method::LevenbergMarquardt { error_weight, bias }
+                if !(positive(bias) && error_weight >= T::zero() && error_weight.is_finite()) =>
+            {
+                bad("Levenberg-Marquardt needs bias > 0 and error_weight >= 0")
+            }
             Method::NullSpace { gain, max_damping, threshold, .. }
                 if !(gain >= T::zero() && gain.is_finite() && positive(max_damping) && positive(threshold)) =>
             {
@@ -226,7 +255,10 @@ where
         &self.limits
     }
 
-    /// Solves for `target` from the initial guess `q0` (projected onto the limits first).
+    /// Solves for `target` from the initial guess `q0` (projected onto the limits
+    /// first); while not converged, from up to `restarts` guesses
+    /// ([`limits::random_guess`], drawn by a [`Xorshift64`] seeded by `seed` and the target).
+    /// Returns the first converged solution, else the one with the smallest residual.
     pub fn solve(&self, target: &Target<T>, q0: &[T; N]) -> Result<Solution<T, N>, Error> {
         if !target.is_finite() {
             return Err(Error::NonFinite { what: "the target" });
@@ -237,31 +269,18 @@ where
         if self.options.method == Method::NewtonRaphson && target.dimension() != N {
             return Err(Error::NotSquare { task: target.dimension(), dof: N });
         }
-        Ok(match target {
-            Target::Position(p) => self.iterate::<3>(q0, |x| p - x.trans),
-            Target::Pose(t) => self.iterate::<6>(q0, |x| pose_error(t, x)),
-        })
-    }
-
-    /// [`Solver::solve`] from `q0`, then, while not converged, from up to `restarts`
-    /// guesses drawn uniformly within the limits by `rng` (within `[-π, π]` where a
-    /// limit is infinite). Returns the first converged solution, else the one with
-    /// the smallest residual.
-    pub fn solve_with_restarts(
-        &self,
-        target: &Target<T>,
-        q0: &[T; N],
-        restarts: usize,
-        rng: &mut Xorshift64,
-    ) -> Result<Solution<T, N>, Error> {
-        let mut best = self.solve(target, q0)?;
+        let descend = |q: &[T; N]| match target {
+            Target::Position(p) => self.iterate::<3>(q, |x| p - x.trans),
+            Target::Pose(t) => self.iterate::<6>(q, |x| pose_error(t, x)),
+        };
+        let mut best = descend(q0);
         let mut iterations = best.iterations;
-        for attempt in 2..=restarts + 1 {
+        let mut rng = Xorshift64::new(guesses_seed(self.options.seed, target));
+        for attempt in 2..=self.options.restarts + 1 {
             if best.converged() {
                 break;
             }
-            let guess = limits::random_within(rng, &self.limits);
-            let next = self.solve(target, &guess)?;
+            let next = descend(&limits::random_guess(&mut rng, &self.limits));
             iterations += next.iterations;
             if next.converged() || next.residual() < best.residual() {
                 best = Solution { attempts: attempt, ..next };
@@ -359,9 +378,9 @@ where
         g: &SVector<T, N>,
     ) -> Option<SVector<T, N>> {
         match self.options.method {
-            Method::LevenbergMarquardt { bias } => {
-                let lambda = e.norm_squared() * nalgebra::convert(0.5) + bias * e.norm().min(T::one());
-                Some(damped_pseudo_inverse(j, ComplexField::sqrt(lambda))? * e)
+            Method::LevenbergMarquardt { error_weight, bias } => {
+                let lambda = e.norm_squared() * error_weight + bias * e.norm().min(T::one());
+                damped_least_squares(j, ComplexField::sqrt(lambda), e)
             }
             Method::NullSpace { gain, max_damping, threshold, .. } => {
                 let lambda = manipulability_damping(manipulability(j), threshold, max_damping);
@@ -392,6 +411,16 @@ where
             dq
         }
     }
+}
+
+/// The seed of a solve's restart guesses: `seed` and the bits of the target's
+/// numbers through FNV-1a's multiply and SplitMix64's finaliser.
+fn guesses_seed<T: Real + RealField>(seed: u64, target: &Target<T>) -> u64 {
+    let bits = |x: &T| nalgebra::try_convert::<T, f64>(*x).map_or(0, f64::to_bits);
+    let mut h = target.numbers().fold(seed, |h, x| (h ^ bits(x)).wrapping_mul(0x0000_0100_0000_01B3));
+    h = (h ^ (h >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    h = (h ^ (h >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    h ^ (h >> 31)
 }
 
 /// `(|e_p|, |e_o|)` of a task error: rows 0–2 position, rows 3.. orientation.

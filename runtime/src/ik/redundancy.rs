@@ -27,6 +27,18 @@ pub fn damped_pseudo_inverse<T: RealField + Copy, const M: usize, const N: usize
     Some(cholesky.solve(j).transpose())
 }
 
+/// The damped least-squares step `Δq = Jᵀ (J Jᵀ + λ² I)⁻¹ e`: the `Δq` minimising
+/// `|J Δq − e|² + λ² |Δq|²`, the same as `J⁺_λ e` at the cost of one right-hand
+/// side instead of `N`; `None` when `J Jᵀ + λ² I` is not positive definite.
+pub fn damped_least_squares<T: RealField + Copy, const M: usize, const N: usize>(
+    j: &SMatrix<T, M, N>,
+    damping: T,
+    e: &SVector<T, M>,
+) -> Option<SVector<T, N>> {
+    let gram = crate::linalg::gram(j) + SMatrix::<T, M, M>::identity() * (damping * damping);
+    Some(j.tr_mul(&crate::linalg::spd_solve(&gram, e)?))
+}
+
 /// The null-space projector `P = I − J⁺ J`: `J P q̇ = 0` for an exact `J⁺`.
 pub fn null_space_projector<T: RealField + Copy, const M: usize, const N: usize>(
     j: &SMatrix<T, M, N>,
@@ -144,6 +156,10 @@ mod tests {
         singular.set_row(2, &(j.row(0) * 2.0));
         assert!(damped_pseudo_inverse(&singular, 0.0).is_none());
         assert!(damped_pseudo_inverse(&singular, 1e-3).is_some());
+        // the one-right-hand-side step is the pseudoinverse's
+        let e = Vector3::new(0.2, -0.7, 0.4);
+        assert!((damped_least_squares(&j, 0.3, &e).unwrap() - p_damped * e).norm() < 1e-14);
+        assert!(damped_least_squares(&singular, 0.0, &e).is_none());
     }
 
     #[test]

@@ -35,10 +35,16 @@ impl<T: Real + RealField> Target<T> {
 
     /// Whether every number of the target is finite.
     pub fn is_finite(&self) -> bool {
-        match self {
-            Target::Position(p) => p.iter().all(|x| x.is_finite()),
-            Target::Pose(x) => x.trans.iter().chain(x.rot.iter()).all(|x| x.is_finite()),
-        }
+        self.numbers().all(|x| x.is_finite())
+    }
+
+    /// The target's numbers: the position, then the rotation matrix (column-major).
+    pub fn numbers(&self) -> impl Iterator<Item = &T> {
+        let (p, r) = match self {
+            Target::Position(p) => (p, None),
+            Target::Pose(x) => (&x.trans, Some(x.rot.iter())),
+        };
+        p.iter().chain(r.into_iter().flatten())
     }
 }
 
