@@ -1,7 +1,8 @@
 //! Small dense linear algebra at fixed size, written for the compiler to unroll:
 //! the `M × M` symmetric positive-definite solves of the IK and control loops
 //! (`M ≤ 7`), where nalgebra's general `Cholesky` spends most of its time in
-//! loop and view bookkeeping (3.5× slower on a 6 × 6 solve).
+//! loop and view bookkeeping (a 6 × 6 factor and solve: 200-220 ns against
+//! 75-105 ns here, one timing loop each on the 2-core VM).
 
 use nalgebra::{RealField, SMatrix, SVector};
 
