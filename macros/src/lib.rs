@@ -18,7 +18,7 @@
 //! runtime crate's path in the generated code, default `::articulate::runtime`).
 //!
 //! The stages live in `articulate-codegen`; this crate parses the call
-//! ([`call`]), loads the model ([`load`]) and turns problems into compile errors.
+//! (module `call`), loads the model (module `load`) and turns problems into compile errors.
 
 mod call;
 mod load;

@@ -45,7 +45,7 @@ pub mod descriptions {
     }
 }
 
-/// The bundled robots as [`Model`]s, as the reference values (Pinocchio) see them.
+/// The bundled robots as [`Model`](articulate_runtime::Model)s, as the reference values (Pinocchio) see them.
 pub mod models {
     use super::descriptions::*;
     use articulate_runtime::model::{dh, urdf, urdf::UrdfOptions};

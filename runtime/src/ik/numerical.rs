@@ -111,28 +111,28 @@ impl<T: RealField + Copy> Method<T> {
     }
 }
 
-/// Solver settings; [`Options::default`] gives the values in brackets.
+/// Solver settings; [`Options::default`] gives the defaults in parentheses.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Options<T> {
-    /// The step rule [`Method::levenberg_marquardt`].
+    /// The step rule (`Method::levenberg_marquardt()`).
     pub method: Method<T>,
-    /// Converged when `|p_t − p| ≤ position_tolerance` [1e-6 m] ...
+    /// Converged when `|p_t − p| ≤ position_tolerance` (1e-6 m) ...
     pub position_tolerance: T,
-    /// ... and `|log(R_t Rᵀ)| ≤ orientation_tolerance` [1e-6 rad] (pose targets).
+    /// ... and `|log(R_t Rᵀ)| ≤ orientation_tolerance` (1e-6 rad) (pose targets).
     pub orientation_tolerance: T,
-    /// Steps before giving up [100].
+    /// Steps before giving up (100).
     pub max_iterations: usize,
-    /// The largest change of any joint in one step [0.5 rad or m]; larger steps are scaled down.
+    /// The largest change of any joint in one step (0.5 rad or m); larger steps are scaled down.
     pub max_step: T,
-    /// Stalled when no joint moves more than this in a step [1e-12 rad or m] ...
+    /// Stalled when no joint moves more than this in a step (1e-12 rad or m) ...
     pub min_step: T,
-    /// ... or when `|e|` has not halved over this many steps [8]: a local minimum,
+    /// ... or when `|e|` has not halved over this many steps (8): a local minimum,
     /// better left for a restart than iterated to `max_iterations`.
     pub stall_window: usize,
     /// Further initial guesses tried, one after another, while the descent from
-    /// the caller's guess has not converged [50]; 0: the local descent alone.
+    /// the caller's guess has not converged (50); 0: the local descent alone.
     pub restarts: usize,
-    /// The seed of the guesses' generator [1], mixed with the target's numbers, so
+    /// The seed of the guesses' generator (1), mixed with the target's numbers, so
     /// that different targets try different guesses while `solve` stays a pure
     /// function of the target, the initial guess and the options.
     pub seed: u64,
