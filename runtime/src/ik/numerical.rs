@@ -130,7 +130,9 @@ pub struct Options<T> {
     /// better left for a restart than iterated to `max_iterations`.
     pub stall_window: usize,
     /// Further initial guesses tried, one after another, while the descent from
-    /// the caller's guess has not converged (50); 0: the local descent alone.
+    /// the caller's guess has not converged (50); 0: the local descent alone. A
+    /// target out of reach pays for all of them (the Panda, a pose 1.5 m out:
+    /// 776 iterations, 0.43 ms): lower it where targets may be unreachable.
     pub restarts: usize,
     /// The seed of the guesses' generator (1), mixed with the target's numbers, so
     /// that different targets try different guesses while `solve` stays a pure
