@@ -34,7 +34,9 @@ fn success_rate<const N: usize, R: Robot<N, Scalar = f64>>(
         let x = robot.fk(&limits::random_within(&mut targets, &limits));
         let target = if position_only { Target::Position(x.trans) } else { Target::Pose(x) };
         let s = solver.solve(&target, home).unwrap();
-        assert!(s.attempts <= restarts + 1);
+        if !s.converged() {
+            assert_eq!(s.attempts, restarts + 1, "an unconverged solve tries every restart");
+        }
         assert!(limits::contains(&s.q, &limits), "solution outside the limits: {:?}", s.q);
         let (dp, dr) = residuals(&target, &robot.fk(&s.q));
         assert_eq!((dp, dr), (s.position_error, s.orientation_error));
@@ -73,9 +75,10 @@ fn every_method_reaches_a_nearby_target_within_the_limits() {
         Method::null_space(Objective::Manipulability),
     ];
     for method in methods {
-        let solver = Solver::new(&Ur5, Ur5::JOINT_LIMITS, Options { method, ..Options::default() }).unwrap();
+        let solver =
+            Solver::new(&Ur5, Ur5::JOINT_LIMITS, Options { method, restarts: 0, ..Options::default() }).unwrap();
         let s = solver.solve(&target, &UR5_HOME).unwrap();
-        assert!(s.converged(), "{method:?}: {s:?}");
+        assert!(s.converged() && s.attempts == 1, "{method:?}: {s:?}");
         assert!(s.iterations < 30, "{method:?}: {} iterations", s.iterations);
     }
 }
@@ -138,6 +141,11 @@ fn an_unreachable_target_is_reported_not_converged() {
     let s = Solver::new(&Panda, Panda::JOINT_LIMITS, Options::default()).unwrap().solve(&far, &PANDA_HOME).unwrap();
     assert!(!s.converged() && matches!(s.status, Status::Stalled | Status::MaxIterations), "{s:?}");
     assert!(s.position_error > 1.5 && limits::contains(&s.q, &Panda::JOINT_LIMITS));
+    // every restart ran; the best of them is returned, no worse than the first descent
+    let local = Options { restarts: 0, ..Options::default() };
+    let first = Solver::new(&Panda, Panda::JOINT_LIMITS, local).unwrap().solve(&far, &PANDA_HOME).unwrap();
+    assert_eq!((s.attempts, first.attempts), (51, 1));
+    assert!(s.iterations > first.iterations && s.position_error <= first.position_error, "{s:?} {first:?}");
 }
 
 #[test]

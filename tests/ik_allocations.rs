@@ -31,6 +31,12 @@ fn solving_does_not_allocate() {
             assert!(iterations > 3, "{method:?}: the solve iterated ({iterations})");
         }
     }
+    // the restarts (their seed and guesses) allocate nothing either: a target out of reach runs them all
+    let solver = Solver::new(&Panda, Panda::JOINT_LIMITS, Options { restarts: 5, ..Options::default() }).unwrap();
+    let far = Target::Position(Vector3::new(3.0, 0.0, 0.5));
+    let mut attempts = 0;
+    assert_eq!(allocations(|| attempts = solver.solve(&far, &home).unwrap().attempts), 0);
+    assert_eq!(attempts, 6);
     // the counter does count
     assert!(allocations(|| drop(std::hint::black_box(vec![1u8; 8]))) > 0);
 }

@@ -1,6 +1,6 @@
 //! Small dense linear algebra at fixed size, written for the compiler to unroll:
-//! the `M × M` symmetric positive-definite solves of the IK and control loops
-//! (`M ≤ 7`), where nalgebra's general `Cholesky` spends most of its time in
+//! the `M × M` symmetric positive-definite solves of the IK iteration
+//! (`M ≤ 6`), where nalgebra's general `Cholesky` spends most of its time in
 //! loop and view bookkeeping (a 6 × 6 factor and solve: 200-220 ns against
 //! 75-105 ns here, one timing loop each on the 2-core VM).
 
@@ -9,8 +9,8 @@ use nalgebra::{RealField, SMatrix, SVector};
 /// `x = A⁻¹ b` for a symmetric positive-definite `A`, by `A = L D Lᵀ` (`L` unit
 /// lower triangular: `Dⱼ = Aⱼⱼ − Σₖ Lⱼₖ² Dₖ`, `Lᵢⱼ = (Aᵢⱼ − Σₖ Lᵢₖ Lⱼₖ Dₖ) / Dⱼ`,
 /// no square roots), then `L y = b`, `x = L⁻ᵀ D⁻¹ y`. Reads the lower triangle of
-/// `A` only; `None` when a pivot `Dⱼ` is not positive and finite: `A` is not
-/// positive definite.
+/// `A` only; `None` when a pivot is not above rounding, `Dⱼ ≤ M ε Aⱼⱼ`, or not
+/// finite: `A` is not positive definite, or singular to working precision.
 pub fn spd_solve<T: RealField + Copy, const M: usize>(
     a: &SMatrix<T, M, M>,
     b: &SVector<T, M>,
@@ -24,7 +24,8 @@ pub fn spd_solve<T: RealField + Copy, const M: usize>(
         for k in 0..j {
             d -= f[(j, k)] * ld[k];
         }
-        if !(d > T::zero() && d.is_finite()) {
+        let rounding = T::default_epsilon() * nalgebra::convert(M as f64) * f[(j, j)];
+        if !(d > rounding && d > T::zero() && (T::one() / d).is_finite()) {
             return None;
         }
         f[(j, j)] = d;
@@ -86,5 +87,12 @@ mod tests {
         assert_eq!(spd_solve(&indefinite, &Vector3::new(1.0, 0.0, 0.0)), None);
         assert_eq!(spd_solve(&Matrix3::zeros(), &Vector3::new(1.0, 0.0, 0.0)), None);
         assert_eq!(spd_solve(&(Matrix3::identity() * f64::NAN), &Vector3::new(1.0, 0.0, 0.0)), None);
+        assert_eq!(spd_solve(&(Matrix3::identity() * 1e-310), &Vector3::new(1.0, 0.0, 0.0)), None);
+        // singular to rounding: a row the sum of two others leaves a pivot of ~1e-16, not 0
+        let mut j = SMatrix::<f64, 3, 5>::from_fn(|i, k| ((2 * i + 7 * k) as f64 * 0.61).cos());
+        let sum = j.row(0) + j.row(1);
+        j.set_row(2, &sum);
+        assert_eq!(spd_solve(&gram(&j), &Vector3::new(1.0, 0.0, 0.0)), None);
+        assert!(spd_solve(&(gram(&j) + Matrix3::identity() * 1e-10), &Vector3::new(1.0, 0.0, 0.0)).is_some());
     }
 }

@@ -406,7 +406,7 @@ impl SphericalWristIk {
         for x1 in [x1, -x1] {
             let b = [x1, -s1 * shoulder_offset];
             let t1 = angle_between([wrist.x, wrist.y], b);
-            // |b| = |(p_x, p_y)| = r: cos θ₁, sin θ₁ as b · p / r², b × p / r², no trig
+            // |b| = |(p_x, p_y)| = r (to the reach slack): cos θ₁, sin θ₁ = b · p / r², b × p / r², no trig
             let sin_cos_t1 = match r2_xy > 0.0 {
                 true => ((b[0] * wrist.y - b[1] * wrist.x) / r2_xy, (b[0] * wrist.x + b[1] * wrist.y) / r2_xy),
                 false => (0.0, 1.0),

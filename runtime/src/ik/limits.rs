@@ -39,18 +39,24 @@ pub fn random_within<T: RealField + Copy, const N: usize>(rng: &mut Xorshift64, 
     })
 }
 
-/// An initial guess for a restart: uniform within each joint's limits intersected
-/// with the middle `2π` of its range (`[c − π, c + π]`, `c` the middle, 0 where a
-/// bound is infinite). A revolute joint's pose repeats every `2π`, so a wider
-/// range adds no new poses, only guesses far out against the limits, where
-/// clamped steps are short (UR5, limits ±2π: 24.8 against 32.3 iterations per
-/// solve with up to 50 restarts, 1000 random targets).
+/// An initial guess for a restart: uniform within a window of width at most `2π`
+/// inside each joint's limits: the middle `2π` of a finite range
+/// (`[c − π, c + π]`, `c` the middle), the first `2π` from a finite bound when the
+/// other is infinite, `[−π, π]` when both are. A revolute joint's pose repeats
+/// every `2π`, so a wider window adds no new poses, only guesses far out against
+/// the limits, where clamped steps are short (UR5, limits ±2π, 1000 random
+/// targets from home, up to 50 restarts, default options otherwise: 17.9
+/// iterations per target with these windows against 22.0 with the whole ranges).
 pub fn random_guess<T: RealField + Copy, const N: usize>(rng: &mut Xorshift64, limits: &JointLimits<T, N>) -> [T; N] {
     let pi: T = nalgebra::convert(core::f64::consts::PI);
-    let window: JointLimits<T, N> = core::array::from_fn(|i| {
-        let [lo, hi] = limits[i];
-        let middle = if lo.is_finite() && hi.is_finite() { (lo + hi) * nalgebra::convert(0.5) } else { T::zero() };
-        [lo.max(middle - pi), hi.min(middle + pi)]
+    let window: JointLimits<T, N> = core::array::from_fn(|i| match limits[i] {
+        [lo, hi] if lo.is_finite() && hi.is_finite() => {
+            let middle = (lo + hi) * nalgebra::convert(0.5);
+            [lo.max(middle - pi), hi.min(middle + pi)]
+        }
+        [lo, _] if lo.is_finite() => [lo, lo + pi + pi],
+        [_, hi] if hi.is_finite() => [hi - pi - pi, hi],
+        _ => [-pi, pi],
     });
     random_within(rng, &window)
 }
@@ -127,11 +133,14 @@ mod tests {
             let q = random_within(&mut rng, &limits);
             assert!(contains(&q, &limits) && q[2].abs() <= core::f64::consts::PI);
         }
-        let wide = [[-7.0, 7.0], [1.0, 9.0], [f64::NEG_INFINITY, 2.0]];
+        let inf = f64::INFINITY;
+        let wide = [[-7.0, 7.0], [1.0, 9.0], [-inf, 2.0], [4.0, inf], [-inf, inf], [0.2, 0.3]];
         let pi = core::f64::consts::PI;
         for _ in 0..1000 {
             let q = random_guess(&mut rng, &wide);
-            assert!(q[0].abs() <= pi && (q[1] - 5.0).abs() <= pi && (-pi..=2.0).contains(&q[2]), "{q:?}");
+            assert!(contains(&q, &wide), "{q:?}");
+            assert!(q[0].abs() <= pi && (q[1] - 5.0).abs() <= pi, "{q:?}");
+            assert!(q[2] >= 2.0 - 2.0 * pi && q[3] <= 4.0 + 2.0 * pi && q[4].abs() <= pi, "{q:?}");
         }
     }
 }

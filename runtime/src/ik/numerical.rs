@@ -120,7 +120,7 @@ pub struct Options<T> {
     pub position_tolerance: T,
     /// ... and `|log(R_t Rᵀ)| ≤ orientation_tolerance` (1e-6 rad) (pose targets).
     pub orientation_tolerance: T,
-    /// Steps before giving up (100).
+    /// Steps of one descent before giving up (100); each restart has its own.
     pub max_iterations: usize,
     /// The largest change of any joint in one step (0.5 rad or m); larger steps are scaled down.
     pub max_step: T,
@@ -210,9 +210,9 @@ pub struct Solution<T, const N: usize> {
     pub position_error: T,
     /// `|log(R_t R(q)ᵀ)|` (0 for position targets).
     pub orientation_error: T,
-    /// Steps taken (over all attempts with restarts).
+    /// Steps taken, summed over all attempts.
     pub iterations: usize,
-    /// Initial guesses tried: 1, plus the restarts used.
+    /// Descents run: 1 from the caller's guess, plus the restarts used.
     pub attempts: usize,
     pub status: Status,
 }
@@ -276,19 +276,17 @@ where
             Target::Pose(t) => self.iterate::<6>(q, |x| pose_error(t, x)),
         };
         let mut best = descend(q0);
-        let mut iterations = best.iterations;
+        let (mut iterations, mut attempts) = (best.iterations, 1);
         let mut rng = Xorshift64::new(guesses_seed(self.options.seed, target));
-        for attempt in 2..=self.options.restarts + 1 {
-            if best.converged() {
-                break;
-            }
+        while !best.converged() && attempts <= self.options.restarts {
             let next = descend(&limits::random_guess(&mut rng, &self.limits));
             iterations += next.iterations;
-            if next.converged() || next.residual() < best.residual() {
-                best = Solution { attempts: attempt, ..next };
+            attempts += 1;
+            if next.converged() || next.residual() < best.residual() || !best.residual().is_finite() {
+                best = next;
             }
         }
-        Ok(Solution { iterations, ..best })
+        Ok(Solution { iterations, attempts, ..best })
     }
 
     /// The iteration on a task of dimension `M` (3: position, 6: pose) with error `error`.
@@ -430,4 +428,18 @@ fn split_norms<T: RealField + Copy, const M: usize>(e: &SVector<T, M>) -> (T, T)
     let p = e.rows(0, 3.min(M)).norm();
     let o = if M > 3 { e.rows(3, M - 3).norm() } else { T::zero() };
     (p, o)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector3;
+
+    #[test]
+    fn the_guesses_depend_on_the_seed_and_the_target() {
+        let (a, b) = (Target::Position(Vector3::new(0.3, 0.1, 0.5)), Target::Position(Vector3::new(0.3, 0.1, 0.50001)));
+        assert_eq!(guesses_seed(1, &a), guesses_seed(1, &a));
+        assert_ne!(guesses_seed(1, &a), guesses_seed(1, &b));
+        assert_ne!(guesses_seed(1, &a), guesses_seed(2, &a));
+    }
 }
