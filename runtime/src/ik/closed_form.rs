@@ -401,9 +401,10 @@ impl SphericalWristIk {
         }
         let x1 = discriminant.max(0.0).sqrt();
         let shoulder_singular = x1 < SINGULARITY_TOLERANCE;
-        let mut solutions = Solutions::new();
+        // each reachable shoulder: θ₁, (sin θ₁, cos θ₁) and its elbows
+        let mut arms = [None; 2];
         let mut unreachable = None;
-        for x1 in [x1, -x1] {
+        for (arm, x1) in arms.iter_mut().zip([x1, -x1]) {
             let b = [x1, -s1 * shoulder_offset];
             let t1 = angle_between([wrist.x, wrist.y], b);
             // |b| = |(p_x, p_y)| = r (to the reach slack): cos θ₁, sin θ₁ = b · p / r², b × p / r², no trig
@@ -411,24 +412,28 @@ impl SphericalWristIk {
                 true => ((b[0] * wrist.y - b[1] * wrist.x) / r2_xy, (b[0] * wrist.x + b[1] * wrist.y) / r2_xy),
                 false => (0.0, 1.0),
             };
-            let (elbows, elbow_singular) = match two_link(r2.a, self.forearm.0, x1 - r1.a, s1 * (wrist.z - r1.d)) {
-                Ok(elbows) => elbows,
-                Err(e) => {
-                    unreachable = Some(e);
-                    continue;
-                }
-            };
+            match two_link(r2.a, self.forearm.0, x1 - r1.a, s1 * (wrist.z - r1.d)) {
+                Ok(elbows) => *arm = Some((t1, sin_cos_t1, elbows)),
+                Err(e) => unreachable = Some(e),
+            }
+        }
+        // θ₂ + θ₃ of the four shoulder-elbow branches, their sines and cosines in one vectorised call
+        let branch = |k: usize| arms[k / 2].map(|(_, _, (elbows, _))| elbows[k % 2]);
+        let t3 = |[_, gamma]: [f64; 2]| gamma - self.forearm.1;
+        let t23: [f64; 4] = core::array::from_fn(|k| branch(k).map_or(0.0, |e| e[0] + t3(e)));
+        let (sin23, cos23) = <f64 as crate::Real>::sin_cos_all(t23);
+        let mut solutions = Solutions::new();
+        for k in 0..4 {
+            let Some((t1, sin_cos_t1, (elbows, elbow_singular))) = arms[k / 2] else { continue };
+            let elbow = elbows[k % 2];
             let r01 = rot_z(sin_cos_t1) * rx1;
-            for [t2, gamma] in elbows {
-                let t3 = gamma - self.forearm.1;
-                let r03 = r01 * rot_z((t2 + t3).sin_cos()) * rx3;
-                let euler = EulerSequence::Zyz.angles(&(r03.inverse() * r06 * wrist_rest));
-                let [phi, theta, psi] = euler.angles.into();
-                let wrist_singular = theta.min(PI - theta) < SINGULARITY_TOLERANCE; // θ ∈ [0, π]
-                let singular = shoulder_singular || elbow_singular || wrist_singular;
-                for (t4, t5, t6) in [(phi, theta, psi), (phi + PI, -theta, psi + PI)] {
-                    solutions.push(&self.rows, [t1, t2, t3, t4, -s4 * t5, sixth_sign * t6], singular);
-                }
+            let r03 = r01 * rot_z((sin23[k], cos23[k])) * rx3;
+            let euler = EulerSequence::Zyz.angles(&(r03.inverse() * r06 * wrist_rest));
+            let [phi, theta, psi] = euler.angles.into();
+            let wrist_singular = theta.min(PI - theta) < SINGULARITY_TOLERANCE; // θ ∈ [0, π]
+            let singular = shoulder_singular || elbow_singular || wrist_singular;
+            for (t4, t5, t6) in [(phi, theta, psi), (phi + PI, -theta, psi + PI)] {
+                solutions.push(&self.rows, [t1, elbow[0], t3(elbow), t4, -s4 * t5, sixth_sign * t6], singular);
             }
         }
         match (solutions.len, unreachable) {
