@@ -58,6 +58,7 @@ pub struct Data<T: Real> {
 }
 
 impl<T: Real> Data<T> {
+    /// The scratch for `model`, every buffer sized for its joints and frames.
     pub fn new(model: &Model) -> Self {
         let n = model.dof();
         Data {

@@ -33,6 +33,7 @@ impl<const N: usize> GenericRobot<N> {
         Ok(GenericRobot { model, data })
     }
 
+    /// The model it computes on.
     pub fn model(&self) -> &Model {
         &self.model
     }

@@ -3,6 +3,7 @@
 //! [`Robot`] trait: rotations, manipulability, inverse kinematics, mobile robots
 //! (control-affine systems), QPs and CLF/CBF control.
 #![cfg_attr(not(feature = "std"), no_std)]
+#![warn(missing_docs)]
 
 pub mod affine;
 pub mod cbf;

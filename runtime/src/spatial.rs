@@ -43,15 +43,19 @@ pub fn axis_rotation<T: Real>(k: &Vector3<f64>, s: T, c: T) -> Matrix3<T> {
 /// A rigid transform: the pose `(R, p)` of a frame in another.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Transform<T: Real> {
+    /// The rotation `R`: the child frame's axes in the parent frame.
     pub rot: Matrix3<T>,
+    /// The translation `p`: the child frame's origin in the parent frame, m.
     pub trans: Vector3<T>,
 }
 
 impl<T: Real> Transform<T> {
+    /// The identity `(1, 0)`: the same frame.
     pub fn identity() -> Self {
         Transform { rot: Matrix3::identity(), trans: Vector3::zeros() }
     }
 
+    /// The transform `(rot, trans)`.
     pub fn new(rot: Matrix3<T>, trans: Vector3<T>) -> Self {
         Transform { rot, trans }
     }
@@ -155,11 +159,14 @@ impl Transform<f64> {
 /// A spatial motion vector `[ω; v]` (velocity or acceleration).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Motion<T: Real> {
+    /// The angular part `ω` (rad/s for a velocity, rad/s² for an acceleration).
     pub ang: Vector3<T>,
+    /// The linear part `v`, of the frame's origin (m/s, or m/s²).
     pub lin: Vector3<T>,
 }
 
 impl<T: Real> Motion<T> {
+    /// The zero motion.
     pub fn zero() -> Self {
         Motion { ang: Vector3::zeros(), lin: Vector3::zeros() }
     }
@@ -179,10 +186,12 @@ impl<T: Real> Motion<T> {
         self.ang.dot(&f.ang) + self.lin.dot(&f.lin)
     }
 
+    /// As the 6-vector `[ω; v]`.
     pub fn to_vector(&self) -> Vector6<T> {
         Vector6::new(self.ang.x, self.ang.y, self.ang.z, self.lin.x, self.lin.y, self.lin.z)
     }
 
+    /// The motion of the 6-vector `[ω; v]`.
     pub fn from_vector(v: &Vector6<T>) -> Self {
         Motion { ang: Vector3::new(v[0], v[1], v[2]), lin: Vector3::new(v[3], v[4], v[5]) }
     }
@@ -198,19 +207,24 @@ impl<T: Real> core::ops::Add for Motion<T> {
 /// A spatial force vector `[n; f]` (moment about the origin, force).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Force<T: Real> {
+    /// The moment `n` about the frame's origin, N·m.
     pub ang: Vector3<T>,
+    /// The force `f`, N.
     pub lin: Vector3<T>,
 }
 
 impl<T: Real> Force<T> {
+    /// The zero force.
     pub fn zero() -> Self {
         Force { ang: Vector3::zeros(), lin: Vector3::zeros() }
     }
 
+    /// As the 6-vector `[n; f]`.
     pub fn to_vector(&self) -> Vector6<T> {
         Vector6::new(self.ang.x, self.ang.y, self.ang.z, self.lin.x, self.lin.y, self.lin.z)
     }
 
+    /// The force of the 6-vector `[n; f]`.
     pub fn from_vector(v: &Vector6<T>) -> Self {
         Force { ang: Vector3::new(v[0], v[1], v[2]), lin: Vector3::new(v[3], v[4], v[5]) }
     }
@@ -235,6 +249,7 @@ impl<T: Real> core::ops::AddAssign for Force<T> {
 /// `I = [[Ī, [h]×], [[h]×ᵀ, m 1]]`. Sums of bodies are sums of parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Inertia<T: Real> {
+    /// The mass `m`, kg.
     pub mass: T,
     /// First moment of mass `h = m c`.
     pub first_moment: Vector3<T>,
@@ -243,6 +258,7 @@ pub struct Inertia<T: Real> {
 }
 
 impl<T: Real> Inertia<T> {
+    /// No body: zero mass and inertia.
     pub fn zero() -> Self {
         Inertia { mass: T::zero(), first_moment: Vector3::zeros(), rot: Matrix3::zeros() }
     }

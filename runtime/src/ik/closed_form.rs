@@ -39,9 +39,13 @@ const STRUCTURE_TOLERANCE: f64 = 1e-9;
 /// One row of a standard DH table and its joint's limits.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DhRow {
+    /// Link length `a`, m.
     pub a: f64,
+    /// Link twist `α`, rad.
     pub alpha: f64,
+    /// Link offset `d`, m.
     pub d: f64,
+    /// Joint angle offset, rad: `θ = q + θ_offset`.
     pub theta_offset: f64,
     /// `[lower, upper]`, rad; `None`: unlimited.
     pub limits: Option<[f64; 2]>,
@@ -73,11 +77,28 @@ impl DhRow {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum IkError {
     /// The target is out of reach: which distance fails, and by how much (m).
-    Unreachable { reason: &'static str, by: f64 },
+    Unreachable {
+        /// Which distance fails, in words.
+        reason: &'static str,
+        /// How far beyond reach the target is, m.
+        by: f64,
+    },
     /// DH row `row` (from 1) has a parameter the solver cannot take.
-    Parameter { row: usize, required: &'static str, found: f64 },
+    Parameter {
+        /// The DH row, from 1.
+        row: usize,
+        /// What the solver needs there, in words (e.g. "d = 0 (spherical wrist)").
+        required: &'static str,
+        /// The parameter's value in the table.
+        found: f64,
+    },
     /// The table as a whole does not fit the solver (`joints`: its number of joints).
-    Shape { required: &'static str, joints: usize },
+    Shape {
+        /// What the solver needs, in words (e.g. its number of joints, the convention).
+        required: &'static str,
+        /// The table's number of joints.
+        joints: usize,
+    },
 }
 
 impl core::fmt::Display for IkError {

@@ -6,13 +6,27 @@ use core::fmt;
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Error {
     /// An input holds a NaN or an infinity (`what` names it).
-    NonFinite { what: &'static str },
+    NonFinite {
+        /// The input, in words (e.g. "the target").
+        what: &'static str,
+    },
     /// Joint `joint`'s limits are NaN or have `lower > upper`.
-    BadLimits { joint: usize },
+    BadLimits {
+        /// The joint's index, from 0, in joint order.
+        joint: usize,
+    },
     /// Newton–Raphson needs a square Jacobian: task dimension equal to the DoF.
-    NotSquare { task: usize, dof: usize },
+    NotSquare {
+        /// The task's dimension (3: a position, 6: a pose).
+        task: usize,
+        /// The robot's degrees of freedom.
+        dof: usize,
+    },
     /// An option is out of its range (`what` says which and the range).
-    BadOption { what: &'static str },
+    BadOption {
+        /// Which option is out of range, and its range.
+        what: &'static str,
+    },
 }
 
 impl fmt::Display for Error {

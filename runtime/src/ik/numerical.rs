@@ -87,10 +87,24 @@ pub enum Method<T> {
     NewtonRaphson,
     /// `Δq = Jᵀ (J Jᵀ + λ I)⁻¹ e`, `λ = error_weight |e|² + bias · min(1, |e|)`
     /// (`error_weight ≥ 0`, `bias > 0`).
-    LevenbergMarquardt { error_weight: T, bias: T },
+    LevenbergMarquardt {
+        /// The weight of `|e|²` in the damping `λ`.
+        error_weight: T,
+        /// The damping's constant part, scaled by `min(1, |e|)`.
+        bias: T,
+    },
     /// `Δq = J⁺ e + (I − J⁺ J) gain ∇w`, `J⁺` damped by `λ = max_damping (1 − w/threshold)`
     /// below the manipulability `threshold`.
-    NullSpace { objective: Objective, gain: T, max_damping: T, threshold: T },
+    NullSpace {
+        /// The secondary objective `w(q)` climbed in the null space.
+        objective: Objective,
+        /// The gain on `∇w` in the null-space term.
+        gain: T,
+        /// The damping `λ₀` of `J⁺` at zero manipulability.
+        max_damping: T,
+        /// The manipulability `w₀` below which `J⁺` is damped.
+        threshold: T,
+    },
 }
 
 impl<T: RealField + Copy> Method<T> {
@@ -214,10 +228,12 @@ pub struct Solution<T, const N: usize> {
     pub iterations: usize,
     /// Descents run: 1 from the caller's guess, plus the restarts used.
     pub attempts: usize,
+    /// How the solve ended.
     pub status: Status,
 }
 
 impl<T: RealField + Copy, const N: usize> Solution<T, N> {
+    /// Did it end within both tolerances?
     pub fn converged(&self) -> bool {
         self.status == Status::Converged
     }
@@ -249,10 +265,12 @@ where
         Ok(Solver { robot, limits, options })
     }
 
+    /// The settings it solves with.
     pub fn options(&self) -> &Options<T> {
         &self.options
     }
 
+    /// The joint limits `[lower, upper]` it keeps every iterate within.
     pub fn limits(&self) -> &JointLimits<T, N> {
         &self.limits
     }

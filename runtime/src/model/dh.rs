@@ -51,15 +51,21 @@ pub enum Convention {
 /// One row of a DH table and the link it moves.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DhJoint {
+    /// The joint's name (`None`: `joint<i>`, from 1).
     pub name: Option<String>,
     /// `Revolute` or `Prismatic`.
     pub kind: JointKind,
+    /// Link length `a`, m (`a_{i-1}` in the modified convention).
     pub a: f64,
+    /// Link twist `α`, rad (`α_{i-1}` in the modified convention).
     pub alpha: f64,
+    /// Link offset `d`, m (added to `q` for a prismatic joint).
     pub d: f64,
+    /// Joint angle offset, rad: `θ = q + θ_offset` (revolute), `θ = θ_offset` (prismatic).
     pub theta_offset: f64,
     /// `[lower, upper]`; a revolute joint without them is continuous.
     pub qlim: Option<[f64; 2]>,
+    /// The link's mass, kg.
     pub mass: f64,
     /// Centre of mass in frame `{i}`.
     pub com: [f64; 3],
@@ -89,11 +95,13 @@ impl DhJoint {
         DhJoint { kind: JointKind::Prismatic, theta_offset, ..Self::revolute(a, alpha, 0.0) }
     }
 
+    /// Names the joint.
     pub fn name(mut self, name: &str) -> Self {
         self.name = Some(name.into());
         self
     }
 
+    /// The joint angle offset `θ_offset`, rad.
     pub fn theta_offset(mut self, offset: f64) -> Self {
         self.theta_offset = offset;
         self
@@ -105,6 +113,7 @@ impl DhJoint {
         self
     }
 
+    /// The joint limits `[lower, upper]`, rad (m).
     pub fn limits(mut self, lower: f64, upper: f64) -> Self {
         self.qlim = Some([lower, upper]);
         self
@@ -136,9 +145,13 @@ impl DhJoint {
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct DhTable {
+    /// The robot's name.
     pub name: String,
+    /// Standard or modified DH.
     pub convention: Convention,
+    /// Gravity in the base frame `{0}`, m/s².
     pub gravity: [f64; 3],
+    /// The rows, from the base: row `i` is joint `i` and the link it moves.
     pub joints: Vec<DhJoint>,
     /// The tip frame's pose in frame `{n}`, and its name.
     pub tool: Option<(String, Transform<f64>)>,
@@ -161,11 +174,13 @@ impl DhTable {
         DhTable { convention: Convention::Modified, ..Self::standard(name) }
     }
 
+    /// Gravity in the base frame `{0}`, m/s².
     pub fn gravity(mut self, g: [f64; 3]) -> Self {
         self.gravity = g;
         self
     }
 
+    /// Appends a row (the next joint, further from the base).
     pub fn joint(mut self, j: DhJoint) -> Self {
         self.joints.push(j);
         self

@@ -6,37 +6,110 @@ use core::fmt;
 #[derive(Clone, Debug, PartialEq)]
 pub enum Problem {
     /// The file could not be read.
-    Io { path: String, message: String },
+    Io {
+        /// The path as given.
+        path: String,
+        /// The operating system's message.
+        message: String,
+    },
     /// Malformed XML or TOML (the parser's message, with its line).
     Parse(String),
     /// A link named as root, tip or a joint's parent or child is not in the file.
-    UnknownLink { role: String, name: String },
+    UnknownLink {
+        /// Where it was named: `root`, `tip`, or as the parent or child of a joint (which one).
+        role: String,
+        /// The link's name as written.
+        name: String,
+    },
     /// A frame asked for by name does not exist.
-    UnknownFrame { role: &'static str, name: String },
+    UnknownFrame {
+        /// What the frame was asked for as (`tip`).
+        role: &'static str,
+        /// The frame's name as written.
+        name: String,
+    },
     /// A joint asked for by name (to lock it) does not exist.
-    UnknownJoint { role: &'static str, name: String },
+    UnknownJoint {
+        /// What the joint was named for (`lock`).
+        role: &'static str,
+        /// The joint's name as written.
+        name: String,
+    },
     /// Two links, joints or frames share a name.
-    Duplicate { what: &'static str, name: String },
+    Duplicate {
+        /// `link`, `joint` or `frame`.
+        what: &'static str,
+        /// The shared name.
+        name: String,
+    },
     /// A link is the child of two joints.
-    TwoParents { link: String, first: String, second: String },
+    TwoParents {
+        /// The child link's name as in the URDF.
+        link: String,
+        /// The first joint (in file order) whose child it is.
+        first: String,
+        /// The second joint whose child it is.
+        second: String,
+    },
     /// Following parents from a link comes back to it.
-    Cycle { link: String },
+    Cycle {
+        /// A link on the cycle, as named in the URDF.
+        link: String,
+    },
     /// The tree has more than one root link.
-    SeveralRoots { roots: Vec<String> },
+    SeveralRoots {
+        /// The names of the links without a parent joint.
+        roots: Vec<String>,
+    },
     /// The tip is not below the root.
-    TipNotBelowRoot { tip: String, root: String },
+    TipNotBelowRoot {
+        /// The tip link's name.
+        tip: String,
+        /// The root link's name.
+        root: String,
+    },
     /// A number is NaN or infinite.
-    NonFinite { what: String },
+    NonFinite {
+        /// Which number, in words (e.g. "the mass of link `x`").
+        what: String,
+    },
     /// A link has negative mass.
-    NegativeMass { link: String, mass: f64 },
+    NegativeMass {
+        /// The link's name as in the description.
+        link: String,
+        /// Its mass as given, kg.
+        mass: f64,
+    },
     /// A link's inertia tensor is not symmetric positive semi-definite.
-    InvalidInertia { link: String, reason: String },
+    InvalidInertia {
+        /// The link's name as in the description.
+        link: String,
+        /// What is wrong with the tensor (not symmetric, not positive semi-definite).
+        reason: String,
+    },
     /// A joint axis is zero or not finite.
-    BadAxis { joint: String, axis: [f64; 3] },
+    BadAxis {
+        /// The joint's name as in the description.
+        joint: String,
+        /// The axis as given, in the joint frame.
+        axis: [f64; 3],
+    },
     /// A joint's lower limit is above its upper limit.
-    BadLimits { joint: String, lower: f64, upper: f64 },
+    BadLimits {
+        /// The joint's name as in the URDF.
+        joint: String,
+        /// The lower limit as given, rad (m).
+        lower: f64,
+        /// The upper limit as given, rad (m).
+        upper: f64,
+    },
     /// A joint type the model does not support.
-    UnsupportedJoint { joint: String, kind: String },
+    UnsupportedJoint {
+        /// The joint's name as in the URDF.
+        joint: String,
+        /// Its URDF `type` (`floating`, `planar`, `spherical`).
+        kind: String,
+    },
     /// The robot has no moving joint.
     NoDof,
     /// A DH table entry is wrong.
@@ -44,7 +117,14 @@ pub enum Problem {
     /// Conflicting or unknown options.
     Option(String),
     /// A run-time argument of the wrong size.
-    Dimension { what: &'static str, expected: usize, got: usize },
+    Dimension {
+        /// Which argument (e.g. `q`, the model's joint list).
+        what: &'static str,
+        /// The number of entries the robot needs (its degrees of freedom).
+        expected: usize,
+        /// The number of entries given.
+        got: usize,
+    },
 }
 
 impl fmt::Display for Problem {
@@ -88,11 +168,14 @@ impl fmt::Display for Problem {
 /// A problem and the file it was found in.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Error {
+    /// The file the problem was found in (`None`: a text or a builder).
     pub file: Option<String>,
+    /// What is wrong.
     pub problem: Problem,
 }
 
 impl Error {
+    /// The problem, in no file.
     pub fn new(problem: Problem) -> Self {
         Error { file: None, problem }
     }
@@ -127,13 +210,29 @@ impl std::error::Error for Problem {}
 #[derive(Clone, Debug, PartialEq)]
 pub enum Warning {
     /// Principal moments that no real body has (`I₁ + I₂ < I₃`).
-    TriangleInequality { link: String, moments: [f64; 3] },
+    TriangleInequality {
+        /// The link's name as in the description.
+        link: String,
+        /// Its principal moments of inertia, ascending, kg·m².
+        moments: [f64; 3],
+    },
     /// A revolute joint without limits, treated as continuous.
-    NoLimits { joint: String },
+    NoLimits {
+        /// The joint's name as in the URDF.
+        joint: String,
+    },
     /// A `<mimic>` tag, ignored: the joint is an independent degree of freedom.
-    MimicIgnored { joint: String, mimics: String },
+    MimicIgnored {
+        /// The joint carrying the `<mimic>` tag, as named in the URDF.
+        joint: String,
+        /// The joint it would mimic.
+        mimics: String,
+    },
     /// A moving joint off the chain from root to tip, locked at 0.
-    OffChain { joint: String },
+    OffChain {
+        /// The joint's name as in the URDF.
+        joint: String,
+    },
 }
 
 impl fmt::Display for Warning {

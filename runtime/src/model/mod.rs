@@ -32,6 +32,7 @@ pub enum JointKind {
 }
 
 impl JointKind {
+    /// Its name as a URDF `type` (`revolute`, `continuous`, `prismatic`).
     pub fn name(self) -> &'static str {
         match self {
             JointKind::Revolute => "revolute",
@@ -60,7 +61,9 @@ impl JointKind {
 /// Joint limits, in rad (m) and rad/s (m/s), N m (N).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Limits {
+    /// Lowest position, rad (m).
     pub lower: f64,
+    /// Highest position, rad (m).
     pub upper: f64,
     /// Maximum speed, when given.
     pub velocity: Option<f64>,
@@ -71,7 +74,9 @@ pub struct Limits {
 /// One moving joint and the body it carries.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Joint {
+    /// The joint's name, as in the URDF or the DH row.
     pub name: String,
+    /// Revolute, continuous or prismatic.
     pub kind: JointKind,
     /// The unit axis in the joint frame.
     pub axis: Vector3<f64>,
@@ -79,6 +84,7 @@ pub struct Joint {
     pub parent: Option<usize>,
     /// The joint frame's pose in the parent joint's frame at `q = 0`.
     pub placement: Transform<f64>,
+    /// Position, speed and effort limits (`None`: unlimited).
     pub limits: Option<Limits>,
     /// The inertia the joint moves, in the joint frame.
     pub inertia: Inertia<f64>,
@@ -94,6 +100,7 @@ impl Joint {
 /// A named frame, rigidly attached to a joint (or to the base).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Frame {
+    /// The frame's name (a URDF link's, a DH `link<i>`, or a tool's).
     pub name: String,
     /// The joint it moves with (`None`: fixed to the base).
     pub joint: Option<usize>,
@@ -104,8 +111,11 @@ pub struct Frame {
 /// A robot model: joints in depth-first order, frames, gravity.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Model {
+    /// The robot's name (the URDF's `<robot name>`, the DH table's `name`).
     pub name: String,
+    /// The moving joints, in depth-first order: joint `i` is the `i`-th degree of freedom.
     pub joints: Vec<Joint>,
+    /// The named frames; the first is the base frame.
     pub frames: Vec<Frame>,
     /// Gravity in the base frame, m/s².
     pub gravity: Vector3<f64>,

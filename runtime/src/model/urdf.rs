@@ -31,14 +31,17 @@ pub struct UrdfOptions {
 }
 
 impl UrdfOptions {
+    /// The chain from link `root` to link `tip`.
     pub fn chain(root: &str, tip: &str) -> Self {
         UrdfOptions { root: Some(root.into()), tip: Some(tip.into()), lock: vec![] }
     }
 
+    /// The chain from the URDF's root link to link `tip`.
     pub fn tip(tip: &str) -> Self {
         UrdfOptions { tip: Some(tip.into()), ..Default::default() }
     }
 
+    /// Also holds joint `joint` fixed at position `q`, rad (m).
     pub fn lock(mut self, joint: &str, q: f64) -> Self {
         self.lock.push((joint.into(), q));
         self
