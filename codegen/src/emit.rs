@@ -11,11 +11,14 @@ use std::collections::BTreeMap;
 /// The scalar the generated code computes in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Scalar {
+    /// `f32`.
     F32,
+    /// `f64`.
     F64,
 }
 
 impl Scalar {
+    /// The scalar's type, `f32` or `f64`.
     pub fn tokens(self) -> TokenStream {
         match self {
             Scalar::F32 => quote!(f32),
@@ -52,7 +55,9 @@ impl Scalar {
 
 /// What the emitted code refers to: the scalar and the runtime crate's path.
 pub struct Target {
+    /// The scalar of every value.
     pub scalar: Scalar,
+    /// The path of the runtime crate (e.g. `::articulate::runtime`).
     pub krate: TokenStream,
 }
 

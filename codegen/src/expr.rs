@@ -28,16 +28,26 @@ pub enum Node {
     Const(u64),
     /// Entry `index` of argument `arg`.
     Input {
+        /// The argument's position (`q`, `qd`, ...: 0, 1, ...).
         arg: u16,
+        /// The entry in it (the joint's index).
         index: u16,
     },
+    /// `a + b`.
     Add(Expr, Expr),
+    /// `a − b`.
     Sub(Expr, Expr),
+    /// `a · b`.
     Mul(Expr, Expr),
+    /// `a / b`.
     Div(Expr, Expr),
+    /// `−a`.
     Neg(Expr),
+    /// `sin a`.
     Sin(Expr),
+    /// `cos a`.
     Cos(Expr),
+    /// `√a`.
     Sqrt(Expr),
 }
 
@@ -69,18 +79,22 @@ pub struct Graph {
 }
 
 impl Graph {
+    /// The node `e` stands for.
     pub fn node(&self, e: Expr) -> Node {
         self.nodes[e.0 as usize]
     }
 
+    /// Every node, in creation (topological) order.
     pub fn nodes(&self) -> &[Node] {
         &self.nodes
     }
 
+    /// The number of nodes.
     pub fn len(&self) -> usize {
         self.nodes.len()
     }
 
+    /// Has no node been recorded?
     pub fn is_empty(&self) -> bool {
         self.nodes.is_empty()
     }
@@ -314,7 +328,9 @@ impl Real for Expr {
 /// that `±` variants are shared; at an output the sign is free.)
 #[derive(Clone, Copy, Debug)]
 pub enum Unnegated {
+    /// `a − b`.
     Sub(Expr, Expr),
+    /// `k x`, `k` a constant.
     Scale(f64, Expr),
 }
 

@@ -11,20 +11,32 @@ use articulate_runtime::Data;
 /// What a function computes; also its name in generated code.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Kind {
+    /// `fk`: the tip frame's pose in the base frame.
     Fk,
+    /// `frame_poses`: every frame's pose in the base frame.
     FramePoses,
+    /// `jacobian`: the tip's geometric Jacobian, 6 × DoF.
     Jacobian,
+    /// `jacobian_dot_times_qd`: the tip's acceleration bias `J̇ q̇`.
     JacobianDotTimesQd,
+    /// `mass_matrix`: the joint-space inertia matrix `M(q)`.
     MassMatrix,
+    /// `rnea`: inverse dynamics, the joint torques (forces) `τ`.
     Rnea,
+    /// `gravity`: the gravity torques `g(q)`.
     Gravity,
+    /// `coriolis`: the Coriolis matrix `C(q, q̇)`.
     Coriolis,
+    /// `forward_dynamics`: the joint accelerations `q̈`.
     ForwardDynamics,
+    /// `kinetic_energy`, J.
     KineticEnergy,
+    /// `potential_energy` (gravity's), J.
     PotentialEnergy,
 }
 
 impl Kind {
+    /// Every kind (the default: all functions generated).
     pub const ALL: [Kind; 11] = [
         Kind::Fk,
         Kind::FramePoses,
@@ -39,6 +51,7 @@ impl Kind {
         Kind::PotentialEnergy,
     ];
 
+    /// The generated function's name (and the `functions = [...]` option's).
     pub fn name(self) -> &'static str {
         match self {
             Kind::Fk => "fk",
@@ -55,6 +68,7 @@ impl Kind {
         }
     }
 
+    /// The kind whose generated function is called `name`.
     pub fn from_name(name: &str) -> Option<Kind> {
         Kind::ALL.into_iter().find(|k| k.name() == name)
     }
@@ -96,6 +110,7 @@ impl Kind {
 /// How the outputs are laid out.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Shape {
+    /// One number.
     Scalar,
     /// A column vector of this length.
     Vector(usize),
@@ -110,10 +125,15 @@ pub enum Shape {
 /// One algorithm on one model, as an expression graph.
 #[derive(Clone, Debug)]
 pub struct Function {
+    /// Which algorithm.
     pub kind: Kind,
+    /// The model's degrees of freedom: the length of each argument.
     pub dof: usize,
+    /// The expression graph, only the nodes the outputs need.
     pub graph: Graph,
+    /// The output nodes, laid out as `shape` says.
     pub outputs: Vec<Expr>,
+    /// How the outputs form the return value.
     pub shape: Shape,
 }
 
@@ -249,16 +269,22 @@ fn live(graph: &Graph, outputs: &mut [Expr]) -> Graph {
 /// Operation counts of a function, as emitted.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Counts {
+    /// Additions and subtractions.
     pub add: usize,
+    /// Multiplications.
     pub mul: usize,
+    /// Divisions.
     pub div: usize,
+    /// Negations.
     pub neg: usize,
     /// sin/cos pairs (one call each).
     pub sin_cos: usize,
+    /// Square roots.
     pub sqrt: usize,
 }
 
 impl Function {
+    /// Its operations, counted over the graph's nodes.
     pub fn counts(&self) -> Counts {
         let mut c = Counts::default();
         let mut trig = std::collections::HashSet::new();

@@ -13,6 +13,7 @@
 //!
 //! [`function::Function::eval`] interprets a graph, so tests can check the
 //! compiler on thousands of random models without compiling each.
+#![warn(missing_docs)]
 
 pub mod emit;
 pub mod expr;
@@ -30,6 +31,7 @@ use std::path::PathBuf;
 pub struct Spec {
     /// The name of the generated type.
     pub name: String,
+    /// The scalar the generated code computes in (`f64` by default).
     pub scalar: Scalar,
     /// The functions to emit (all by default); the `Robot` trait is
     /// implemented when all are.
@@ -43,6 +45,7 @@ pub struct Spec {
 }
 
 impl Spec {
+    /// The type `name`: every function, in `f64`, for `::articulate::runtime`.
     pub fn new(name: &str) -> Self {
         Spec {
             name: name.into(),
