@@ -17,6 +17,7 @@
 //! assert_eq!(tau.len(), 6);
 //! # Ok::<(), articulate::runtime::Error>(())
 //! ```
+#![warn(missing_docs)]
 
 #[doc = include_str!("../README.md")]
 #[cfg(doctest)]

@@ -6,6 +6,7 @@
 //! assert_eq!(panda.dof(), 7);
 //! assert_eq!(panda.tip_frame().name, "panda_hand_tcp");
 //! ```
+#![warn(missing_docs)]
 
 /// The bundled robots compiled by `robot!`: straight-line code for each.
 pub mod generated {
@@ -31,12 +32,19 @@ pub use generated::*;
 
 /// The description files, embedded.
 pub mod descriptions {
+    /// `panda.urdf`: Franka Emika Panda, arm and hand (URDF).
     pub const PANDA_URDF: &str = include_str!("../descriptions/panda.urdf");
+    /// `ur5.urdf`: Universal Robots UR5 (URDF).
     pub const UR5_URDF: &str = include_str!("../descriptions/ur5.urdf");
+    /// `iiwa.urdf`: KUKA LBR iiwa 7, simplified inertias (URDF).
     pub const IIWA_URDF: &str = include_str!("../descriptions/iiwa.urdf");
+    /// `puma560.toml`: PUMA 560, standard DH table.
     pub const PUMA560_TOML: &str = include_str!("../descriptions/puma560.toml");
+    /// `planar2r.toml`: planar 2R arm, standard DH table.
     pub const PLANAR2R_TOML: &str = include_str!("../descriptions/planar2r.toml");
+    /// `planar3r.toml`: planar 3R arm, standard DH table.
     pub const PLANAR3R_TOML: &str = include_str!("../descriptions/planar3r.toml");
+    /// `panda_mdh.toml`: Franka Emika Panda arm (no hand), modified DH table.
     pub const PANDA_MDH_TOML: &str = include_str!("../descriptions/panda_mdh.toml");
 
     /// The folder of the description files, for tools that want paths.
