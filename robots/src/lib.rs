@@ -6,7 +6,10 @@
 //! assert_eq!(panda.dof(), 7);
 //! assert_eq!(panda.tip_frame().name, "panda_hand_tcp");
 //! ```
-#![warn(missing_docs)]
+//!
+//! Missing docs are an error here: a public item that `robot!` generates without
+//! a doc comment fails this crate's build (and would warn in a user's crate).
+#![deny(missing_docs)]
 
 /// The bundled robots compiled by `robot!`: straight-line code for each.
 pub mod generated {
