@@ -1,13 +1,15 @@
 //! Bad input is an error, never a panic: the bundled URDFs and DH tables,
 //! mangled at random (spans cut, repeated or moved, numbers replaced by odd
 //! ones), go through the loaders; whatever loads goes through the engine at a
-//! few joint positions. Every call must return, `Ok` or `Err`, without panicking.
+//! few joint positions, and the first few through `robot!`'s code generator.
+//! Every call must return, `Ok` or `Err`, without panicking.
 
 use articulate::robots::descriptions::{PANDA_URDF, PUMA560_TOML, UR5_URDF};
 use articulate::runtime::algorithms::{aba, crba, forward_kinematics, frame_jacobian, rnea};
 use articulate::runtime::ik::random::Xorshift64;
 use articulate::runtime::model::urdf::{self, UrdfOptions};
 use articulate::runtime::model::{dh, Model};
+use articulate_codegen::Spec;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 /// Odd numbers and words to put where a number was.
@@ -48,6 +50,10 @@ fn mangle(text: &str, kind: u8, a: usize, b: usize, c: usize) -> String {
     }
 }
 
+/// Loaded models also compiled by `robot!`'s code generator, per input class
+/// (each takes a fraction of a second; the engine runs on all of them).
+const COMPILED: usize = 20;
+
 /// Runs the engine on a loaded model at zero and at a few other positions.
 fn exercise(model: &Model) {
     let n = model.dof();
@@ -73,6 +79,9 @@ fn survive_all(text: &str, count: usize, load: impl Fn(&str) -> Option<Model>) -
         let outcome = catch_unwind(AssertUnwindSafe(|| match load(&mangled) {
             Some(model) => {
                 exercise(&model);
+                if loaded < COMPILED {
+                    articulate_codegen::expand(&model, &Spec::new("Mangled"));
+                }
                 true
             }
             None => false,
