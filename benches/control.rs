@@ -41,6 +41,15 @@ fn control_tick(c: &mut Criterion) {
     group.bench_function("Impedance", |b| {
         b.iter(|| compliant.torque(&Panda, black_box(&state), &goal, &force, &null).unwrap())
     });
+    let priority = TaskPriority::new(5.0, 2.0, 1e-4).unwrap();
+    let rest = SVector::from([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]);
+    group.bench_function("TaskPriority (pose, then posture)", |b| {
+        b.iter(|| {
+            let q = black_box(&state).q;
+            let tip = VelocityTask::tip_pose(&Panda, &q, &goal).unwrap();
+            priority.joint_velocity(&tip, &VelocityTask::posture(&q, &rest, &SVector::zeros())).unwrap()
+        })
+    });
     group.finish();
 
     let mut group = c.benchmark_group("simulation step, Panda");

@@ -4,8 +4,9 @@
 
 use articulate::robots::{Panda, Puma560};
 use articulate::runtime::control::*;
-use articulate::runtime::nalgebra::{SVector, Vector3, Vector6};
-use articulate::runtime::sim::{energy, simulate, step, Integrator};
+use articulate::runtime::manipulability::{smallest_singular_value, Block};
+use articulate::runtime::nalgebra::{Rotation3, SMatrix, SVector, Vector3, Vector6};
+use articulate::runtime::sim::{energy, simulate, step, step_kinematic, Integrator};
 use articulate::runtime::spatial::Transform;
 use articulate::runtime::trajectory::JointTrajectory;
 use articulate::runtime::{GenericRobot, Robot};
@@ -255,6 +256,180 @@ fn the_null_space_torque_leaves_the_task_trajectory_alone() {
     assert!(pose_error(&goal.pose, free_tip.last().unwrap()).amax() < 1e-5, "the task converged");
 }
 
+/// Resolved-rate control of the Panda by [`TaskPriority`] for `steps` ms (RK4
+/// on `q̇ = u(q)`), calling `observe(t, q)` after each step.
+fn resolved_rate<const M1: usize, const M2: usize>(
+    control: &TaskPriority<f64>,
+    tasks: impl Fn(&SVector<f64, 7>) -> (VelocityTask<f64, M1, 7>, VelocityTask<f64, M2, 7>),
+    steps: usize,
+    mut observe: impl FnMut(f64, &SVector<f64, 7>),
+) {
+    let mut q = SVector::from(PANDA_Q);
+    for k in 0..steps {
+        step_kinematic(Integrator::Rk4, k as f64 * DT, DT, &mut q, |_, q| {
+            let (primary, secondary) = tasks(q);
+            control.joint_velocity(&primary, &secondary).unwrap()
+        });
+        observe((k + 1) as f64 * DT, &q);
+    }
+}
+
+#[test]
+fn velocity_task_priority_meets_both_tasks_when_it_can() {
+    // position first, orientation second: 3 + 3 rows on 7 joints, both met, so
+    // each error decays as e₀ e^{−kt} (the rotation vector too: ω ∥ e for a set point)
+    let (k1, k2) = (5.0, 3.0);
+    let control = TaskPriority::new(k1, k2, 1e-6).unwrap();
+    let home = Panda.fk(&PANDA_Q);
+    let turn = *Rotation3::new(Vector3::new(0.1, -0.15, 0.1)).matrix();
+    let goal = TaskReference::set_point(Transform::new(turn * home.rot, home.trans + Vector3::new(0.05, -0.03, 0.02)));
+    let e0 = pose_error(&goal.pose, &home);
+    let mut worst = (0.0f64, 0.0f64);
+    let tip = |q: &SVector<f64, 7>| {
+        let tip = VelocityTask::tip_pose(&Panda, q, &goal).unwrap();
+        (tip.linear(), tip.angular())
+    };
+    resolved_rate(&control, tip, 2000, |t, q| {
+        let e = pose_error(&goal.pose, &Panda.fk(&(*q).into()));
+        worst.0 = worst.0.max((e.fixed_rows::<3>(0) - e0.fixed_rows::<3>(0) * (-k1 * t).exp()).norm());
+        worst.1 = worst.1.max((e.fixed_rows::<3>(3) - e0.fixed_rows::<3>(3) * (-k2 * t).exp()).norm());
+    });
+    println!(
+        "task priority, both tasks met: largest deviation from e₀e^(−kt) {:.1e} m (primary), {:.1e} rad (secondary)",
+        worst.0, worst.1
+    );
+    assert!(worst.0 < 1e-11 && worst.1 < 1e-11, "{worst:?}");
+}
+
+#[test]
+fn velocity_task_priority_keeps_the_primary_and_gets_the_secondary_as_close_as_it_allows() {
+    // the tip's whole pose first (6 rows), a posture of all 7 joints second: one
+    // degree of freedom is left for the posture, which settles where P₁ e₂ = 0
+    let (k1, k2) = (5.0, 4.0);
+    let control = TaskPriority::new(k1, k2, 1e-6).unwrap();
+    let home = Panda.fk(&PANDA_Q);
+    let goal = TaskReference::set_point(Transform::new(home.rot, home.trans + Vector3::new(0.05, -0.03, 0.02)));
+    let rest = SVector::from([0.8, 0.3, -0.5, -1.5, 0.6, 1.2, -0.4]);
+    let e0 = pose_error(&goal.pose, &home);
+    let tasks = |q: &SVector<f64, 7>| {
+        (VelocityTask::tip_pose(&Panda, q, &goal).unwrap(), VelocityTask::posture(q, &rest, &SVector::zeros()))
+    };
+    let mut worst = 0.0f64;
+    let mut last = SVector::zeros();
+    resolved_rate(&control, tasks, 4000, |t, q| {
+        worst = worst.max((pose_error(&goal.pose, &Panda.fk(&(*q).into())) - e0 * (-k1 * t).exp()).amax());
+        last = *q;
+    });
+    // the posture error's null-space part |P₁ e₂|, P₁ = I − J₁ᵀ (J₁ J₁ᵀ)⁻¹ J₁
+    let in_null_space = |q: &SVector<f64, 7>| {
+        let j1 = Panda.jacobian(&(*q).into());
+        let p1 = SMatrix::<f64, 7, 7>::identity() - j1.transpose() * (j1 * j1.transpose()).try_inverse().unwrap() * j1;
+        (p1 * (rest - q)).norm()
+    };
+    let (start, end) = (in_null_space(&SVector::from(PANDA_Q)), in_null_space(&last));
+    let (from, to) = ((rest - SVector::from(PANDA_Q)).norm(), (rest - last).norm());
+    println!("task priority, posture second: primary within {worst:.1e} of e₀e^(−kt); posture error {from:.3} → {to:.3} rad, its null-space part {start:.1e} → {end:.1e}");
+    assert!(worst < 1e-11, "primary deviates by {worst:e}");
+    assert!(to > 0.3 && to < from, "the posture cannot be met: {to} (from {from})");
+    assert!(end < 1e-4 * start, "the posture error left in the null space: {start:e} → {end:e}");
+}
+
+/// `steps` steps of a 1 kHz controller: `τ = law(x)` once a step, held over it (RK4).
+fn sampled<const N: usize>(
+    robot: &impl Robot<N, Scalar = f64>,
+    steps: usize,
+    state: &mut JointState<f64, N>,
+    law: impl Fn(&JointState<f64, N>) -> SVector<f64, N>,
+) {
+    for k in 0..steps {
+        let tau = law(state);
+        step(robot, Integrator::Rk4, k as f64 * DT, DT, state, |_, _| tau);
+    }
+}
+
+#[test]
+fn jacobian_transpose_control_regulates_the_tip_with_and_without_a_null_space_torque() {
+    // a spring-damper at the tip plus gravity compensation: e → 0 for a set point
+    // (orientation gains sized to each wrist's inertia, about critically damped)
+    let offset = |pose: Transform<f64>| {
+        let turn = *Rotation3::new(Vector3::new(0.05, 0.0, -0.08)).matrix();
+        TaskReference::set_point(Transform::new(turn * pose.rot, pose.trans + Vector3::new(0.03, -0.02, 0.04)))
+    };
+    let puma_gains = TaskGains::new([200.0, 200.0, 200.0, 2.0, 2.0, 2.0], [40.0, 40.0, 40.0, 0.1, 0.1, 0.1]).unwrap();
+    let control = JacobianTranspose::new(puma_gains, Damping::default());
+    let puma_goal = offset(Puma560.fk(&PUMA_Q));
+    let mut puma = JointState::at_rest(PUMA_Q);
+    // continuous (the torque at each RK4 stage): sampled at 1 kHz, K_d dt / I > 2 on its light wrist
+    let torque = |_: f64, s: &JointState<f64, 6>| control.torque(&Puma560, s, &puma_goal, &SVector::zeros()).unwrap();
+    simulate(&Puma560, Integrator::Rk4, (0.0, DT, 6000), &mut puma, torque, |_, _| {});
+    let puma_error = pose_error(&puma_goal.pose, &Puma560.fk(&puma.q.into())).amax();
+
+    // on the redundant Panda (a 1 kHz controller) the null space needs a torque of its
+    // own (Jᵀ K_d J damps task motion only): joint damping alone, or a posture spring as well
+    let panda_gains =
+        TaskGains::new([200.0, 200.0, 200.0, 20.0, 20.0, 20.0], [40.0, 40.0, 40.0, 8.0, 8.0, 8.0]).unwrap();
+    let control = JacobianTranspose::new(panda_gains, Damping::default());
+    let panda_goal = offset(Panda.fk(&PANDA_Q));
+    let run = |null: &dyn Fn(&JointState<f64, 7>) -> SVector<f64, 7>| {
+        let mut state = JointState::at_rest(PANDA_Q);
+        sampled(&Panda, 6000, &mut state, |s| control.torque(&Panda, s, &panda_goal, &null(s)).unwrap());
+        state
+    };
+    let (damped, postured) = (run(&|s| -s.qd * 5.0), run(&posture));
+    let error = |s: &JointState<f64, 7>| pose_error(&panda_goal.pose, &Panda.fk(&s.q.into())).amax();
+    let joints_moved = (damped.q - postured.q).amax();
+    println!(
+        "Jacobian transpose after 6 s: PUMA error {puma_error:.1e}; Panda {:.1e} (null-space damping), {:.1e} (posture), joints differ by {joints_moved:.3} rad",
+        error(&damped),
+        error(&postured)
+    );
+    // from an error of 0.08 rad, 5 cm: down by 10⁻⁴ and more (the Panda's slowest mode decays about as e^{−1.8 t})
+    let initial = pose_error(&panda_goal.pose, &Panda.fk(&PANDA_Q)).amax();
+    assert!(puma_error < 1e-6 && error(&damped) < 1e-4 * initial && error(&postured) < 1e-4 * initial);
+    assert!(joints_moved > 0.1, "the posture torque moves the joints: {joints_moved}");
+}
+
+#[test]
+fn operational_space_damping_keeps_the_torque_bounded_at_the_stretched_singularity() {
+    // a goal 3 cm beyond the PUMA's stretched arm: driven into the boundary
+    // singularity, where Λ⁻¹ loses rank (a 1 kHz controller)
+    let table = articulate::runtime::model::dh::parse_toml(articulate::robots::descriptions::PUMA560_TOML).unwrap();
+    let (a3, d4) = (table.joints[2].a, table.joints[3].d);
+    let mut stretched = PUMA_Q;
+    stretched[2] = -d4.atan2(a3);
+    let reach = Puma560.fk(&stretched);
+    let mut start = stretched;
+    start[2] += 0.5;
+    let out = (reach.trans - Puma560.fk(&start).trans).normalize();
+    let goal = TaskReference::set_point(Transform::new(reach.rot, reach.trans + out * 0.03));
+    let gains = TaskGains::from_natural_frequency(10.0, 1.0).unwrap();
+    let run = |damping: Damping<f64>| {
+        let control = OperationalSpace::new(gains, damping);
+        let mut state = JointState::at_rest(start);
+        let (mut largest, mut closest) = (0.0f64, f64::INFINITY);
+        for k in 0..3000 {
+            // a non-finite state (Err) or torque counts as diverged
+            let tau = control.torque(&Puma560, &state, &goal, &SVector::zeros()).unwrap_or(SVector::repeat(f64::NAN));
+            largest = if tau.iter().all(|t| t.is_finite()) { largest.max(tau.amax()) } else { f64::INFINITY };
+            if largest > 1e6 {
+                break; // diverged
+            }
+            step(&Puma560, Integrator::Rk4, k as f64 * DT, DT, &mut state, |_, _| tau);
+            closest = closest.min(smallest_singular_value(&Puma560, &state.q.into(), Block::Full));
+        }
+        (largest, closest, state)
+    };
+    let (largest, closest, end) = run(Damping::default());
+    let (undamped, _, _) = run(Damping::new(1e-12, 0.0).unwrap());
+    let e = pose_error(&goal.pose, &Puma560.fk(&end.q.into()));
+    let (position, orientation) = (e.fixed_rows::<3>(0).norm(), e.fixed_rows::<3>(3).norm());
+    println!("OSC into the stretched singularity (σ_min down to {closest:.1e}): |τ| ≤ {largest:.0} N m damped, {undamped:.1e} undamped; at 3 s the tip is {position:.4} m from the goal (orientation {orientation:.1e} rad), |q̇| {:.1e}", end.qd.amax());
+    assert!(closest < 1e-3, "the arm reached the singularity: σ_min {closest}");
+    assert!(largest < 200.0, "damped: |τ| up to {largest}");
+    assert!(undamped > 1e5, "without damping the torque blows up: {undamped}");
+    assert!(end.qd.amax() < 1e-3 && position < 0.01 && orientation < 1e-6, "settled at the boundary: {e:?}");
+}
+
 /// The largest `|E(t) − E(0)|` relative to the initial kinetic energy over
 /// 2 s of torque-free motion from `q` with joint rates `qd`.
 fn energy_drift<const N: usize>(
@@ -311,6 +486,18 @@ fn bad_gains_are_errors_with_messages() {
         "inertia[1] is 0: it must be finite and > 0"
     );
     assert_eq!(message(Damping::new(0.0, 1e-3).unwrap_err()), "threshold is 0: it must be finite and > 0");
+    assert_eq!(message(TaskPriority::new(1.0, 1.0, 0.0).unwrap_err()), "damping is 0: it must be finite and > 0");
+    let priority = TaskPriority::new(1.0, 1.0, 1e-4).unwrap();
+    let mut lost =
+        VelocityTask::tip_pose(&Puma560, &SVector::from(PUMA_Q), &TaskReference::set_point(Puma560.fk(&PUMA_Q)))
+            .unwrap()
+            .linear();
+    lost.jacobian.row_mut(2).fill(0.0);
+    let posture = VelocityTask::posture(&SVector::from(PUMA_Q), &SVector::zeros(), &SVector::zeros());
+    assert_eq!(
+        message(priority.joint_velocity(&lost, &posture).unwrap_err()),
+        "the primary task's Jacobian is rank deficient"
+    );
     let control = OperationalSpace::new(TaskGains::from_natural_frequency(1.0, 1.0).unwrap(), Damping::default());
     let nan = JointState::at_rest([0.0, f64::NAN, 0.0, 0.0, 0.0, 0.0]);
     let goal = TaskReference::set_point(Puma560.fk(&PUMA_Q));

@@ -1,11 +1,12 @@
-//! The control loop allocates nothing: every controller, the integrators and
+//! The control loop allocates nothing: every controller (the velocity-level
+//! task priority with its kinematic step too), the integrators and
 //! the trajectory, on a generated robot and on the generic engine, watched
 //! by the counting global allocator of `tests/counting`.
 
 use articulate::robots::{Panda, Puma560};
 use articulate::runtime::control::*;
 use articulate::runtime::nalgebra::{SVector, Vector6};
-use articulate::runtime::sim::{simulate, Integrator};
+use articulate::runtime::sim::{simulate, step_kinematic, Integrator};
 use articulate::runtime::trajectory::{JointTrajectory, Limits};
 use articulate::runtime::{GenericRobot, Robot};
 
@@ -41,7 +42,20 @@ fn closed_loop_allocations<const N: usize>(robot: &impl Robot<N, Scalar = f64>) 
         &|_, s| pseudoinverse.torque(robot, s, &goal, &null).unwrap(),
         &|_, s| compliant.torque(robot, s, &goal, &force, &null).unwrap(),
     ];
+    let priority = TaskPriority::new(5.0, 2.0, 1e-4).unwrap();
+    let resolved_rate = |_: f64, q: &SVector<f64, N>| {
+        let tip = VelocityTask::tip_pose(robot, q, &goal).unwrap();
+        let posture = VelocityTask::posture(q, &SVector::from(q1), &SVector::zeros());
+        priority.joint_velocity(&tip.linear(), &posture).unwrap()
+    };
     allocations(|| {
+        for method in [Integrator::Rk4, Integrator::SemiImplicitEuler] {
+            let mut q = SVector::from(q0);
+            for k in 0..5 {
+                step_kinematic(method, k as f64 * 1e-3, 1e-3, &mut q, resolved_rate);
+            }
+            assert!(q.iter().all(|q| q.is_finite()));
+        }
         for law in laws {
             for method in [Integrator::Rk4, Integrator::SemiImplicitEuler] {
                 // short steps: the light wrists make uniform gains stiff

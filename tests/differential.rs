@@ -3,6 +3,7 @@
 //! differences of the tip's Euler angles.
 
 use articulate::robots::{descriptions, Planar2R, Puma560};
+use articulate::runtime::ik::redundancy::manipulability_gradient;
 use articulate::runtime::manipulability::{
     is_singular, linear_velocity_ellipsoid, manipulability, manipulability_of, smallest_singular_value, Block,
     Threshold,
@@ -32,6 +33,18 @@ fn planar_2r_manipulability_is_l1_l2_sin_q2() {
         assert!(is_singular(&Planar2R, &q, Block::Linear, Threshold::Manipulability(1e-6)));
         let across = Vector3::new(-0.7f64.sin(), 0.7f64.cos(), 0.0);
         assert!(linear_velocity_ellipsoid(&Planar2R, &q).axes.column(0).dot(&across).abs() > 1.0 - 1e-12);
+    }
+}
+
+#[test]
+fn the_manipulability_gradient_of_the_planar_2r_is_l1_l2_cos_q2() {
+    // w = l₁ l₂ |sin q₂|: ∂w/∂q = (0, l₁ l₂ cos q₂ sgn sin q₂)
+    let table = parse_toml(descriptions::PLANAR2R_TOML).unwrap();
+    let (l1, l2) = (table.joints[0].a, table.joints[1].a);
+    for q in [[0.0f64, 0.3], [1.2, -2.0], [-2.5, 1.2], [0.4, 3.0]] {
+        let g = manipulability_gradient::<_, _, 2, 2>(&Planar2R, &q, 1e-6);
+        let expected = [0.0, l1 * l2 * q[1].cos() * q[1].sin().signum()];
+        assert!((g[0] - expected[0]).abs() < 1e-8 && (g[1] - expected[1]).abs() < 1e-8, "{q:?}: {g:?}");
     }
 }
 

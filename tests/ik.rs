@@ -6,7 +6,9 @@ use articulate::robots::{models, Panda, Ur5};
 use articulate::runtime::ik::limits::{self, JointLimits};
 use articulate::runtime::ik::numerical::{Method, Objective, Options, Solver, Status};
 use articulate::runtime::ik::random::Xorshift64;
-use articulate::runtime::ik::redundancy::{damped_pseudo_inverse, null_space_motion, task_priority};
+use articulate::runtime::ik::redundancy::{
+    damped_pseudo_inverse, manipulability, manipulability_gradient, null_space_motion, task_priority,
+};
 use articulate::runtime::ik::task::{residuals, Target};
 use articulate::runtime::ik::Error;
 use articulate::runtime::nalgebra::{SMatrix, SVector, Vector3};
@@ -170,6 +172,31 @@ fn null_space_motion_moves_away_from_the_limits_without_moving_the_tip() {
     // explicit Euler: the tip drifts by O(dt²) per step only (seen: 4.2e-4 m in all)
     assert!((end.trans - start.trans).norm() < 1e-3, "tip moved {}", (end.trans - start.trans).norm());
     assert!(q[3] < -0.2 && q[5] > 0.1, "joints 4 and 6 left their limits: {q:?}");
+}
+
+#[test]
+fn null_space_motion_raises_the_manipulability_without_moving_the_tip() {
+    // task: the tip position; objective: the manipulability of the position rows,
+    // from a nearly stretched arm (the elbow, joint 4, almost straight)
+    let mut q = [0.1, 0.4, -0.2, -0.25, 0.3, 1.9, 0.5];
+    let start = Panda::fk(&q);
+    let w = |q: &[f64; 7]| manipulability(&Panda::jacobian(q).fixed_rows::<3>(0).into_owned());
+    let w0 = w(&q);
+    let dt = 0.01;
+    for _ in 0..100 {
+        let j: SMatrix<f64, 3, 7> = Panda::jacobian(&q).fixed_rows::<3>(0).into_owned();
+        let j_pinv = damped_pseudo_inverse(&j, 0.0).unwrap();
+        let gradient = manipulability_gradient::<_, _, 3, 7>(&Panda, &q, 1e-6);
+        let qd = null_space_motion(&j, &j_pinv, &Vector3::zeros(), &gradient, 20.0);
+        assert!((j * qd).norm() < 1e-12 * qd.norm().max(1.0));
+        let before = w(&q);
+        q = core::array::from_fn(|i| q[i] + qd[i] * dt);
+        assert!(w(&q) > before, "each step climbs: {before} -> {}", w(&q));
+    }
+    let (w1, moved) = (w(&q), (Panda::fk(&q).trans - start.trans).norm());
+    println!("null-space manipulability ascent: w {w0:.4} -> {w1:.4}, tip moved {moved:.1e} m");
+    assert!(w1 > 1.3 * w0, "manipulability {w0} -> {w1}");
+    assert!(moved < 1e-3, "tip moved {moved}");
 }
 
 #[test]

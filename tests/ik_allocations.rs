@@ -1,7 +1,7 @@
 //! The IK solvers allocate nothing, per iteration or per solve: a counting
 //! global allocator (`tests/counting`) watches whole solves.
 
-use articulate::robots::Panda;
+use articulate::robots::{Panda, Ur5};
 use articulate::runtime::ik::numerical::{Method, Objective, Options, Solver};
 use articulate::runtime::ik::task::Target;
 use articulate::runtime::nalgebra::Vector3;
@@ -31,6 +31,13 @@ fn solving_does_not_allocate() {
             assert!(iterations > 3, "{method:?}: the solve iterated ({iterations})");
         }
     }
+    // Newton–Raphson needs a square Jacobian: the UR5's pose
+    let ur5 = Solver::new(&Ur5, Ur5::JOINT_LIMITS, Options { method: Method::NewtonRaphson, ..Options::default() });
+    let target = Target::Pose(Ur5::fk(&[0.3, -1.2, 1.3, -1.8, -1.2, 0.4]));
+    let ur5_home = [0.0, -1.571, 1.571, -1.571, -1.571, 0.0];
+    let mut iterations = 0;
+    assert_eq!(allocations(|| iterations = ur5.as_ref().unwrap().solve(&target, &ur5_home).unwrap().iterations), 0);
+    assert!(iterations > 3, "Newton–Raphson iterated ({iterations})");
     // the restarts (their seed and guesses) allocate nothing either: a target out of reach runs them all
     let solver = Solver::new(&Panda, Panda::JOINT_LIMITS, Options { restarts: 5, ..Options::default() }).unwrap();
     let far = Target::Position(Vector3::new(3.0, 0.0, 0.5));

@@ -19,6 +19,8 @@ pub enum Error {
     },
     /// The mass matrix is not positive definite (a model with massless moving links?).
     SingularMassMatrix,
+    /// The primary task's Jacobian has lost rank (a singular configuration for it).
+    SingularPrimaryTask,
 }
 
 impl fmt::Display for Error {
@@ -31,6 +33,7 @@ impl fmt::Display for Error {
                 write!(f, "{name} is {value}: it must be {requirement}")
             }
             Error::SingularMassMatrix => write!(f, "the mass matrix is not positive definite"),
+            Error::SingularPrimaryTask => write!(f, "the primary task's Jacobian is rank deficient"),
         }
     }
 }

@@ -1,4 +1,4 @@
-//! Torque controllers, written once over [`Robot`](crate::Robot): they run on
+//! Controllers, written once over [`Robot`](crate::Robot): they run on
 //! the generated robots and on [`GenericRobot`](crate::GenericRobot) alike,
 //! allocate nothing and need no `std` (fixed-size nalgebra only).
 //!
@@ -8,14 +8,19 @@
 //! [`Impedance`], all with a null-space torque projected by the dynamically
 //! consistent projector of [`TaskDynamics`].
 //!
+//! Velocity level (for arms taking joint-velocity commands): [`TaskPriority`]
+//! over [`VelocityTask`]s.
+//!
 //! Gains are validated once, by their constructors ([`JointGains`],
 //! [`TaskGains`], [`ImpedanceGains`], [`Damping`]); a controller then cannot
-//! fail, except on a mass matrix that is not positive definite.
+//! fail, except on a mass matrix that is not positive definite (or, for
+//! [`TaskPriority`], a primary task that loses rank).
 
 pub(crate) mod error;
 mod gains;
 mod joint;
 mod task;
+mod velocity;
 
 pub use error::Error;
 pub use gains::{ImpedanceGains, JointGains, TaskGains};
@@ -24,6 +29,7 @@ pub use task::{
     pose_error, Damping, Impedance, JacobianPseudoinverse, JacobianTranspose, OperationalSpace, TaskDynamics,
     TaskReference,
 };
+pub use velocity::{TaskPriority, VelocityTask};
 
 use nalgebra::{RealField, SVector};
 

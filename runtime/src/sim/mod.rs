@@ -1,6 +1,7 @@
 //! Simulation on the forward dynamics `q̈ = M⁻¹ (τ − C q̇ − g)` of any
 //! [`Robot`]: explicit RK4 and semi-implicit (symplectic) Euler steps of the
-//! joint state under a torque callback. Nothing allocates.
+//! joint state under a torque callback, and the kinematic step of an arm
+//! under joint-velocity commands ([`step_kinematic`]). Nothing allocates.
 //!
 //! The torque callback `τ(t, x)` is part of the vector field: RK4 calls it at
 //! each of its four stages (a continuous-time controller). A sampled-data
@@ -14,6 +15,7 @@
 
 use crate::control::{array, JointState};
 use crate::{Real, Robot};
+use core::ops::{Add, Mul};
 use nalgebra::{RealField, SVector};
 
 /// How a step advances the state.
@@ -27,15 +29,50 @@ pub enum Integrator {
     SemiImplicitEuler,
 }
 
-/// The state's time derivative `(q̇, q̈)` under the torque `τ(t, x)`.
-fn derivative<T: Real + RealField, const N: usize, R: Robot<N, Scalar = T>>(
+/// A point `(q, q̇)` of the phase space, or a tangent `(q̇, q̈)`: what RK4 adds and scales.
+#[derive(Clone, Copy)]
+struct Phase<T: RealField + Copy, const N: usize>(SVector<T, N>, SVector<T, N>);
+
+impl<T: RealField + Copy, const N: usize> Add for Phase<T, N> {
+    type Output = Self;
+    fn add(self, other: Self) -> Self {
+        Phase(self.0 + other.0, self.1 + other.1)
+    }
+}
+
+impl<T: RealField + Copy, const N: usize> Mul<T> for Phase<T, N> {
+    type Output = Self;
+    fn mul(self, h: T) -> Self {
+        Phase(self.0 * h, self.1 * h)
+    }
+}
+
+/// One classical RK4 step of `ẋ = f(t, x)`:
+/// `x + dt/6 (k₁ + 2k₂ + 2k₃ + k₄)`, `k₁ = f(t, x)`, `k₂ = f(t + dt/2, x + dt/2 k₁)`, ….
+fn rk4<T: RealField + Copy, X: Copy + Add<Output = X> + Mul<T, Output = X>>(
+    t: T,
+    dt: T,
+    x: X,
+    mut f: impl FnMut(T, X) -> X,
+) -> X {
+    let half: T = nalgebra::convert(0.5);
+    let two: T = nalgebra::convert(2.0);
+    let k1 = f(t, x);
+    let k2 = f(t + dt * half, x + k1 * (dt * half));
+    let k3 = f(t + dt * half, x + k2 * (dt * half));
+    let k4 = f(t + dt, x + k3 * dt);
+    x + (k1 + (k2 + k3) * two + k4) * (dt / nalgebra::convert(6.0))
+}
+
+/// The joint acceleration `q̈ = M⁻¹ (τ − C q̇ − g)` under the torque `τ(t, x)`.
+fn acceleration<T: Real + RealField, const N: usize, R: Robot<N, Scalar = T>>(
     robot: &R,
     t: T,
     state: &JointState<T, N>,
     torque: &mut impl FnMut(T, &JointState<T, N>) -> SVector<T, N>,
-) -> (SVector<T, N>, SVector<T, N>) {
+) -> SVector<T, N> {
     let tau = torque(t, state);
-    (state.qd, robot.forward_dynamics(array(&state.q), array(&state.qd), array(&tau)))
+    robot.forward_dynamics(array(&state.q), array(&state.qd), array(&tau))
 }
 
 /// Advances `state` from time `t` by `dt` under the torques `torque(t, state)`.
@@ -49,25 +86,33 @@ pub fn step<T: Real + RealField, const N: usize, R: Robot<N, Scalar = T>>(
 ) {
     match method {
         Integrator::Rk4 => {
-            let half: T = nalgebra::convert(0.5);
-            let sixth: T = nalgebra::convert(1.0 / 6.0);
-            let two: T = nalgebra::convert(2.0);
-            let moved = |(dq, dqd): &(SVector<T, N>, SVector<T, N>), h: T| JointState {
-                q: state.q + dq * h,
-                qd: state.qd + dqd * h,
-            };
-            let k1 = derivative(robot, t, state, &mut torque);
-            let k2 = derivative(robot, t + dt * half, &moved(&k1, dt * half), &mut torque);
-            let k3 = derivative(robot, t + dt * half, &moved(&k2, dt * half), &mut torque);
-            let k4 = derivative(robot, t + dt, &moved(&k3, dt), &mut torque);
-            state.q += (k1.0 + (k2.0 + k3.0) * two + k4.0) * (dt * sixth);
-            state.qd += (k1.1 + (k2.1 + k3.1) * two + k4.1) * (dt * sixth);
+            let Phase(q, qd) = rk4(t, dt, Phase(state.q, state.qd), |t, Phase(q, qd)| {
+                Phase(qd, acceleration(robot, t, &JointState { q, qd }, &mut torque))
+            });
+            *state = JointState { q, qd };
         }
         Integrator::SemiImplicitEuler => {
-            let (_, qdd) = derivative(robot, t, state, &mut torque);
-            state.qd += qdd * dt;
+            state.qd += acceleration(robot, t, state, &mut torque) * dt;
             state.q += state.qd * dt;
         }
+    }
+}
+
+/// Advances the joint positions `q` of a velocity-controlled arm (the joints
+/// follow the commanded rate exactly, as under resolved-rate control) from time
+/// `t` by `dt` under `q̇ = velocity(t, q)`: RK4, or, for
+/// [`Integrator::SemiImplicitEuler`], the explicit Euler step `q ← q + dt q̇`
+/// (what semi-implicit Euler reduces to on a first-order system).
+pub fn step_kinematic<T: RealField + Copy, const N: usize>(
+    method: Integrator,
+    t: T,
+    dt: T,
+    q: &mut SVector<T, N>,
+    mut velocity: impl FnMut(T, &SVector<T, N>) -> SVector<T, N>,
+) {
+    match method {
+        Integrator::Rk4 => *q = rk4(t, dt, *q, |t, q| velocity(t, &q)),
+        Integrator::SemiImplicitEuler => *q += velocity(t, q) * dt,
     }
 }
 
