@@ -453,6 +453,32 @@ fn energy_drift<const N: usize>(
 }
 
 #[test]
+fn the_integrators_converge_at_their_orders() {
+    // torque-free PUMA for 0.2 s: halving dt divides the error by 2⁴ (RK4) and 2 (Euler)
+    let run = |method, dt: f64| {
+        let mut state = JointState::new(PUMA_Q, [1.0, -0.8, 0.6, 1.5, -1.2, 2.0]);
+        simulate(
+            &Puma560,
+            method,
+            (0.0, dt, (0.2 / dt).round() as usize),
+            &mut state,
+            |_, _| SVector::zeros(),
+            |_, _| {},
+        );
+        state
+    };
+    let reference = run(Integrator::Rk4, 2.5e-5);
+    let error = |method, dt| {
+        let s = run(method, dt);
+        (s.q - reference.q).amax().max((s.qd - reference.qd).amax())
+    };
+    let rk4 = error(Integrator::Rk4, 4e-3) / error(Integrator::Rk4, 2e-3);
+    let euler = error(Integrator::SemiImplicitEuler, 4e-3) / error(Integrator::SemiImplicitEuler, 2e-3);
+    println!("halving dt divides the error by {rk4:.1} (RK4), {euler:.2} (semi-implicit Euler)");
+    assert!((13.0..19.0).contains(&rk4) && (1.7..2.3).contains(&euler), "{rk4} {euler}");
+}
+
+#[test]
 fn rk4_conserves_the_energy_of_free_motion() {
     let puma = energy_drift(&Puma560, Integrator::Rk4, PUMA_Q, [1.0, -0.8, 0.6, 1.5, -1.2, 2.0]);
     let panda = energy_drift(&Panda, Integrator::Rk4, PANDA_Q, [0.8, -0.6, 0.9, 0.5, -1.0, 1.2, -1.5]);

@@ -98,6 +98,22 @@ fn the_generic_engine_solves_the_same_targets() {
 }
 
 #[test]
+fn newton_raphson_reports_a_singular_start_where_the_damped_step_goes_on() {
+    // the UR5's wrist singularity, q₅ = 0: axes 4 and 6 aligned, J exactly singular
+    let start = [0.0, -PI / 2.0, PI / 2.0, -PI / 2.0, 0.0, 0.0];
+    let target = Target::Pose(Ur5::fk(&[0.3, -1.2, 1.3, -1.8, -1.2, 0.4]));
+    let solve = |method| {
+        let options = Options { method, restarts: 0, ..Options::default() };
+        Solver::new(&Ur5, Ur5::JOINT_LIMITS, options).unwrap().solve(&target, &start).unwrap()
+    };
+    let newton = solve(Method::NewtonRaphson);
+    assert_eq!((newton.status, newton.iterations, newton.q), (Status::Singular, 0, start), "{newton:?}");
+    assert!(!newton.converged() && newton.position_error.is_finite());
+    let damped = solve(Method::levenberg_marquardt());
+    assert!(damped.converged(), "{damped:?}");
+}
+
+#[test]
 fn bad_arguments_are_errors() {
     let solver = Solver::new(&Panda, Panda::JOINT_LIMITS, Options::default()).unwrap();
     let nan = Target::Position(Vector3::new(0.3, f64::NAN, 0.5));

@@ -12,6 +12,9 @@
 //! PUMA 560 and 9.3·10⁻⁶ on the Panda (its light wrist turns fastest);
 //! semi-implicit Euler drifts by 23 % on the PUMA (`tests/control.rs` bounds
 //! these by 10⁻⁷, 3·10⁻⁵ and checks the Euler drift is visible).
+//!
+//! Order: halving `dt` divides the error of 0.2 s of free PUMA motion by 15.8
+//! (RK4, fourth order) and by 2.00 (semi-implicit Euler, first order).
 
 use crate::control::{array, JointState};
 use crate::{Real, Robot};
