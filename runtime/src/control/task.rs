@@ -4,19 +4,10 @@
 
 use super::error::{check_each, check_value, Error, Rule};
 use super::{array, ImpedanceGains, JointState, TaskGains};
+pub use crate::ik::task::pose_error;
 use crate::spatial::Transform;
 use crate::{Real, Robot};
-use nalgebra::{Matrix6, RealField, Rotation3, SMatrix, SVector, UnitQuaternion, Vector6};
-
-/// The pose error `[p_d − p; log(R_d Rᵀ)]` of `actual` from `desired`, in the
-/// base frame: the position difference and the rotation vector (SO(3) log,
-/// angle in `[0, π]`) that turns `actual` into `desired`.
-pub fn pose_error<T: Real + RealField>(desired: &Transform<T>, actual: &Transform<T>) -> Vector6<T> {
-    let turn = Rotation3::from_matrix_unchecked(desired.rot * actual.rot.transpose());
-    let log = UnitQuaternion::from_rotation_matrix(&turn).scaled_axis();
-    let p = desired.trans - actual.trans;
-    Vector6::new(p.x, p.y, p.z, log.x, log.y, log.z)
-}
+use nalgebra::{Matrix6, RealField, SMatrix, SVector, Vector6};
 
 /// A desired tip motion at one instant: pose `x_d`, twist `ẋ_d` and its rate
 /// `ẍ_d` (`[linear; angular]`, base frame).
@@ -323,7 +314,7 @@ impl<T: Real + RealField> Impedance<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::{Matrix3, Vector3};
+    use nalgebra::{Matrix3, Rotation3, Vector3};
 
     #[test]
     fn the_pose_error_is_the_position_difference_and_the_rotation_vector() {

@@ -13,7 +13,7 @@
 
 use crate::spatial::Transform;
 use crate::Real;
-use nalgebra::{Matrix3, RealField, Rotation3, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{Matrix3, RealField, Rotation3, Vector3, Vector6};
 
 /// Where the tip should be.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -51,11 +51,12 @@ impl<T: Real + RealField> Target<T> {
 /// The orientation error `log(R_t Rᵀ)`: the rotation vector taking `r` to `r_target`
 /// in the base frame.
 pub fn orientation_error<T: RealField + Copy>(r_target: &Matrix3<T>, r: &Matrix3<T>) -> Vector3<T> {
-    let relative = Rotation3::from_matrix_unchecked(r_target * r.transpose());
-    UnitQuaternion::from_rotation_matrix(&relative).scaled_axis()
+    crate::rotation::log_map(&Rotation3::from_matrix_unchecked(r_target * r.transpose()))
 }
 
-/// The pose error `[p_t − p; log(R_t Rᵀ)]` of `x` against `target`.
+/// The pose error `[p_t − p; log(R_t Rᵀ)]` of `x` against `target`, in the base
+/// frame (linear then angular, the Jacobian's row order): the position difference
+/// and the rotation vector (angle in `[0, π]`) that turns `x` into `target`.
 pub fn pose_error<T: Real + RealField>(target: &Transform<T>, x: &Transform<T>) -> Vector6<T> {
     let (p, o) = (target.trans - x.trans, orientation_error(&target.rot, &x.rot));
     Vector6::new(p.x, p.y, p.z, o.x, o.y, o.z)
