@@ -266,7 +266,7 @@ fn resolved_rate<const M1: usize, const M2: usize>(
 ) {
     let mut q = SVector::from(PANDA_Q);
     for k in 0..steps {
-        step_kinematic(Integrator::Rk4, k as f64 * DT, DT, &mut q, |_, q| {
+        step_kinematic(k as f64 * DT, DT, &mut q, |_, q| {
             let (primary, secondary) = tasks(q);
             control.joint_velocity(&primary, &secondary).unwrap()
         });
@@ -348,7 +348,7 @@ fn sampled<const N: usize>(
 }
 
 #[test]
-fn jacobian_transpose_control_regulates_the_tip_with_and_without_a_null_space_torque() {
+fn jacobian_transpose_control_regulates_the_tip_and_its_null_space_torque_moves_only_the_joints() {
     // a spring-damper at the tip plus gravity compensation: e → 0 for a set point
     // (orientation gains sized to each wrist's inertia, about critically damped)
     let offset = |pose: Transform<f64>| {
@@ -391,43 +391,61 @@ fn jacobian_transpose_control_regulates_the_tip_with_and_without_a_null_space_to
 
 #[test]
 fn operational_space_damping_keeps_the_torque_bounded_at_the_stretched_singularity() {
-    // a goal 3 cm beyond the PUMA's stretched arm: driven into the boundary
-    // singularity, where Λ⁻¹ loses rank (a 1 kHz controller)
+    // a goal 3 cm past the stretched arm's wrist centre, away from the shoulder
+    // (joint 2's axis): driven into the boundary singularity, where Λ⁻¹ loses rank
+    // (a 1 kHz controller)
     let table = articulate::runtime::model::dh::parse_toml(articulate::robots::descriptions::PUMA560_TOML).unwrap();
     let (a3, d4) = (table.joints[2].a, table.joints[3].d);
     let mut stretched = PUMA_Q;
     stretched[2] = -d4.atan2(a3);
+    let mut frames = [Transform::identity(); 7];
+    Puma560.frame_poses(&stretched, &mut frames);
+    let (shoulder, wrist) = (frames[1], frames[4].trans);
+    let axis = shoulder.rot.column(2).into_owned();
+    let radial = wrist - shoulder.trans;
+    let out = (radial - axis * axis.dot(&radial)).normalize();
     let reach = Puma560.fk(&stretched);
+    let goal = TaskReference::set_point(Transform::new(reach.rot, reach.trans + out * 0.03));
     let mut start = stretched;
     start[2] += 0.5;
-    let out = (reach.trans - Puma560.fk(&start).trans).normalize();
-    let goal = TaskReference::set_point(Transform::new(reach.rot, reach.trans + out * 0.03));
     let gains = TaskGains::from_natural_frequency(10.0, 1.0).unwrap();
+    // (|τ| largest, σ_min smallest, the step where |τ| first passed 10⁶ N m, final state)
     let run = |damping: Damping<f64>| {
         let control = OperationalSpace::new(gains, damping);
         let mut state = JointState::at_rest(start);
-        let (mut largest, mut closest) = (0.0f64, f64::INFINITY);
+        let (mut largest, mut closest, mut diverged) = (0.0f64, f64::INFINITY, None);
         for k in 0..3000 {
             // a non-finite state (Err) or torque counts as diverged
             let tau = control.torque(&Puma560, &state, &goal, &SVector::zeros()).unwrap_or(SVector::repeat(f64::NAN));
-            largest = if tau.iter().all(|t| t.is_finite()) { largest.max(tau.amax()) } else { f64::INFINITY };
-            if largest > 1e6 {
-                break; // diverged
+            if !tau.iter().all(|t| t.is_finite() && t.abs() < 1e6) {
+                diverged = Some(k);
+                break;
             }
+            largest = largest.max(tau.amax());
             step(&Puma560, Integrator::Rk4, k as f64 * DT, DT, &mut state, |_, _| tau);
             closest = closest.min(smallest_singular_value(&Puma560, &state.q.into(), Block::Full));
         }
-        (largest, closest, state)
+        (largest, closest, diverged, state)
     };
-    let (largest, closest, end) = run(Damping::default());
-    let (undamped, _, _) = run(Damping::new(1e-12, 0.0).unwrap());
-    let e = pose_error(&goal.pose, &Puma560.fk(&end.q.into()));
-    let (position, orientation) = (e.fixed_rows::<3>(0).norm(), e.fixed_rows::<3>(3).norm());
-    println!("OSC into the stretched singularity (σ_min down to {closest:.1e}): |τ| ≤ {largest:.0} N m damped, {undamped:.1e} undamped; at 3 s the tip is {position:.4} m from the goal (orientation {orientation:.1e} rad), |q̇| {:.1e}", end.qd.amax());
-    assert!(closest < 1e-3, "the arm reached the singularity: σ_min {closest}");
-    assert!(largest < 200.0, "damped: |τ| up to {largest}");
-    assert!(undamped > 1e5, "without damping the torque blows up: {undamped}");
-    assert!(end.qd.amax() < 1e-3 && position < 0.01 && orientation < 1e-6, "settled at the boundary: {e:?}");
+    // the default (ε = λ_max = 10⁻³, Λ exact up to 1000 kg) against ε = λ_max = 10⁻²
+    let (sharp, blunt) = (run(Damping::default()), run(Damping::new(1e-2, 1e-2).unwrap()));
+    let (_, undamped_closest, undamped_diverged, _) = run(Damping::new(1e-12, 0.0).unwrap());
+    let report = |(largest, closest, _, end): &(f64, f64, Option<usize>, JointState<f64, 6>)| {
+        let e = pose_error(&goal.pose, &Puma560.fk(&end.q.into()));
+        let (position, orientation) = (e.fixed_rows::<3>(0).norm(), e.fixed_rows::<3>(3).norm());
+        println!("  σ_min down to {closest:.1e}, |τ| ≤ {largest:.0} N m; at 3 s {position:.4} m from the goal, orientation {orientation:.1e} rad, |q̇| ≤ {:.1e}", end.qd.amax());
+        (position, orientation, end.qd.amax())
+    };
+    println!("OSC driven 3 cm past the PUMA's reach; ε = 10⁻³ (default):");
+    let (position, orientation, _) = report(&sharp);
+    assert!(sharp.2.is_none() && sharp.1 < 1e-4 && sharp.0 < 1e3, "bounded at the singularity");
+    assert!((position - 0.03).abs() < 1e-3 && orientation < 1e-6, "reaches the boundary: {position} {orientation}");
+    println!("ε = 10⁻²:");
+    let (position, orientation, speed) = report(&blunt);
+    assert!(blunt.2.is_none() && blunt.0 < 100.0, "|τ| up to {}", blunt.0);
+    assert!((0.03..0.036).contains(&position) && orientation < 1e-5 && speed < 1e-2, "stops near the boundary");
+    println!("undamped: |τ| passes 1e6 N m at step {undamped_diverged:?} (σ_min {undamped_closest:.1e})");
+    assert!(undamped_diverged.is_some(), "without damping the torque blows up");
 }
 
 /// The largest `|E(t) − E(0)|` relative to the initial kinetic energy over
@@ -523,6 +541,12 @@ fn bad_gains_are_errors_with_messages() {
     assert_eq!(
         message(priority.joint_velocity(&lost, &posture).unwrap_err()),
         "the primary task's Jacobian is rank deficient"
+    );
+    let mut unknown = posture;
+    unknown.error[3] = f64::NAN;
+    assert_eq!(
+        message(priority.joint_velocity(&lost, &unknown).unwrap_err()),
+        "secondary.velocity + k₂ secondary.error[3] is NaN: it must be finite"
     );
     let control = OperationalSpace::new(TaskGains::from_natural_frequency(1.0, 1.0).unwrap(), Damping::default());
     let nan = JointState::at_rest([0.0, f64::NAN, 0.0, 0.0, 0.0, 0.0]);

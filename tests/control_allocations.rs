@@ -49,13 +49,11 @@ fn closed_loop_allocations<const N: usize>(robot: &impl Robot<N, Scalar = f64>) 
         priority.joint_velocity(&tip.linear(), &posture).unwrap()
     };
     allocations(|| {
-        for method in [Integrator::Rk4, Integrator::SemiImplicitEuler] {
-            let mut q = SVector::from(q0);
-            for k in 0..5 {
-                step_kinematic(method, k as f64 * 1e-3, 1e-3, &mut q, resolved_rate);
-            }
-            assert!(q.iter().all(|q| q.is_finite()));
+        let mut q = SVector::from(q0);
+        for k in 0..5 {
+            step_kinematic(k as f64 * 1e-3, 1e-3, &mut q, resolved_rate);
         }
+        assert!(q.iter().all(|q| q.is_finite()));
         for law in laws {
             for method in [Integrator::Rk4, Integrator::SemiImplicitEuler] {
                 // short steps: the light wrists make uniform gains stiff

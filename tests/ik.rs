@@ -212,6 +212,7 @@ fn null_space_motion_raises_the_manipulability_without_moving_the_tip() {
     let (w1, moved) = (w(&q), (Panda::fk(&q).trans - start.trans).norm());
     println!("null-space manipulability ascent: w {w0:.4} -> {w1:.4}, tip moved {moved:.1e} m");
     assert!(w1 > 1.3 * w0, "manipulability {w0} -> {w1}");
+    // explicit Euler steps of a motion tangent to the task: the tip drifts by O(dt²) a step
     assert!(moved < 1e-3, "tip moved {moved}");
 }
 

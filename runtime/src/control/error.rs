@@ -5,6 +5,7 @@ use nalgebra::RealField;
 
 /// A bad parameter (named, with its index and value) or a numerical failure.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum Error {
     /// `name[index]` is `value`, which breaks `requirement`.
     Parameter {

@@ -33,7 +33,11 @@ impl<T: Real + RealField> TaskReference<T> {
 /// `A⁺ = Σ σᵢ / (σᵢ² + λᵢ²) vᵢ vᵢᵀ`, where `λᵢ² = λ_max² (1 − (σᵢ/ε)²)` for
 /// `σᵢ < ε` and 0 otherwise: the exact inverse away from singularities,
 /// damped continuously below the threshold `ε`, and 0 along directions the
-/// robot cannot move in (so `N < 6` joints are fine).
+/// robot cannot move in (so `N < 6` joints are fine). A larger `ε` gives smaller
+/// torques near a singularity and less accuracy there: operational-space control
+/// pushing the PUMA 560 3 cm past its reach peaks at 745 N m with the default
+/// `ε = 10⁻³` (reaching the boundary), at 86 N m with `ε = 10⁻²` (stopping 4 mm
+/// short), and diverges undamped (`tests/control.rs`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Damping<T: RealField + Copy> {
     threshold: T,

@@ -47,7 +47,8 @@ impl<T: Real + RealField, const N: usize> VelocityTask<T, 6, N> {
 
     /// The orientation rows `[3, 6)`. Its error is a rotation vector: toward a
     /// fixed orientation `ė = −k e` holds exactly (`ω = k e` turns about `e`'s
-    /// own axis), along a turning reference to first order in `|e|`.
+    /// own axis); along a turning reference (`ω_d ≠ 0`) the norm still decays
+    /// exactly as `|e₀| e^{−kt}`, while the direction of `e` turns with `ω_d`.
     pub fn angular(&self) -> VelocityTask<T, 3, N> {
         self.rows(3)
     }
@@ -112,14 +113,20 @@ impl<T: RealField + Copy> TaskPriority<T> {
         Ok(TaskPriority { primary_gain, secondary_gain, damping })
     }
 
-    /// The joint velocity `q̇` above; an error where `J₁` is rank deficient.
+    /// The joint velocity `q̇` above; an error for a non-finite task entry, or
+    /// where `J₁ J₁ᵀ` is not numerically positive definite (`J₁` has lost rank
+    /// to working precision; close to that, `q̇` is large but returned).
     pub fn joint_velocity<const M1: usize, const M2: usize, const N: usize>(
         &self,
         primary: &VelocityTask<T, M1, N>,
         secondary: &VelocityTask<T, M2, N>,
     ) -> Result<SVector<T, N>, Error> {
+        check_each("primary.jacobian", primary.jacobian.as_slice(), Rule::Finite)?;
+        check_each("secondary.jacobian", secondary.jacobian.as_slice(), Rule::Finite)?;
         let v1 = primary.velocity + primary.error * self.primary_gain;
         let v2 = secondary.velocity + secondary.error * self.secondary_gain;
+        check_each("primary.velocity + k₁ primary.error", v1.as_slice(), Rule::Finite)?;
+        check_each("secondary.velocity + k₂ secondary.error", v2.as_slice(), Rule::Finite)?;
         task_priority(&primary.jacobian, &v1, &secondary.jacobian, &v2, self.damping).ok_or(Error::SingularPrimaryTask)
     }
 }

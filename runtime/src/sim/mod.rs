@@ -1,6 +1,6 @@
 //! Simulation on the forward dynamics `q̈ = M⁻¹ (τ − C q̇ − g)` of any
 //! [`Robot`]: explicit RK4 and semi-implicit (symplectic) Euler steps of the
-//! joint state under a torque callback, and the kinematic step of an arm
+//! joint state under a torque callback, and the RK4 kinematic step of an arm
 //! under joint-velocity commands ([`step_kinematic`]). Nothing allocates.
 //!
 //! The torque callback `τ(t, x)` is part of the vector field: RK4 calls it at
@@ -103,20 +103,14 @@ pub fn step<T: Real + RealField, const N: usize, R: Robot<N, Scalar = T>>(
 
 /// Advances the joint positions `q` of a velocity-controlled arm (the joints
 /// follow the commanded rate exactly, as under resolved-rate control) from time
-/// `t` by `dt` under `q̇ = velocity(t, q)`: RK4, or, for
-/// [`Integrator::SemiImplicitEuler`], the explicit Euler step `q ← q + dt q̇`
-/// (what semi-implicit Euler reduces to on a first-order system).
+/// `t` by `dt` under `q̇ = velocity(t, q)`, by RK4.
 pub fn step_kinematic<T: RealField + Copy, const N: usize>(
-    method: Integrator,
     t: T,
     dt: T,
     q: &mut SVector<T, N>,
     mut velocity: impl FnMut(T, &SVector<T, N>) -> SVector<T, N>,
 ) {
-    match method {
-        Integrator::Rk4 => *q = rk4(t, dt, *q, |t, q| velocity(t, &q)),
-        Integrator::SemiImplicitEuler => *q += velocity(t, q) * dt,
-    }
+    *q = rk4(t, dt, *q, |t, q| velocity(t, &q));
 }
 
 /// `steps` [`step`]s of `dt` from time `t0`, calling `observe(t, state)` after each.
