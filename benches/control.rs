@@ -41,6 +41,10 @@ fn control_tick(c: &mut Criterion) {
     group.bench_function("Impedance", |b| {
         b.iter(|| compliant.torque(&Panda, black_box(&state), &goal, &force, &null).unwrap())
     });
+    let single = ResolvedRate::new(5.0, 1e-3).unwrap();
+    group.bench_function("ResolvedRate (pose)", |b| {
+        b.iter(|| single.joint_velocity(&VelocityTask::tip_pose(&Panda, &black_box(&state).q, &goal).unwrap()).unwrap())
+    });
     let priority = TaskPriority::new(5.0, 2.0, 1e-4).unwrap();
     let rest = SVector::from([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]);
     group.bench_function("TaskPriority (pose, then posture)", |b| {

@@ -275,6 +275,34 @@ fn resolved_rate<const M1: usize, const M2: usize>(
 }
 
 #[test]
+fn resolved_rate_pose_error_decays_as_e0_exp_minus_kt() {
+    // the PUMA's whole pose, undamped: J square and invertible along the way
+    let k = 4.0;
+    let control = ResolvedRate::new(k, 0.0).unwrap();
+    let home = Puma560.fk(&PUMA_Q);
+    let turn = *Rotation3::new(Vector3::new(-0.1, 0.2, 0.05)).matrix();
+    let goal = TaskReference::set_point(Transform::new(turn * home.rot, home.trans + Vector3::new(-0.04, 0.05, 0.03)));
+    let e0 = pose_error(&goal.pose, &home);
+    let mut q = SVector::from(PUMA_Q);
+    let mut worst = 0.0f64;
+    for n in 0..2000 {
+        step_kinematic(n as f64 * DT, DT, &mut q, |_, q| {
+            control.joint_velocity(&VelocityTask::tip_pose(&Puma560, q, &goal).unwrap()).unwrap()
+        });
+        let t = (n + 1) as f64 * DT;
+        worst = worst.max((pose_error(&goal.pose, &Puma560.fk(&q.into())) - e0 * (-k * t).exp()).amax());
+    }
+    println!("resolved rate on the PUMA: largest deviation from e₀e^(−kt) {worst:.1e}");
+    assert!(worst < 1e-11, "{worst:e}");
+    // at the wrist singularity the undamped inverse is refused, the damped one is not
+    let wrist = SVector::from([0.3, 0.6, -1.0, 0.4, 0.0, 0.2]);
+    let task = VelocityTask::tip_pose(&Puma560, &wrist, &goal).unwrap();
+    assert_eq!(control.joint_velocity(&task), Err(Error::SingularTask));
+    let damped = ResolvedRate::new(k, 1e-2).unwrap().joint_velocity(&task).unwrap();
+    assert!(damped.iter().all(|v| v.is_finite()) && damped.amax() < 1e3, "{damped:?}");
+}
+
+#[test]
 fn velocity_task_priority_meets_both_tasks_when_it_can() {
     // position first, orientation second: 3 + 3 rows on 7 joints, both met, so
     // each error decays as e₀ e^{−kt} (the rotation vector too: ω ∥ e for a set point)
@@ -538,10 +566,7 @@ fn bad_gains_are_errors_with_messages() {
             .linear();
     lost.jacobian.row_mut(2).fill(0.0);
     let posture = VelocityTask::posture(&SVector::from(PUMA_Q), &SVector::zeros(), &SVector::zeros());
-    assert_eq!(
-        message(priority.joint_velocity(&lost, &posture).unwrap_err()),
-        "the primary task's Jacobian is rank deficient"
-    );
+    assert_eq!(message(priority.joint_velocity(&lost, &posture).unwrap_err()), "the task's Jacobian is rank deficient");
     let mut unknown = posture;
     unknown.error[3] = f64::NAN;
     assert_eq!(

@@ -1,5 +1,5 @@
 //! The control loop allocates nothing: every controller (the velocity-level
-//! task priority with its kinematic step too), the integrators and
+//! ones with their kinematic step too), the integrators and
 //! the trajectory, on a generated robot and on the generic engine, watched
 //! by the counting global allocator of `tests/counting`.
 
@@ -48,10 +48,15 @@ fn closed_loop_allocations<const N: usize>(robot: &impl Robot<N, Scalar = f64>) 
         let posture = VelocityTask::posture(q, &SVector::from(q1), &SVector::zeros());
         priority.joint_velocity(&tip.linear(), &posture).unwrap()
     };
+    let single = ResolvedRate::new(5.0, 1e-3).unwrap();
+    let single_task = |_: f64, q: &SVector<f64, N>| {
+        single.joint_velocity(&VelocityTask::tip_pose(robot, q, &goal).unwrap().linear()).unwrap()
+    };
     allocations(|| {
         let mut q = SVector::from(q0);
         for k in 0..5 {
             step_kinematic(k as f64 * 1e-3, 1e-3, &mut q, resolved_rate);
+            step_kinematic(k as f64 * 1e-3, 1e-3, &mut q, single_task);
         }
         assert!(q.iter().all(|q| q.is_finite()));
         for law in laws {

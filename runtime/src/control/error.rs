@@ -20,8 +20,9 @@ pub enum Error {
     },
     /// The mass matrix is not positive definite (a model with massless moving links?).
     SingularMassMatrix,
-    /// The primary task's Jacobian has lost rank (a singular configuration for it).
-    SingularPrimaryTask,
+    /// The task's Jacobian (of two tasks in priority, the primary's) has lost
+    /// rank to working precision: a singular configuration for it.
+    SingularTask,
 }
 
 impl fmt::Display for Error {
@@ -34,7 +35,7 @@ impl fmt::Display for Error {
                 write!(f, "{name} is {value}: it must be {requirement}")
             }
             Error::SingularMassMatrix => write!(f, "the mass matrix is not positive definite"),
-            Error::SingularPrimaryTask => write!(f, "the primary task's Jacobian is rank deficient"),
+            Error::SingularTask => write!(f, "the task's Jacobian is rank deficient"),
         }
     }
 }

@@ -8,13 +8,13 @@
 //! [`Impedance`], all with a null-space torque projected by the dynamically
 //! consistent projector of [`TaskDynamics`].
 //!
-//! Velocity level (for arms taking joint-velocity commands): [`TaskPriority`]
-//! over [`VelocityTask`]s.
+//! Velocity level (for arms taking joint-velocity commands): [`ResolvedRate`]
+//! and [`TaskPriority`] over [`VelocityTask`]s.
 //!
 //! Gains are validated once, by their constructors ([`JointGains`],
 //! [`TaskGains`], [`ImpedanceGains`], [`Damping`]); a controller then cannot
 //! fail, except on a mass matrix that is not positive definite (or, for
-//! [`TaskPriority`], a primary task that loses rank).
+//! [`ResolvedRate`] and [`TaskPriority`], a task that loses rank).
 
 pub(crate) mod error;
 mod gains;
@@ -29,7 +29,7 @@ pub use task::{
     pose_error, Damping, Impedance, JacobianPseudoinverse, JacobianTranspose, OperationalSpace, TaskDynamics,
     TaskReference,
 };
-pub use velocity::{TaskPriority, VelocityTask};
+pub use velocity::{ResolvedRate, TaskPriority, VelocityTask};
 
 use nalgebra::{RealField, SVector};
 

@@ -1,11 +1,12 @@
 //! Velocity-level (resolved-rate) control, for arms that take joint-velocity
 //! commands: each task asks `J q̇ = ẋ_d + k e`, so that where it is met its
-//! error obeys `ė = −k e`. Two tasks are combined by Nakamura's priority
-//! scheme ([`ik::redundancy::task_priority`](crate::ik::redundancy::task_priority)).
+//! error obeys `ė = −k e`. One task: [`ResolvedRate`]; two, by Nakamura's
+//! priority scheme ([`ik::redundancy::task_priority`](crate::ik::redundancy::task_priority)):
+//! [`TaskPriority`].
 
 use super::error::{check_each, check_value, Error, Rule};
 use super::{array, pose_error, TaskReference};
-use crate::ik::redundancy::task_priority;
+use crate::ik::redundancy::{damped_least_squares, task_priority};
 use crate::{Real, Robot};
 use nalgebra::{RealField, SMatrix, SVector};
 
@@ -70,6 +71,52 @@ impl<T: RealField + Copy, const N: usize> VelocityTask<T, N, N> {
     }
 }
 
+/// Resolved-rate control of one task (Whitney 1969), damped:
+/// `q̇ = Jᵀ (J Jᵀ + λ² I)⁻¹ (ẋ_d + k e)`, the least-norm `q̇` for `λ = 0` (then
+/// `ė = −k e` wherever `J` has full row rank), the singularity-robust one for `λ > 0`.
+///
+/// ```
+/// use articulate_runtime::control::{ResolvedRate, TaskReference, VelocityTask};
+/// use articulate_runtime::{nalgebra::SVector, spatial::Transform, Robot};
+/// # let model = articulate_runtime::model::dh::load_str(include_str!("../../../robots/descriptions/puma560.toml")).unwrap();
+/// # let puma = articulate_runtime::GenericRobot::<6>::new(model).unwrap();
+/// let control = ResolvedRate::new(5.0, 0.0)?;
+/// let q = SVector::from([0.1, 0.8, 3.0, 0.2, 0.7, -0.1]);
+/// let pose = puma.fk(&q.into());
+/// let goal = TaskReference::set_point(Transform::new(pose.rot, pose.trans + pose.rot.column(2) * 0.01));
+/// let tip = VelocityTask::tip_pose(&puma, &q, &goal)?;
+/// let qd = control.joint_velocity(&tip)?;
+/// assert!((tip.jacobian * qd - tip.error * 5.0).norm() < 1e-12);
+/// # Ok::<(), articulate_runtime::control::Error>(())
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ResolvedRate<T: RealField + Copy> {
+    gain: T,
+    damping: T,
+}
+
+impl<T: RealField + Copy> ResolvedRate<T> {
+    /// Gain `k` (≥ 0, 1/s) and damping `λ` (≥ 0).
+    pub fn new(gain: T, damping: T) -> Result<Self, Error> {
+        check_value("gain", None, gain, Rule::NonNegative)?;
+        check_value("damping", None, damping, Rule::NonNegative)?;
+        Ok(ResolvedRate { gain, damping })
+    }
+
+    /// The joint velocity `q̇` above; an error for a non-finite task entry, or
+    /// where `J Jᵀ + λ² I` is not numerically positive definite (`λ = 0` and `J`
+    /// rank deficient to working precision).
+    pub fn joint_velocity<const M: usize, const N: usize>(
+        &self,
+        task: &VelocityTask<T, M, N>,
+    ) -> Result<SVector<T, N>, Error> {
+        check_each("task.jacobian", task.jacobian.as_slice(), Rule::Finite)?;
+        let v = task.velocity + task.error * self.gain;
+        check_each("task.velocity + k task.error", v.as_slice(), Rule::Finite)?;
+        damped_least_squares(&task.jacobian, self.damping, &v).ok_or(Error::SingularTask)
+    }
+}
+
 /// Two tasks in strict priority at the velocity level (Nakamura 1987):
 /// `q̇ = J₁⁺ v₁ + (J₂ P₁)⁺_λ (v₂ − J₂ J₁⁺ v₁)`, `vᵢ = ẋᵢ,d + kᵢ eᵢ`, `P₁ = I − J₁⁺ J₁`.
 /// The primary is met exactly, so its error obeys `ė₁ = −k₁ e₁` wherever `J₁`
@@ -127,6 +174,6 @@ impl<T: RealField + Copy> TaskPriority<T> {
         let v2 = secondary.velocity + secondary.error * self.secondary_gain;
         check_each("primary.velocity + k₁ primary.error", v1.as_slice(), Rule::Finite)?;
         check_each("secondary.velocity + k₂ secondary.error", v2.as_slice(), Rule::Finite)?;
-        task_priority(&primary.jacobian, &v1, &secondary.jacobian, &v2, self.damping).ok_or(Error::SingularPrimaryTask)
+        task_priority(&primary.jacobian, &v1, &secondary.jacobian, &v2, self.damping).ok_or(Error::SingularTask)
     }
 }
