@@ -26,6 +26,7 @@ mod tracking;
 use articulate::robots::{self, models};
 use articulate::runtime::affine::lie::{lie_algebra_rank, Generators};
 use articulate::runtime::algorithms::*;
+use articulate::runtime::control::{pose_error, TaskPriority, TaskReference, VelocityTask};
 use articulate::runtime::ik::closed_form::SphericalWristIk;
 use articulate::runtime::ik::numerical::{Options, Solver};
 use articulate::runtime::ik::random::Xorshift64;
@@ -33,7 +34,9 @@ use articulate::runtime::ik::{limits, task::Target};
 use articulate::runtime::mobile::Bicycle;
 use articulate::runtime::model::dh::parse_toml;
 use articulate::runtime::model::SNAP_TOLERANCE;
-use articulate::runtime::nalgebra::Vector4;
+use articulate::runtime::nalgebra::{SVector, Vector3, Vector4};
+use articulate::runtime::sim::step_kinematic;
+use articulate::runtime::spatial::Transform;
 use articulate::runtime::{Data, Model, Robot};
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
 use std::hint::black_box;
@@ -205,6 +208,41 @@ fn inverse_kinematics() -> Result<(), Box<dyn std::error::Error>> {
     Ok(())
 }
 
+/// Velocity-level control of the redundant Panda: the tip's pose first, a
+/// posture of all seven joints second (resolved rate, RK4 on `q̇`, 4 s at 1 kHz).
+fn task_priority() -> Result<(), Box<dyn std::error::Error>> {
+    let control = TaskPriority::new(5.0, 4.0, 1e-6)?;
+    let start = SVector::from([0.1, -0.4, 0.2, -2.0, 0.1, 1.7, 0.6]);
+    let home = robots::Panda.fk(&start.into());
+    let offset = Vector3::new(0.05, -0.03, 0.02);
+    let goal = TaskReference::set_point(Transform::new(home.rot, home.trans + offset));
+    let rest = SVector::from([0.8, 0.3, -0.5, -1.5, 0.6, 1.2, -0.4]);
+    let mut q = start;
+    for k in 0..4000 {
+        let mut failed = None;
+        step_kinematic(k as f64 * 1e-3, 1e-3, &mut q, |_, q| {
+            let tasks = VelocityTask::tip_pose(&robots::Panda, q, &goal)
+                .and_then(|tip| control.joint_velocity(&tip, &VelocityTask::posture(q, &rest, &SVector::zeros())));
+            tasks.unwrap_or_else(|e| {
+                failed = Some(e);
+                SVector::zeros()
+            })
+        });
+        if let Some(e) = failed {
+            return Err(e.into());
+        }
+    }
+    let e = pose_error(&goal.pose, &robots::Panda.fk(&q.into()));
+    println!(
+        "── Panda task priority (velocity level): tip moved {:.1} cm, pose error {:.1e} after 4 s; posture error {:.3} → {:.3} rad (as close as the pose allows)",
+        offset.norm() * 100.0,
+        e.amax(),
+        (rest - start).norm(),
+        (rest - q).norm()
+    );
+    Ok(())
+}
+
 /// Controllability of the car: the Lie brackets that span at a state.
 fn controllability() -> Result<(), Box<dyn std::error::Error>> {
     let car = Bicycle::new(2.7, 0.55)?;
@@ -229,6 +267,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     println!("What the runtime does with them (pictures in target/plots/)\n");
     inverse_kinematics()?;
+    task_priority()?;
     println!("── manipulability ellipses of the planar 2R:");
     manipulability_ellipses::main()?;
     println!("── IK convergence:");
