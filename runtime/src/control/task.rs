@@ -52,10 +52,18 @@ impl<T: RealField + Copy> Damping<T> {
         Ok(Damping { threshold, max })
     }
 
-    /// `A⁺` as above, for `A` symmetrised first.
+    /// `A⁺` as above, for `A` symmetrised first. Away from singularities the
+    /// damping is inactive and `A⁺ = A⁻¹`, by Cholesky: when `|A⁻¹|_F < 1/ε`,
+    /// every `σᵢ ≥ 1/|A⁻¹|₂ ≥ 1/|A⁻¹|_F > ε`. Otherwise the eigendecomposition.
     pub fn inverse(&self, a: &Matrix6<T>) -> Matrix6<T> {
         let half: T = nalgebra::convert(0.5);
-        let eigen = ((a + a.transpose()) * half).symmetric_eigen();
+        let a = (a + a.transpose()) * half;
+        if let Some(inverse) = a.cholesky().map(|c| c.inverse()) {
+            if inverse.norm() * self.threshold < T::one() {
+                return inverse;
+            }
+        }
+        let eigen = a.symmetric_eigen();
         let inverse = eigen.eigenvalues.map(|s| {
             let s = s.max(T::zero());
             let ratio = s / self.threshold;
@@ -344,6 +352,9 @@ mod tests {
         let spd = |s: [f64; 6]| basis * Matrix6::from_diagonal(&Vector6::from(s)) * basis.transpose();
         let well = spd([2.0, 0.5, 0.1, 0.05, 3.0, 0.02]);
         assert!((damping.inverse(&well) * well - Matrix6::identity()).norm() < 1e-12);
+        // just above ε (σ = 1.2 ε, |A⁻¹|_F > 1/ε): the eigendecomposition, exact too
+        let close = spd([2.0, 0.5, 0.1, 0.05, 3.0, 1.2e-2]);
+        assert!((damping.inverse(&close) * close - Matrix6::identity()).norm() < 1e-10);
         // rank 4 and one direction below ε: no blow-up, σ / ε² there (λ_max = ε)
         let near = spd([2.0, 0.5, 0.0, 0.0, 3.0, 5e-3]);
         let inverse = damping.inverse(&near);
