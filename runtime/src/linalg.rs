@@ -1,56 +1,83 @@
 //! Small dense linear algebra at fixed size, written for the compiler to unroll:
-//! the `M × M` symmetric positive-definite solves of the IK iteration
-//! (`M ≤ 6`), where nalgebra's general `Cholesky` spends most of its time in
-//! loop and view bookkeeping (a 6 × 6 factor and solve: 200-220 ns against
-//! 75-105 ns here, one timing loop each on the 2-core VM).
+//! the symmetric positive-definite solves of the IK iteration and the
+//! controllers (`M ≤ 7`), where nalgebra's general `Cholesky` spends most of its
+//! time in loop and view bookkeeping (a 6 × 6 factor and solve: 245 ns against
+//! 122 ns here, side by side in one timing loop on the 2-core VM).
 
 use nalgebra::{RealField, SMatrix, SVector};
 
-/// `x = A⁻¹ b` for a symmetric positive-definite `A`, by `A = L D Lᵀ` (`L` unit
-/// lower triangular: `Dⱼ = Aⱼⱼ − Σₖ Lⱼₖ² Dₖ`, `Lᵢⱼ = (Aᵢⱼ − Σₖ Lᵢₖ Lⱼₖ Dₖ) / Dⱼ`,
-/// no square roots), then `L y = b`, `x = L⁻ᵀ D⁻¹ y`. Reads the lower triangle of
-/// `A` only; `None` when a pivot is not above rounding, `Dⱼ ≤ M ε Aⱼⱼ`, or not
-/// finite: `A` is not positive definite, or singular to working precision.
-pub fn spd_solve<T: RealField + Copy, const M: usize>(
-    a: &SMatrix<T, M, M>,
-    b: &SVector<T, M>,
-) -> Option<SVector<T, M>> {
-    // in place: Lᵢⱼ below the diagonal, Dⱼ on it
-    let mut f = *a;
-    let mut inv_d = [T::zero(); M];
-    for j in 0..M {
-        let ld: [T; M] = core::array::from_fn(|k| if k < j { f[(j, k)] * f[(k, k)] } else { T::zero() });
-        let mut d = f[(j, j)];
-        for k in 0..j {
-            d -= f[(j, k)] * ld[k];
-        }
-        let rounding = T::default_epsilon() * nalgebra::convert(M as f64) * f[(j, j)];
-        if !(d > rounding && d > T::zero() && (T::one() / d).is_finite()) {
-            return None;
-        }
-        f[(j, j)] = d;
-        inv_d[j] = T::one() / d;
-        for i in j + 1..M {
-            let mut s = f[(i, j)];
+/// The factor `A = L D Lᵀ` of a symmetric positive-definite `A` (`L` unit lower
+/// triangular: `Dⱼ = Aⱼⱼ − Σₖ Lⱼₖ² Dₖ`, `Lᵢⱼ = (Aᵢⱼ − Σₖ Lᵢₖ Lⱼₖ Dₖ) / Dⱼ`, no
+/// square roots), for solves `x = L⁻ᵀ D⁻¹ L⁻¹ b`.
+#[derive(Clone, Copy, Debug)]
+pub struct Ldlt<T: RealField + Copy, const M: usize> {
+    /// `Lᵢⱼ` below the diagonal, `Dⱼ` on it.
+    factor: SMatrix<T, M, M>,
+    inv_d: [T; M],
+}
+
+impl<T: RealField + Copy, const M: usize> Ldlt<T, M> {
+    /// Factors `A`, reading its lower triangle only; `None` when a pivot is not
+    /// above rounding, `Dⱼ ≤ M ε Aⱼⱼ`, or not finite: `A` is not positive
+    /// definite, or singular to working precision.
+    pub fn new(a: &SMatrix<T, M, M>) -> Option<Self> {
+        let mut f = *a;
+        let mut inv_d = [T::zero(); M];
+        for j in 0..M {
+            let ld: [T; M] = core::array::from_fn(|k| if k < j { f[(j, k)] * f[(k, k)] } else { T::zero() });
+            let mut d = f[(j, j)];
             for k in 0..j {
-                s -= f[(i, k)] * ld[k];
+                d -= f[(j, k)] * ld[k];
             }
-            f[(i, j)] = s * inv_d[j];
+            let rounding = T::default_epsilon() * nalgebra::convert(M as f64) * f[(j, j)];
+            if !(d > rounding && d > T::zero() && (T::one() / d).is_finite()) {
+                return None;
+            }
+            f[(j, j)] = d;
+            inv_d[j] = T::one() / d;
+            for i in j + 1..M {
+                let mut s = f[(i, j)];
+                for k in 0..j {
+                    s -= f[(i, k)] * ld[k];
+                }
+                f[(i, j)] = s * inv_d[j];
+            }
         }
+        Some(Ldlt { factor: f, inv_d })
     }
-    let mut x = *b;
-    for i in 0..M {
-        for k in 0..i {
-            x[i] = x[i] - f[(i, k)] * x[k];
+
+    /// `x = A⁻¹ b`: `L y = b`, then `Lᵀ x = D⁻¹ y`.
+    pub fn solve(&self, b: &SVector<T, M>) -> SVector<T, M> {
+        let f = &self.factor;
+        let mut x = *b;
+        for i in 0..M {
+            for k in 0..i {
+                x[i] = x[i] - f[(i, k)] * x[k];
+            }
         }
-    }
-    for i in (0..M).rev() {
-        x[i] *= inv_d[i];
-        for k in i + 1..M {
-            x[i] = x[i] - f[(k, i)] * x[k];
+        for i in (0..M).rev() {
+            x[i] *= self.inv_d[i];
+            for k in i + 1..M {
+                x[i] = x[i] - f[(k, i)] * x[k];
+            }
         }
+        x
     }
-    Some(x)
+
+    /// `X = A⁻¹ B`, column by column.
+    pub fn solve_columns<const K: usize>(&self, b: &SMatrix<T, M, K>) -> SMatrix<T, M, K> {
+        let mut x = *b;
+        for c in 0..K {
+            let column = self.solve(&b.column(c).into_owned());
+            x.set_column(c, &column);
+        }
+        x
+    }
+
+    /// `A⁻¹`.
+    pub fn inverse(&self) -> SMatrix<T, M, M> {
+        self.solve_columns(&SMatrix::identity())
+    }
 }
 
 /// The Gram matrix `J Jᵀ` (symmetric: each entry computed once).
@@ -72,27 +99,30 @@ pub fn gram<T: RealField + Copy, const M: usize, const N: usize>(j: &SMatrix<T, 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::{Matrix3, Vector3};
+    use nalgebra::Matrix3;
 
     #[test]
     fn solves_like_nalgebra_and_refuses_indefinite_matrices() {
         let g = SMatrix::<f64, 6, 7>::from_fn(|i, j| ((3 * i + 5 * j) as f64 * 0.37).sin());
         let a = g * g.transpose() + SMatrix::<f64, 6, 6>::identity() * 1e-3;
         let b = SVector::<f64, 6>::from_fn(|i, _| i as f64 - 2.5);
-        let x = spd_solve(&a, &b).unwrap();
+        let factor = Ldlt::new(&a).unwrap();
+        let x = factor.solve(&b);
         assert!((a * x - b).norm() < 1e-11 * b.norm() * a.norm());
         assert!((x - a.cholesky().unwrap().solve(&b)).norm() < 1e-12 * x.norm());
+        assert!((factor.inverse() * a - SMatrix::<f64, 6, 6>::identity()).norm() < 1e-9);
+        assert!((factor.solve_columns(&g) - a.cholesky().unwrap().solve(&g)).norm() < 1e-12 * g.norm() * a.norm());
         assert!((gram(&g) - g * g.transpose()).norm() < 1e-15);
         let indefinite = Matrix3::new(1.0, 2.0, 0.0, 2.0, 1.0, 0.0, 0.0, 0.0, 1.0);
-        assert_eq!(spd_solve(&indefinite, &Vector3::new(1.0, 0.0, 0.0)), None);
-        assert_eq!(spd_solve(&Matrix3::zeros(), &Vector3::new(1.0, 0.0, 0.0)), None);
-        assert_eq!(spd_solve(&(Matrix3::identity() * f64::NAN), &Vector3::new(1.0, 0.0, 0.0)), None);
-        assert_eq!(spd_solve(&(Matrix3::identity() * 1e-310), &Vector3::new(1.0, 0.0, 0.0)), None);
+        assert!(Ldlt::new(&indefinite).is_none());
+        assert!(Ldlt::new(&Matrix3::<f64>::zeros()).is_none());
+        assert!(Ldlt::new(&(Matrix3::identity() * f64::NAN)).is_none());
+        assert!(Ldlt::new(&(Matrix3::identity() * 1e-310)).is_none());
         // singular to rounding: a row the sum of two others leaves a pivot of ~1e-16, not 0
         let mut j = SMatrix::<f64, 3, 5>::from_fn(|i, k| ((2 * i + 7 * k) as f64 * 0.61).cos());
         let sum = j.row(0) + j.row(1);
         j.set_row(2, &sum);
-        assert_eq!(spd_solve(&gram(&j), &Vector3::new(1.0, 0.0, 0.0)), None);
-        assert!(spd_solve(&(gram(&j) + Matrix3::identity() * 1e-10), &Vector3::new(1.0, 0.0, 0.0)).is_some());
+        assert!(Ldlt::new(&gram(&j)).is_none());
+        assert!(Ldlt::new(&(gram(&j) + Matrix3::identity() * 1e-10)).is_some());
     }
 }

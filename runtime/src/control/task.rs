@@ -5,6 +5,7 @@
 use super::error::{check_each, check_value, Error, Rule};
 use super::{array, ImpedanceGains, JointState, TaskGains};
 pub use crate::ik::task::pose_error;
+use crate::linalg::Ldlt;
 use crate::spatial::Transform;
 use crate::{Real, Robot};
 use nalgebra::{Matrix6, RealField, SMatrix, SVector, Vector6};
@@ -53,12 +54,12 @@ impl<T: RealField + Copy> Damping<T> {
     }
 
     /// `A⁺` as above, for `A` symmetrised first. Away from singularities the
-    /// damping is inactive and `A⁺ = A⁻¹`, by Cholesky: when `|A⁻¹|_F < 1/ε`,
+    /// damping is inactive and `A⁺ = A⁻¹`, by `L D Lᵀ`: when `|A⁻¹|_F < 1/ε`,
     /// every `σᵢ ≥ 1/|A⁻¹|₂ ≥ 1/|A⁻¹|_F > ε`. Otherwise the eigendecomposition.
     pub fn inverse(&self, a: &Matrix6<T>) -> Matrix6<T> {
         let half: T = nalgebra::convert(0.5);
         let a = (a + a.transpose()) * half;
-        if let Some(inverse) = a.cholesky().map(|c| c.inverse()) {
+        if let Some(inverse) = Ldlt::new(&a).map(|f| f.inverse()) {
             if inverse.norm() * self.threshold < T::one() {
                 return inverse;
             }
@@ -121,7 +122,8 @@ impl<T: Real + RealField, const N: usize> TaskDynamics<T, N> {
         check_each("qd", state.qd.as_slice(), Rule::Finite)?;
         let (q, qd) = (array(&state.q), array(&state.qd));
         let jacobian = robot.jacobian(q);
-        let m_inv_jt = robot.mass_matrix(q).cholesky().ok_or(Error::SingularMassMatrix)?.solve(&jacobian.transpose());
+        let mass = Ldlt::new(&robot.mass_matrix(q)).ok_or(Error::SingularMassMatrix)?;
+        let m_inv_jt = mass.solve_columns(&jacobian.transpose());
         let inertia = damping.inverse(&(jacobian * m_inv_jt));
         let jacobian_bar = m_inv_jt * inertia;
         let jacobian_dot_times_qd = robot.jacobian_dot_times_qd(q, qd);

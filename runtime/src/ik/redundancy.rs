@@ -11,20 +11,21 @@
 //! - Yoshikawa's manipulability `w = √det(J Jᵀ)`, its gradient, and the
 //!   manipulability-dependent damping of Nakamura and Hanafusa (1986).
 
+use crate::linalg::{self, Ldlt};
 use crate::Robot;
 use nalgebra::{ComplexField, RealField, SMatrix, SVector};
 
-/// The damped pseudoinverse `J⁺_λ = Jᵀ (J Jᵀ + λ² I)⁻¹`, through the Cholesky
+/// The damped pseudoinverse `J⁺_λ = Jᵀ (J Jᵀ + λ² I)⁻¹`, through the `L D Lᵀ`
 /// factor of the `M × M` matrix `J Jᵀ + λ² I`; `None` when that matrix is not
-/// positive definite (a rank-deficient `J` at `λ = 0`).
+/// positive definite to working precision (a rank-deficient `J` at `λ = 0`, or
+/// `λ²` below rounding).
 pub fn damped_pseudo_inverse<T: RealField + Copy, const M: usize, const N: usize>(
     j: &SMatrix<T, M, N>,
     damping: T,
 ) -> Option<SMatrix<T, N, M>> {
-    let gram = j * j.transpose() + SMatrix::<T, M, M>::identity() * (damping * damping);
-    let cholesky = gram.cholesky()?;
+    let gram = linalg::gram(j) + SMatrix::<T, M, M>::identity() * (damping * damping);
     // J⁺ = Jᵀ G⁻¹, i.e. (J⁺)ᵀ = G⁻¹ J (G symmetric)
-    Some(cholesky.solve(j).transpose())
+    Some(Ldlt::new(&gram)?.solve_columns(j).transpose())
 }
 
 /// The damped least-squares step `Δq = Jᵀ (J Jᵀ + λ² I)⁻¹ e`: the `Δq` minimising
@@ -35,8 +36,8 @@ pub fn damped_least_squares<T: RealField + Copy, const M: usize, const N: usize>
     damping: T,
     e: &SVector<T, M>,
 ) -> Option<SVector<T, N>> {
-    let gram = crate::linalg::gram(j) + SMatrix::<T, M, M>::identity() * (damping * damping);
-    Some(j.tr_mul(&crate::linalg::spd_solve(&gram, e)?))
+    let gram = linalg::gram(j) + SMatrix::<T, M, M>::identity() * (damping * damping);
+    Some(j.tr_mul(&Ldlt::new(&gram)?.solve(e)))
 }
 
 /// The null-space projector `P = I − J⁺ J`: `J P q̇ = 0` for an exact `J⁺`.
