@@ -4,8 +4,9 @@
 
 use articulate::robots::{Panda, Puma560};
 use articulate::runtime::control::*;
+use articulate::runtime::ik::redundancy::{damped_pseudo_inverse, null_space_projector};
 use articulate::runtime::manipulability::{smallest_singular_value, Block};
-use articulate::runtime::nalgebra::{Rotation3, SMatrix, SVector, Vector3, Vector6};
+use articulate::runtime::nalgebra::{Rotation3, SVector, Vector3, Vector6};
 use articulate::runtime::sim::{energy, simulate, step, step_kinematic, Integrator};
 use articulate::runtime::spatial::Transform;
 use articulate::runtime::trajectory::JointTrajectory;
@@ -189,9 +190,12 @@ fn impedance_deflects_by_the_compliance_times_the_force() {
     assert!((deflection - expected).amax() < 1e-8, "{deflection:?} vs {expected:?}");
 }
 
+/// A Panda posture far from [`PANDA_Q`].
+const REST: [f64; 7] = [0.8, 0.3, -0.5, -1.5, 0.6, 1.2, -0.4];
+
 /// A joint-space posture torque `τ₀ = K (q_rest − q) − D q̇`: it would move the whole arm.
 fn posture(s: &JointState<f64, 7>) -> SVector<f64, 7> {
-    (SVector::from([0.8, 0.3, -0.5, -1.5, 0.6, 1.2, -0.4]) - s.q) * 40.0 - s.qd * 5.0
+    (SVector::from(REST) - s.q) * 40.0 - s.qd * 5.0
 }
 
 #[test]
@@ -256,21 +260,29 @@ fn the_null_space_torque_leaves_the_task_trajectory_alone() {
     assert!(pose_error(&goal.pose, free_tip.last().unwrap()).amax() < 1e-5, "the task converged");
 }
 
-/// Resolved-rate control of the Panda by [`TaskPriority`] for `steps` ms (RK4
-/// on `q̇ = u(q)`), calling `observe(t, q)` after each step.
-fn resolved_rate<const M1: usize, const M2: usize>(
-    control: &TaskPriority<f64>,
-    tasks: impl Fn(&SVector<f64, 7>) -> (VelocityTask<f64, M1, 7>, VelocityTask<f64, M2, 7>),
+/// Resolved-rate motion from `q0` for `steps` ms (RK4 on `q̇ = u(q)`), calling
+/// `observe(t, q)` after each step.
+fn resolved_rate<const N: usize>(
+    q0: [f64; N],
+    u: impl Fn(&SVector<f64, N>) -> SVector<f64, N>,
     steps: usize,
-    mut observe: impl FnMut(f64, &SVector<f64, 7>),
+    mut observe: impl FnMut(f64, &SVector<f64, N>),
 ) {
-    let mut q = SVector::from(PANDA_Q);
+    let mut q = SVector::from(q0);
     for k in 0..steps {
-        step_kinematic(k as f64 * DT, DT, &mut q, |_, q| {
-            let (primary, secondary) = tasks(q);
-            control.joint_velocity(&primary, &secondary).unwrap()
-        });
+        step_kinematic(k as f64 * DT, DT, &mut q, |_, q| u(q));
         observe((k + 1) as f64 * DT, &q);
+    }
+}
+
+/// The velocity law of `control` on the two tasks at `q`.
+fn prioritised<const M1: usize, const M2: usize>(
+    control: TaskPriority<f64>,
+    tasks: impl Fn(&SVector<f64, 7>) -> (VelocityTask<f64, M1, 7>, VelocityTask<f64, M2, 7>),
+) -> impl Fn(&SVector<f64, 7>) -> SVector<f64, 7> {
+    move |q| {
+        let (primary, secondary) = tasks(q);
+        control.joint_velocity(&primary, &secondary).unwrap()
     }
 }
 
@@ -283,15 +295,11 @@ fn resolved_rate_pose_error_decays_as_e0_exp_minus_kt() {
     let turn = *Rotation3::new(Vector3::new(-0.1, 0.2, 0.05)).matrix();
     let goal = TaskReference::set_point(Transform::new(turn * home.rot, home.trans + Vector3::new(-0.04, 0.05, 0.03)));
     let e0 = pose_error(&goal.pose, &home);
-    let mut q = SVector::from(PUMA_Q);
     let mut worst = 0.0f64;
-    for n in 0..2000 {
-        step_kinematic(n as f64 * DT, DT, &mut q, |_, q| {
-            control.joint_velocity(&VelocityTask::tip_pose(&Puma560, q, &goal).unwrap()).unwrap()
-        });
-        let t = (n + 1) as f64 * DT;
-        worst = worst.max((pose_error(&goal.pose, &Puma560.fk(&q.into())) - e0 * (-k * t).exp()).amax());
-    }
+    let u = |q: &SVector<f64, 6>| control.joint_velocity(&VelocityTask::tip_pose(&Puma560, q, &goal).unwrap()).unwrap();
+    resolved_rate(PUMA_Q, u, 2000, |t, q| {
+        worst = worst.max((pose_error(&goal.pose, &Puma560.fk(&(*q).into())) - e0 * (-k * t).exp()).amax());
+    });
     println!("resolved rate on the PUMA: largest deviation from e₀e^(−kt) {worst:.1e}");
     assert!(worst < 1e-11, "{worst:e}");
     // at the wrist singularity the undamped inverse is refused, the damped one is not
@@ -317,7 +325,7 @@ fn velocity_task_priority_meets_both_tasks_when_it_can() {
         let tip = VelocityTask::tip_pose(&Panda, q, &goal).unwrap();
         (tip.linear(), tip.angular())
     };
-    resolved_rate(&control, tip, 2000, |t, q| {
+    resolved_rate(PANDA_Q, prioritised(control, tip), 2000, |t, q| {
         let e = pose_error(&goal.pose, &Panda.fk(&(*q).into()));
         worst.0 = worst.0.max((e.fixed_rows::<3>(0) - e0.fixed_rows::<3>(0) * (-k1 * t).exp()).norm());
         worst.1 = worst.1.max((e.fixed_rows::<3>(3) - e0.fixed_rows::<3>(3) * (-k2 * t).exp()).norm());
@@ -337,22 +345,21 @@ fn velocity_task_priority_keeps_the_primary_and_gets_the_secondary_as_close_as_i
     let control = TaskPriority::new(k1, k2, 1e-6).unwrap();
     let home = Panda.fk(&PANDA_Q);
     let goal = TaskReference::set_point(Transform::new(home.rot, home.trans + Vector3::new(0.05, -0.03, 0.02)));
-    let rest = SVector::from([0.8, 0.3, -0.5, -1.5, 0.6, 1.2, -0.4]);
+    let rest = SVector::from(REST);
     let e0 = pose_error(&goal.pose, &home);
     let tasks = |q: &SVector<f64, 7>| {
         (VelocityTask::tip_pose(&Panda, q, &goal).unwrap(), VelocityTask::posture(q, &rest, &SVector::zeros()))
     };
     let mut worst = 0.0f64;
     let mut last = SVector::zeros();
-    resolved_rate(&control, tasks, 4000, |t, q| {
+    resolved_rate(PANDA_Q, prioritised(control, tasks), 4000, |t, q| {
         worst = worst.max((pose_error(&goal.pose, &Panda.fk(&(*q).into())) - e0 * (-k1 * t).exp()).amax());
         last = *q;
     });
-    // the posture error's null-space part |P₁ e₂|, P₁ = I − J₁ᵀ (J₁ J₁ᵀ)⁻¹ J₁
+    // the posture error's null-space part |P₁ e₂|, P₁ = I − J₁⁺ J₁
     let in_null_space = |q: &SVector<f64, 7>| {
         let j1 = Panda.jacobian(&(*q).into());
-        let p1 = SMatrix::<f64, 7, 7>::identity() - j1.transpose() * (j1 * j1.transpose()).try_inverse().unwrap() * j1;
-        (p1 * (rest - q)).norm()
+        (null_space_projector(&j1, &damped_pseudo_inverse(&j1, 0.0).unwrap()) * (rest - q)).norm()
     };
     let (start, end) = (in_null_space(&SVector::from(PANDA_Q)), in_null_space(&last));
     let (from, to) = ((rest - SVector::from(PANDA_Q)).norm(), (rest - last).norm());

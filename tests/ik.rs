@@ -166,22 +166,36 @@ fn an_unreachable_target_is_reported_not_converged() {
     assert!(s.iterations > first.iterations && s.position_error <= first.position_error, "{s:?} {first:?}");
 }
 
+/// 100 explicit Euler steps (`dt = 0.01`) of the null-space motion
+/// `q̇ = (I − J⁺ J) k ∇w` of the Panda's tip-position task from `q0`, checking
+/// `J q̇ = 0` at each; `each(before, after)` is called after every step.
+fn null_space_ascent(
+    q0: [f64; 7],
+    gain: f64,
+    gradient: impl Fn(&[f64; 7]) -> SVector<f64, 7>,
+    mut each: impl FnMut(&[f64; 7], &[f64; 7]),
+) -> [f64; 7] {
+    let (mut q, dt) = (q0, 0.01);
+    for _ in 0..100 {
+        let j: SMatrix<f64, 3, 7> = Panda::jacobian(&q).fixed_rows::<3>(0).into_owned();
+        let j_pinv = damped_pseudo_inverse(&j, 0.0).unwrap();
+        let qd = null_space_motion(&j, &j_pinv, &Vector3::zeros(), &gradient(&q), gain);
+        assert!((j * qd).norm() < 1e-12 * qd.norm().max(1.0));
+        let next = core::array::from_fn(|i| q[i] + qd[i] * dt);
+        each(&q, &next);
+        q = next;
+    }
+    q
+}
+
 #[test]
 fn null_space_motion_moves_away_from_the_limits_without_moving_the_tip() {
     // task: the tip position (4-dimensional null space on the Panda)
     // near the limits of joints 4 and 6 (upper −0.0698 and lower −0.0175)
-    let mut q = [0.2, 0.3, -0.1, -0.1, 0.2, 0.01, 0.4];
-    let start = Panda::fk(&q);
-    let (w0, _) = limits::centering(&q, &Panda::JOINT_LIMITS);
-    let dt = 0.01;
-    for _ in 0..100 {
-        let j: SMatrix<f64, 3, 7> = Panda::jacobian(&q).fixed_rows::<3>(0).into_owned();
-        let j_pinv = damped_pseudo_inverse(&j, 0.0).unwrap();
-        let (_, gradient) = limits::centering(&q, &Panda::JOINT_LIMITS);
-        let qd = null_space_motion(&j, &j_pinv, &Vector3::zeros(), &gradient, 50.0);
-        assert!((j * qd).norm() < 1e-12 * qd.norm().max(1.0));
-        q = core::array::from_fn(|i| q[i] + qd[i] * dt);
-    }
+    let q0 = [0.2, 0.3, -0.1, -0.1, 0.2, 0.01, 0.4];
+    let start = Panda::fk(&q0);
+    let (w0, _) = limits::centering(&q0, &Panda::JOINT_LIMITS);
+    let q = null_space_ascent(q0, 50.0, |q| limits::centering(q, &Panda::JOINT_LIMITS).1, |_, _| {});
     let (w1, _) = limits::centering(&q, &Panda::JOINT_LIMITS);
     let end = Panda::fk(&q);
     assert!(w1 > w0 + 0.5 * w0.abs(), "objective {w0} -> {w1}");
@@ -194,21 +208,14 @@ fn null_space_motion_moves_away_from_the_limits_without_moving_the_tip() {
 fn null_space_motion_raises_the_manipulability_without_moving_the_tip() {
     // task: the tip position; objective: the manipulability of the position rows,
     // from a nearly stretched arm (the elbow, joint 4, almost straight)
-    let mut q = [0.1, 0.4, -0.2, -0.25, 0.3, 1.9, 0.5];
-    let start = Panda::fk(&q);
+    let q0 = [0.1, 0.4, -0.2, -0.25, 0.3, 1.9, 0.5];
+    let start = Panda::fk(&q0);
     let w = |q: &[f64; 7]| manipulability(&Panda::jacobian(q).fixed_rows::<3>(0).into_owned());
-    let w0 = w(&q);
-    let dt = 0.01;
-    for _ in 0..100 {
-        let j: SMatrix<f64, 3, 7> = Panda::jacobian(&q).fixed_rows::<3>(0).into_owned();
-        let j_pinv = damped_pseudo_inverse(&j, 0.0).unwrap();
-        let gradient = manipulability_gradient::<_, _, 3, 7>(&Panda, &q, 1e-6);
-        let qd = null_space_motion(&j, &j_pinv, &Vector3::zeros(), &gradient, 20.0);
-        assert!((j * qd).norm() < 1e-12 * qd.norm().max(1.0));
-        let before = w(&q);
-        q = core::array::from_fn(|i| q[i] + qd[i] * dt);
-        assert!(w(&q) > before, "each step climbs: {before} -> {}", w(&q));
-    }
+    let w0 = w(&q0);
+    let gradient = |q: &[f64; 7]| manipulability_gradient::<_, _, 3, 7>(&Panda, q, 1e-6);
+    let q = null_space_ascent(q0, 20.0, gradient, |before, after| {
+        assert!(w(after) > w(before), "each step climbs: {} -> {}", w(before), w(after));
+    });
     let (w1, moved) = (w(&q), (Panda::fk(&q).trans - start.trans).norm());
     println!("null-space manipulability ascent: w {w0:.4} -> {w1:.4}, tip moved {moved:.1e} m");
     assert!(w1 > 1.3 * w0, "manipulability {w0} -> {w1}");

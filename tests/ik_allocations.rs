@@ -32,11 +32,12 @@ fn solving_does_not_allocate() {
         }
     }
     // Newton–Raphson needs a square Jacobian: the UR5's pose
-    let ur5 = Solver::new(&Ur5, Ur5::JOINT_LIMITS, Options { method: Method::NewtonRaphson, ..Options::default() });
+    let ur5 =
+        Solver::new(&Ur5, Ur5::JOINT_LIMITS, Options { method: Method::NewtonRaphson, ..Options::default() }).unwrap();
     let target = Target::Pose(Ur5::fk(&[0.3, -1.2, 1.3, -1.8, -1.2, 0.4]));
     let ur5_home = [0.0, -1.571, 1.571, -1.571, -1.571, 0.0];
     let mut iterations = 0;
-    assert_eq!(allocations(|| iterations = ur5.as_ref().unwrap().solve(&target, &ur5_home).unwrap().iterations), 0);
+    assert_eq!(allocations(|| iterations = ur5.solve(&target, &ur5_home).unwrap().iterations), 0);
     assert!(iterations > 3, "Newton–Raphson iterated ({iterations})");
     // the restarts (their seed and guesses) allocate nothing either: a target out of reach runs them all
     let solver = Solver::new(&Panda, Panda::JOINT_LIMITS, Options { restarts: 5, ..Options::default() }).unwrap();

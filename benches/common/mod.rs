@@ -2,6 +2,7 @@
 //! order of draws in every bench, so every bench times the same inputs) and the
 //! timing loop that cycles through them.
 
+use articulate::runtime::ik::random::Xorshift64;
 use articulate::runtime::Model;
 use criterion::{measurement::WallTime, BenchmarkGroup};
 use std::hint::black_box;
@@ -14,17 +15,9 @@ pub struct States<const N: usize> {
     pub u: Vec<[f64; N]>,
 }
 
-/// xorshift in [0, 1).
-fn uniform(x: &mut u64) -> f64 {
-    *x ^= *x << 13;
-    *x ^= *x >> 7;
-    *x ^= *x << 17;
-    (*x >> 11) as f64 / (1u64 << 53) as f64
-}
-
 pub fn states<const N: usize>(model: &Model) -> States<N> {
-    let mut x = 0x9E3779B97F4A7C15u64;
-    let mut draw = |lo: f64, hi: f64| lo + (hi - lo) * uniform(&mut x);
+    let mut rng = Xorshift64::new(0x9E3779B97F4A7C15);
+    let mut draw = |lo: f64, hi: f64| rng.range(lo, hi);
     let v =
         |f: &mut dyn FnMut(usize) -> f64| (0..STATES).map(|_| core::array::from_fn(&mut *f)).collect::<Vec<[f64; N]>>();
     let q = v(&mut |i| {

@@ -63,6 +63,17 @@ impl<T: Real + RealField, const N: usize> VelocityTask<T, 6, N> {
     }
 }
 
+impl<T: RealField + Copy, const M: usize, const N: usize> VelocityTask<T, M, N> {
+    /// The rate the task asks, `v = ẋ_d + k e`, for a finite `J` and `v`; else
+    /// an error naming the Jacobian or the rate (`names`).
+    fn rate(&self, gain: T, names: [&'static str; 2]) -> Result<SVector<T, M>, Error> {
+        check_each(names[0], self.jacobian.as_slice(), Rule::Finite)?;
+        let v = self.velocity + self.error * gain;
+        check_each(names[1], v.as_slice(), Rule::Finite)?;
+        Ok(v)
+    }
+}
+
 impl<T: RealField + Copy, const N: usize> VelocityTask<T, N, N> {
     /// A joint-space (posture) task on all joints: `J = I`, `e = q_d − q`,
     /// `ẋ_d = q̇_d`.
@@ -110,9 +121,7 @@ impl<T: RealField + Copy> ResolvedRate<T> {
         &self,
         task: &VelocityTask<T, M, N>,
     ) -> Result<SVector<T, N>, Error> {
-        check_each("task.jacobian", task.jacobian.as_slice(), Rule::Finite)?;
-        let v = task.velocity + task.error * self.gain;
-        check_each("task.velocity + k task.error", v.as_slice(), Rule::Finite)?;
+        let v = task.rate(self.gain, ["task.jacobian", "task.velocity + k task.error"])?;
         damped_least_squares(&task.jacobian, self.damping, &v).ok_or(Error::SingularTask)
     }
 }
@@ -168,12 +177,9 @@ impl<T: RealField + Copy> TaskPriority<T> {
         primary: &VelocityTask<T, M1, N>,
         secondary: &VelocityTask<T, M2, N>,
     ) -> Result<SVector<T, N>, Error> {
-        check_each("primary.jacobian", primary.jacobian.as_slice(), Rule::Finite)?;
-        check_each("secondary.jacobian", secondary.jacobian.as_slice(), Rule::Finite)?;
-        let v1 = primary.velocity + primary.error * self.primary_gain;
-        let v2 = secondary.velocity + secondary.error * self.secondary_gain;
-        check_each("primary.velocity + k₁ primary.error", v1.as_slice(), Rule::Finite)?;
-        check_each("secondary.velocity + k₂ secondary.error", v2.as_slice(), Rule::Finite)?;
+        let v1 = primary.rate(self.primary_gain, ["primary.jacobian", "primary.velocity + k₁ primary.error"])?;
+        let v2 =
+            secondary.rate(self.secondary_gain, ["secondary.jacobian", "secondary.velocity + k₂ secondary.error"])?;
         task_priority(&primary.jacobian, &v1, &secondary.jacobian, &v2, self.damping).ok_or(Error::SingularTask)
     }
 }

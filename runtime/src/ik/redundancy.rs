@@ -23,9 +23,8 @@ pub fn damped_pseudo_inverse<T: RealField + Copy, const M: usize, const N: usize
     j: &SMatrix<T, M, N>,
     damping: T,
 ) -> Option<SMatrix<T, N, M>> {
-    let gram = linalg::gram(j) + SMatrix::<T, M, M>::identity() * (damping * damping);
     // J⁺ = Jᵀ G⁻¹, i.e. (J⁺)ᵀ = G⁻¹ J (G symmetric)
-    Some(Ldlt::new(&gram)?.solve_columns(j).transpose())
+    Some(damped_gram(j, damping)?.solve_columns(j).transpose())
 }
 
 /// The damped least-squares step `Δq = Jᵀ (J Jᵀ + λ² I)⁻¹ e`: the `Δq` minimising
@@ -36,8 +35,15 @@ pub fn damped_least_squares<T: RealField + Copy, const M: usize, const N: usize>
     damping: T,
     e: &SVector<T, M>,
 ) -> Option<SVector<T, N>> {
-    let gram = linalg::gram(j) + SMatrix::<T, M, M>::identity() * (damping * damping);
-    Some(j.tr_mul(&Ldlt::new(&gram)?.solve(e)))
+    Some(j.tr_mul(&damped_gram(j, damping)?.solve(e)))
+}
+
+/// The factor of `G = J Jᵀ + λ² I`; `None` when `G` is not positive definite to working precision.
+fn damped_gram<T: RealField + Copy, const M: usize, const N: usize>(
+    j: &SMatrix<T, M, N>,
+    damping: T,
+) -> Option<Ldlt<T, M>> {
+    Ldlt::new(&(linalg::gram(j) + SMatrix::<T, M, M>::identity() * (damping * damping)))
 }
 
 /// The null-space projector `P = I − J⁺ J`: `J P q̇ = 0` for an exact `J⁺`.
