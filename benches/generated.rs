@@ -7,7 +7,6 @@
 
 use articulate::robots::{self, models};
 use articulate::runtime::algorithms::*;
-use articulate::runtime::model::SNAP_TOLERANCE;
 use articulate::runtime::spatial::Transform;
 use articulate::runtime::{Model, Robot};
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -16,7 +15,6 @@ mod common;
 use common::{bench, states};
 
 fn robot<const N: usize, R: Robot<N, Scalar = f64>>(c: &mut Criterion, name: &str, generated: R, model: Model) {
-    let model = model.snapped(SNAP_TOLERANCE);
     let s = states::<N>(&model);
     let mut d = model.data();
     let tip = model.tip;

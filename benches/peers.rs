@@ -16,7 +16,6 @@
 
 use articulate::robots::{self, models};
 use articulate::runtime::algorithms::*;
-use articulate::runtime::model::SNAP_TOLERANCE;
 use articulate::runtime::spatial::Transform;
 use articulate::runtime::{Model, Robot};
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -28,11 +27,10 @@ use common::{bench, states, States, STATES};
 const DYNIBO_G: f64 = 9.80665;
 const TOL: f64 = 1e-9;
 /// Forward dynamics against the generated code: the generated code is compiled
-/// from the snapped model (`SNAP_TOLERANCE`: e.g. the URDF's 1.57079632679 made
-/// π/2, inertia entries below 1e-9 of the largest made 0), the peers read the file
-/// as it is; ABA amplifies that 1e-11..1e-9 model difference by M's condition
-/// number (seen: 1.1e-9 on the iiwa). Against the engine on the unsnapped model
-/// (the file's model) every dynamics quantity is checked to `TOL_FILE`.
+/// with angles snapped (`SNAP_TOLERANCE`: the URDF's 1.57079632679 read as
+/// π/2, 4.9e-12 rad away), the peers read the file as it is; forward dynamics
+/// amplifies that by M's condition number. Against the engine on the file's
+/// model every dynamics quantity is checked to `TOL_FILE`.
 const TOL_FD: f64 = 1e-8;
 const TOL_FILE: f64 = 1e-12;
 use std::path::{Path, PathBuf};
@@ -234,7 +232,7 @@ fn robot<const N: usize, R: Robot<N, Scalar = f64>>(
     file_model: Model,
     peer_urdf: Option<(PathBuf, &str)>,
 ) {
-    let model = file_model.snapped(SNAP_TOLERANCE);
+    let model = file_model.clone();
     let s = states::<N>(&model);
     let mut d = model.data();
     let tip = model.tip;

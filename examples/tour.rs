@@ -33,7 +33,6 @@ use articulate::runtime::ik::random::Xorshift64;
 use articulate::runtime::ik::{limits, task::Target};
 use articulate::runtime::mobile::Bicycle;
 use articulate::runtime::model::dh::parse_toml;
-use articulate::runtime::model::SNAP_TOLERANCE;
 use articulate::runtime::nalgebra::{SVector, Vector3, Vector4};
 use articulate::runtime::sim::step_kinematic;
 use articulate::runtime::spatial::Transform;
@@ -127,10 +126,11 @@ fn show(name: &str, model: &Model) -> Result<(), articulate::runtime::Error> {
     Ok(())
 }
 
-/// The generated code (`robot!`) beside the engine on the same model: the
-/// largest difference of M and RNEA over a few states, and the time of each.
+/// The generated code (`robot!`, angles snapped) beside the engine on the
+/// file's model (every angle as written): the largest difference of M and
+/// RNEA over a few states, and the time of each.
 fn generated<const N: usize, R: Robot<N, Scalar = f64>>(name: &str, robot: R, model: &Model) {
-    let model = model.snapped(SNAP_TOLERANCE); // what `robot!` compiles
+    let model = model.clone();
     let mut data: Data<f64> = model.data();
     let q: [f64; N] = core::array::from_fn(|i| 0.4 * (i as f64 + 1.0).sin());
     let qd = [0.5; N];

@@ -222,8 +222,10 @@ fn errors_exit_with_code_2_and_say_why() {
     assert!(err.contains("no_such_robot.urdf"), "{err}");
     let err = fails(&["inspect", &panda, "--lock", "panda_finger_joint9=0"]);
     assert!(err.contains("panda.urdf") && err.contains("panda_finger_joint9"), "{err}");
-    let err = fails(&["inspect", &puma, "--tip", "link6"]);
+    let err = fails(&["inspect", &puma, "--root", "link1"]);
     assert!(err.contains("puma560.toml") && err.contains("URDF files only"), "{err}");
+    let err = fails(&["inspect", &puma, "--tip", "link9"]);
+    assert!(err.contains("puma560.toml") && err.contains("unknown frame `link9`"), "{err}");
     let err = fails(&["inspect"]);
     assert!(err.contains("needs a FILE"), "{err}");
     let err = fails(&["simulate", &puma]);

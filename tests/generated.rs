@@ -1,15 +1,18 @@
 //! The code `robot!` generated for the bundled robots equals the generic engine
-//! (on the same snapped model) to 1e-12 relative, on many random states, and
-//! matches the Pinocchio oracle to 1e-9.
+//! on many random states: to 1e-12 relative on the model as compiled (angles
+//! snapped), and on the file's model to 1e-12 plus `SNAP_GAIN` times the
+//! largest angle snapping changed; and it matches the Pinocchio oracle to 1e-9.
 
 use articulate::robots::{self, models};
-use articulate::runtime::model::SNAP_TOLERANCE;
 use articulate::runtime::spatial::Transform;
 use articulate::runtime::{GenericRobot, Model, Robot};
 use nalgebra::DMatrix;
 use serde_json::Value;
 
 const TOL: f64 = 1e-12;
+
+/// Relative change of an output per radian snapped (see codegen/tests/interpreter.rs).
+const SNAP_GAIN: f64 = 100.0;
 
 /// Entries of every output of `r` at the state, in one flat list per output.
 fn outputs<const N: usize, R: Robot<N, Scalar = f64>>(
@@ -48,10 +51,12 @@ fn state<const N: usize>(seed: u64, k: u64) -> [f64; N] {
     })
 }
 
-fn same_as_engine<const N: usize, R: Robot<N, Scalar = f64>>(name: &str, generated: &R, model: Model) {
+/// Every output of `generated` within `tol` (relative to max(1, its largest
+/// entry)) of the engine on `model`, on 200 states.
+fn same_as<const N: usize, R: Robot<N, Scalar = f64>>(name: &str, generated: &R, model: &Model, tol: f64) {
     assert_eq!(generated.joint_names(), core::array::from_fn::<&str, N, _>(|i| model.joints[i].name.as_str()));
     let frames = model.frames.len();
-    let engine = GenericRobot::<N>::new(model.snapped(SNAP_TOLERANCE)).unwrap();
+    let engine = GenericRobot::<N>::new(model.clone()).unwrap();
     for k in 0..200 {
         let (q, qd, u) = (state::<N>(k, 1), state::<N>(k, 2), state::<N>(k, 3));
         for ((what, got), (_, expected)) in
@@ -59,21 +64,33 @@ fn same_as_engine<const N: usize, R: Robot<N, Scalar = f64>>(name: &str, generat
         {
             let scale = expected.iter().fold(1.0f64, |m, x| m.max(x.abs()));
             for (g, e) in got.iter().zip(&expected) {
-                assert!((g - e).abs() <= TOL * scale, "{name} {what} at state {k}: {g} vs {e}");
+                assert!((g - e).abs() <= tol * scale, "{name} {what} at state {k}: {g} vs {e} (tolerance {tol:e})");
             }
         }
     }
 }
 
+/// The same on the model as compiled and on the file's model.
+fn same_as_engine<const N: usize, R: Robot<N, Scalar = f64>>(
+    name: &str,
+    generated: &R,
+    written: Model,
+    compiled: Model,
+) {
+    same_as(name, generated, &compiled, TOL);
+    same_as(name, generated, &written, TOL + SNAP_GAIN * compiled.snapping.largest);
+}
+
 #[test]
 fn generated_equals_engine() {
-    same_as_engine("planar2r", &robots::Planar2R, models::planar2r());
-    same_as_engine("planar3r", &robots::Planar3R, models::planar3r());
-    same_as_engine("puma560", &robots::Puma560, models::puma560());
-    same_as_engine("panda_mdh", &robots::PandaMdh, models::panda_mdh());
-    same_as_engine("ur5", &robots::Ur5, models::ur5());
-    same_as_engine("iiwa", &robots::Iiwa, models::iiwa());
-    same_as_engine("panda", &robots::Panda, models::panda());
+    use models::compiled;
+    same_as_engine("planar2r", &robots::Planar2R, models::planar2r(), compiled::planar2r());
+    same_as_engine("planar3r", &robots::Planar3R, models::planar3r(), compiled::planar3r());
+    same_as_engine("puma560", &robots::Puma560, models::puma560(), compiled::puma560());
+    same_as_engine("panda_mdh", &robots::PandaMdh, models::panda_mdh(), compiled::panda_mdh());
+    same_as_engine("ur5", &robots::Ur5, models::ur5(), compiled::ur5());
+    same_as_engine("iiwa", &robots::Iiwa, models::iiwa(), compiled::iiwa());
+    same_as_engine("panda", &robots::Panda, models::panda(), compiled::panda());
 }
 
 fn oracle(robot: &str) -> Value {
@@ -94,7 +111,14 @@ fn row_major(m: &[f64], rows: usize) -> Vec<f64> {
     DMatrix::from_column_slice(rows, cols, m).transpose().as_slice().to_vec()
 }
 
-fn check<const N: usize, R: Robot<N, Scalar = f64>>(robot: &str, r: &R) {
+/// Forward dynamics' change per radian snapped, relative: the condition
+/// number of `M` amplifies the UR5's and the iiwa's 4.9e-12 rad (their
+/// `1.57079632679` read as π/2) to 1.4e-9 (iiwa, largest of the samples).
+const FD_SNAP_GAIN: f64 = 1e3;
+
+/// The generated code against the oracle at 1e-9; forward dynamics at 1e-9 +
+/// `FD_SNAP_GAIN · δ` for `δ` the largest angle snapping changed.
+fn check<const N: usize, R: Robot<N, Scalar = f64>>(robot: &str, r: &R, delta: f64) {
     let o = oracle(robot);
     let close = |what: &str, k: usize, got: &[f64], expected: &[f64], tol: f64| {
         for (g, e) in got.iter().zip(expected) {
@@ -111,24 +135,24 @@ fn check<const N: usize, R: Robot<N, Scalar = f64>>(robot: &str, r: &R) {
         close("rnea", k, r.rnea(&q, &qd, &qdd).as_slice(), &flat(&s["rnea_tau"]), 1e-9);
         close("gravity", k, r.gravity(&q).as_slice(), &flat(&s["gravity_tau"]), 1e-9);
         close("coriolis", k, &row_major(r.coriolis(&q, &qd).as_slice(), N), &flat(&s["coriolis_matrix"]), 1e-9);
-        // snapping's ~5e-12 is amplified by cond(M) in forward dynamics (see tests/oracle.rs)
         close(
             "forward dynamics",
             k,
             r.forward_dynamics(&q, &qd, &arr("aba_tau")).as_slice(),
             &flat(&s["aba_qdd"]),
-            1e-8,
+            1e-9 + FD_SNAP_GAIN * delta,
         );
     }
 }
 
 #[test]
 fn generated_matches_oracle() {
-    check("planar2r", &robots::Planar2R);
-    check("planar3r", &robots::Planar3R);
-    check("puma560", &robots::Puma560);
-    check("panda_mdh", &robots::PandaMdh);
-    check("ur5", &robots::Ur5);
-    check("iiwa", &robots::Iiwa);
-    check("panda", &robots::Panda);
+    use models::compiled;
+    check("planar2r", &robots::Planar2R, compiled::planar2r().snapping.largest);
+    check("planar3r", &robots::Planar3R, compiled::planar3r().snapping.largest);
+    check("puma560", &robots::Puma560, compiled::puma560().snapping.largest);
+    check("panda_mdh", &robots::PandaMdh, compiled::panda_mdh().snapping.largest);
+    check("ur5", &robots::Ur5, compiled::ur5().snapping.largest);
+    check("iiwa", &robots::Iiwa, compiled::iiwa().snapping.largest);
+    check("panda", &robots::Panda, compiled::panda().snapping.largest);
 }

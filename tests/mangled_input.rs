@@ -80,7 +80,8 @@ fn survive_all(text: &str, count: usize, load: impl Fn(&str) -> Option<Model>) -
             Some(model) => {
                 exercise(&model);
                 if loaded < COMPILED {
-                    articulate_codegen::expand(&model, &Spec::new("Mangled"));
+                    // an error (a singular mass matrix, too many joints) is fine; a panic is not
+                    let _ = articulate_codegen::expand(&model, &Spec::new("Mangled"));
                 }
                 true
             }

@@ -1,21 +1,23 @@
 //! The generic engine against Pinocchio 4.1 (`tests/oracle/`, see its README):
 //! every robot, every sample, every quantity, at 1e-9 (absolute on poses and
-//! Jacobians, relative to max(1, |value|) on dynamics), as loaded and with
-//! angles snapped (what the code generator compiles).
+//! Jacobians, relative to max(1, |value|) on dynamics), as written and read
+//! with angles snapped (what the code generator compiles).
 
 use articulate::runtime::algorithms::*;
-use articulate::runtime::model::urdf::UrdfOptions;
 use articulate::runtime::model::SNAP_TOLERANCE;
+use articulate::runtime::model::{dh, urdf::UrdfOptions};
 use articulate::runtime::Model;
 use nalgebra::{DMatrix, Matrix4};
 use serde_json::Value;
 
 const TOL: f64 = 1e-9;
 
-/// For snapped models: snapping moves angles like `1.57079632679` by ~5e-12,
-/// and forward dynamics amplifies that by the condition number of `M` (the
-/// iiwa's light wrist: ~1e-9 in q̈). Everything else stays within `TOL`.
-const TOL_SNAPPED: f64 = 1e-8;
+/// For models read with angles snapped (what `robot!` compiles): `TOL` plus
+/// this gain times the largest angle snapping changed (`Snapping::largest`:
+/// 4.9e-12 rad for the URDFs' `1.57079632679`, 6e-17 for an exact-π/2 DH
+/// twist): poses move by the angle times the robot's size, and forward
+/// dynamics amplifies that by the condition number of `M` (~100 here).
+const SNAP_GAIN: f64 = 1e4;
 
 fn descriptions(file: &str) -> String {
     format!("{}/robots/descriptions/{file}", env!("CARGO_MANIFEST_DIR"))
@@ -124,13 +126,16 @@ fn check(robot: &str, model: &Model, tol: f64) {
 fn urdf(robot: &str, file: &str, options: UrdfOptions) {
     let model = Model::from_urdf_file(descriptions(file), &options).unwrap();
     check(robot, &model, TOL);
-    check(robot, &model.snapped(SNAP_TOLERANCE), TOL_SNAPPED);
+    let snapped = Model::from_urdf_file(descriptions(file), &options.snap(SNAP_TOLERANCE)).unwrap();
+    check(robot, &snapped, TOL + SNAP_GAIN * snapped.snapping.largest);
 }
 
 fn dh(robot: &str) {
-    let model = Model::from_dh_file(descriptions(&format!("{robot}.toml"))).unwrap();
+    let path = descriptions(&format!("{robot}.toml"));
+    let model = Model::from_dh_file(&path).unwrap();
     check(robot, &model, TOL);
-    check(robot, &model.snapped(SNAP_TOLERANCE), TOL_SNAPPED);
+    let snapped = dh::read_file(path.as_ref()).unwrap().snap(SNAP_TOLERANCE).build().unwrap();
+    check(robot, &snapped, TOL + SNAP_GAIN * snapped.snapping.largest);
 }
 
 #[test]

@@ -133,7 +133,7 @@ fn urdf_cycle_names_a_link_on_the_cycle() {
         .concat(),
     );
     let e = urdf_error(&text, &UrdfOptions::default());
-    assert_eq!(e, "the links form a cycle through link `a`");
+    assert_eq!(e, "the links form a cycle through link `b`");
 }
 
 #[test]
@@ -310,7 +310,11 @@ fn urdf_triangle_inequality_is_a_warning() {
     assert_eq!(m.dof(), 1);
     assert_eq!(
         warnings(&m),
-        ["link `l1`: principal moments (0, 0, 0.35) break the triangle inequality (no real body has them)"]
+        [
+            "link `l1`: principal moments (0, 0, 0.35) break the triangle inequality (no real body has them)",
+            "the mass matrix is singular at every state: nothing that joint `j1` moves has inertia about its axis \
+             (give its links mass and inertia), so there is no forward dynamics"
+        ]
     );
 }
 
@@ -595,8 +599,9 @@ fn errors_in_a_file_are_prefixed_by_its_path() {
     std::fs::write(&toml, table(&[("qlim", "[1.0, -1.0]")])).unwrap();
     let e = Model::from_file(&toml, &UrdfOptions::default()).unwrap_err();
     assert_eq!(e.to_string(), format!("{}: DH row 2 (joint `j2`): qlim [1, -1] has lower > upper", toml.display()));
-    let e = Model::from_file(&toml, &UrdfOptions::tip("link2")).unwrap_err();
-    assert_eq!(e.to_string(), format!("{}: root, tip and lock apply to URDF files only", toml.display()));
+    let root = UrdfOptions { root: Some("link0".into()), ..Default::default() };
+    let e = Model::from_file(&toml, &root).unwrap_err();
+    assert_eq!(e.to_string(), format!("{}: root and lock apply to URDF files only", toml.display()));
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -312,8 +312,12 @@ impl num_traits::One for Expr {
 }
 
 impl Real for Expr {
+    const EPSILON: f64 = f64::EPSILON;
     fn from_f64(x: f64) -> Expr {
         Expr::constant(x)
+    }
+    fn value(self) -> Option<f64> {
+        value(self)
     }
     fn sin_cos(self) -> (Expr, Expr) {
         (Expr::unary(self, f64::sin, Node::Sin), Expr::unary(self, f64::cos, Node::Cos))

@@ -6,7 +6,7 @@ use crate::expr::{record, Expr, Graph, Node, Unnegated};
 use articulate_runtime::algorithms as alg;
 use articulate_runtime::model::Model;
 use articulate_runtime::spatial::Transform;
-use articulate_runtime::Data;
+use articulate_runtime::{Data, Error};
 
 /// What a function computes; also its name in generated code.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -146,29 +146,30 @@ fn pose_entries(x: &Transform<Expr>, out: &mut Vec<Expr>) {
     out.extend(x.trans.iter().copied());
 }
 
-/// Traces `kind` on `model`.
-pub fn trace(model: &Model, kind: Kind) -> Function {
+/// Traces `kind` on `model`; an `Err` where the engine finds the model
+/// singular (a pivot of `M` that is the constant 0).
+pub fn trace(model: &Model, kind: Kind) -> Result<Function, Error> {
     let n = model.dof();
-    let (graph, (outputs, shape)) = record(|| {
+    let (graph, result) = record(|| {
         let args: Vec<Vec<Expr>> =
             (0..kind.args().len()).map(|a| (0..n).map(|i| Expr::input(a, i)).collect()).collect();
         let mut data = Data::<Expr>::new(model);
         evaluate(model, kind, &mut data, &args)
     });
+    let (outputs, shape) = result?;
     let mut f = Function { kind, dof: n, graph, outputs, shape };
     f.graph = live(&f.graph, &mut f.outputs);
-    f
+    Ok(f)
 }
 
-/// The outputs of `kind`; sizes are right by construction, so the engine's
-/// checks cannot fail.
-fn evaluate(model: &Model, kind: Kind, data: &mut Data<Expr>, args: &[Vec<Expr>]) -> (Vec<Expr>, Shape) {
+/// The outputs of `kind` (arguments are sized from the model, so only a
+/// singular mass matrix can make the engine fail).
+fn evaluate(model: &Model, kind: Kind, data: &mut Data<Expr>, args: &[Vec<Expr>]) -> Result<(Vec<Expr>, Shape), Error> {
     let n = model.dof();
-    let sized = |r: Result<(), articulate_runtime::Error>| r.expect("arguments sized from the model");
     let mut out = vec![];
     let shape = match kind {
         Kind::Fk | Kind::FramePoses => {
-            sized(alg::forward_kinematics(model, data, &args[0]).map(|_| ()));
+            alg::forward_kinematics(model, data, &args[0])?;
             if kind == Kind::Fk {
                 pose_entries(&data.frame_poses[model.tip], &mut out);
                 Shape::Pose
@@ -178,17 +179,17 @@ fn evaluate(model: &Model, kind: Kind, data: &mut Data<Expr>, args: &[Vec<Expr>]
             }
         }
         Kind::Jacobian => {
-            sized(alg::frame_jacobian(model, data, &args[0], model.tip).map(|_| ()));
+            alg::frame_jacobian(model, data, &args[0], model.tip)?;
             out.extend(data.jacobian.iter().copied());
             Shape::Matrix(6, n)
         }
         Kind::JacobianDotTimesQd => {
-            let a = alg::frame_jacobian_dot_times_qd(model, data, &args[0], &args[1], model.tip);
-            out.extend(a.expect("arguments sized from the model").iter().copied());
+            let a = alg::frame_jacobian_dot_times_qd(model, data, &args[0], &args[1], model.tip)?;
+            out.extend(a.iter().copied());
             Shape::Vector(6)
         }
         Kind::MassMatrix => {
-            sized(alg::crba(model, data, &args[0]).map(|_| ()));
+            alg::crba(model, data, &args[0])?;
             out.extend(data.mass_matrix.iter().copied());
             Shape::Matrix(n, n)
         }
@@ -198,24 +199,24 @@ fn evaluate(model: &Model, kind: Kind, data: &mut Data<Expr>, args: &[Vec<Expr>]
                 Kind::Gravity => alg::gravity(model, data, &args[0]),
                 _ => forward_dynamics(model, data, args),
             };
-            out.extend(r.expect("arguments sized from the model").iter().copied());
+            out.extend(r?.iter().copied());
             Shape::Vector(n)
         }
         Kind::Coriolis => {
-            sized(alg::coriolis_matrix(model, data, &args[0], &args[1]).map(|_| ()));
+            alg::coriolis_matrix(model, data, &args[0], &args[1])?;
             out.extend(data.coriolis.iter().copied());
             Shape::Matrix(n, n)
         }
         Kind::KineticEnergy => {
-            out.push(alg::kinetic_energy(model, data, &args[0], &args[1]).expect("arguments sized from the model"));
+            out.push(alg::kinetic_energy(model, data, &args[0], &args[1])?);
             Shape::Scalar
         }
         Kind::PotentialEnergy => {
-            out.push(alg::potential_energy(model, data, &args[0]).expect("arguments sized from the model"));
+            out.push(alg::potential_energy(model, data, &args[0])?);
             Shape::Scalar
         }
     };
-    (out, shape)
+    Ok((out, shape))
 }
 
 /// `q̈ = M⁻¹ (τ − h)` by an unrolled `L D Lᵀ` of the generated `M` (CRBA) and

@@ -2,7 +2,8 @@
 //!
 //! Its stages, each testable on its own:
 //! 1. the model (loaded and validated by the runtime, the same types the
-//!    generic engine reads), snapped ([`Model::snapped`]);
+//!    generic engine reads; `robot!` loads it with its angles snapped, see
+//!    [`articulate_runtime::model::Snapping`]);
 //! 2. symbolic evaluation ([`function::trace`]): the engine's algorithms run
 //!    over the symbolic scalar [`expr::Expr`], recording a hash-consed,
 //!    constant-folded expression graph;
@@ -36,8 +37,6 @@ pub struct Spec {
     /// The functions to emit (all by default); the `Robot` trait is
     /// implemented when all are.
     pub functions: Vec<Kind>,
-    /// The snapping tolerance ([`articulate_runtime::model::SNAP_TOLERANCE`] by default).
-    pub snap: f64,
     /// The path of the runtime crate in the generated code.
     pub krate: TokenStream,
     /// Description files: the expansion includes them so that editing one recompiles.
@@ -51,22 +50,73 @@ impl Spec {
             name: name.into(),
             scalar: Scalar::F64,
             functions: Kind::ALL.to_vec(),
-            snap: articulate_runtime::model::SNAP_TOLERANCE,
             krate: quote!(::articulate::runtime),
             tracked: vec![],
         }
     }
 }
 
-/// The traced functions of `spec` on the snapped `model`.
-pub fn functions(model: &Model, spec: &Spec) -> Vec<Function> {
-    let model = model.snapped(spec.snap);
-    spec.functions.iter().map(|&k| trace(&model, k)).collect()
+/// The most degrees of freedom `robot!` unrolls: the mass matrix has n²
+/// entries and the Coriolis matrix n³ terms, so beyond this the generated code
+/// is too large to compile (the generic engine takes any model).
+pub const MAX_DOF: usize = 64;
+
+/// Why a model cannot be compiled.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Error {
+    /// More degrees of freedom than [`MAX_DOF`].
+    TooManyJoints {
+        /// The model's degrees of freedom.
+        dof: usize,
+    },
+    /// Forward dynamics asked for, but the mass matrix is singular everywhere.
+    SingularMassMatrix {
+        /// The joint whose pivot vanishes.
+        joint: String,
+    },
+    /// The engine failed while being traced.
+    Engine(articulate_runtime::Error),
+}
+
+impl std::fmt::Display for Error {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Error::TooManyJoints { dof } => write!(
+                f,
+                "the robot has {dof} degrees of freedom: robot! unrolls at most {MAX_DOF} \
+                 (use the generic engine, `GenericRobot` or `articulate::runtime::algorithms`, for larger models)"
+            ),
+            Error::SingularMassMatrix { joint } => write!(
+                f,
+                "`forward_dynamics` needs M(q)⁻¹, but the mass matrix is singular at every state: nothing that joint \
+                 `{joint}` moves has inertia about its axis; give its links mass and inertia, or leave \
+                 `forward_dynamics` out of `functions`"
+            ),
+            Error::Engine(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl std::error::Error for Error {}
+
+/// The traced functions of `spec` on `model`.
+pub fn functions(model: &Model, spec: &Spec) -> Result<Vec<Function>, Error> {
+    if model.dof() > MAX_DOF {
+        return Err(Error::TooManyJoints { dof: model.dof() });
+    }
+    if spec.functions.contains(&Kind::ForwardDynamics) {
+        for w in &model.warnings {
+            if let articulate_runtime::model::Warning::SingularMassMatrix { joint } = w {
+                return Err(Error::SingularMassMatrix { joint: joint.clone() });
+            }
+        }
+    }
+    spec.functions.iter().map(|&k| trace(model, k).map_err(Error::Engine)).collect()
 }
 
 /// The whole expansion: the type, its constants, its functions, the trait impl.
-pub fn expand(model: &Model, spec: &Spec) -> TokenStream {
-    expand_functions(model, spec, &functions(model, spec))
+pub fn expand(model: &Model, spec: &Spec) -> Result<TokenStream, Error> {
+    Ok(expand_functions(model, spec, &functions(model, spec)?))
 }
 
 /// The expansion of functions already traced from `model` by [`functions`].

@@ -1,34 +1,56 @@
-//! The compiler's graphs, interpreted, equal the generic engine (on the same
-//! snapped model) to 1e-12 relative: the bundled robots and random DH robots.
+//! The compiler's graphs, interpreted, against the generic engine: the
+//! bundled robots (operation counts asserted exactly) and random DH robots
+//! with tiny constants, ill-conditioned mass matrices and angles near
+//! multiples of π/2.
+//!
+//! What is held, norm-wise per output (`‖graph − engine‖ ≤ tol · ‖engine‖`,
+//! or `tol` times the size of the terms the output sums where it cancels to
+//! less, see `natural_scale`):
+//! - against the engine on the model as compiled (angles snapped): 1e-12;
+//! - against the engine on the model as written: 1e-12 + `SNAP_GAIN · δ`,
+//!   `δ` the largest angle snapping changed ([`Snapping::largest`]): a 6e-17
+//!   rad change of an exact-π/2 twist is invisible, the UR5's 4.9e-12 rad is not;
+//! - forward dynamics, against the engine's `L D Lᵀ` solve: both tolerances
+//!   times the condition number `κ(M)`, which amplifies any rounding of `M`.
 
 use articulate_codegen::{functions, Function, Kind, Spec};
 use articulate_runtime::algorithms as alg;
 use articulate_runtime::model::dh::{DhJoint, DhTable};
 use articulate_runtime::model::urdf::{load_str, UrdfOptions};
-use articulate_runtime::model::{dh, Model, SNAP_TOLERANCE};
-use nalgebra::Matrix3;
+use articulate_runtime::model::{dh, Model, Snapping, SNAP_TOLERANCE};
+use nalgebra::{DVector, Matrix3};
 use proptest::prelude::*;
 
 const TOL: f64 = 1e-12;
+
+/// How much a snapped angle of δ rad can change an output, relative: poses
+/// move by δ times the distances in the model, dynamics by as much again.
+/// (Measured on the UR5 and the iiwa, δ = 4.9e-12: at most 0.024 of the
+/// allowance.)
+const SNAP_GAIN: f64 = 100.0;
 
 fn description(file: &str) -> String {
     std::fs::read_to_string(format!("{}/../robots/descriptions/{file}", env!("CARGO_MANIFEST_DIR"))).unwrap()
 }
 
-fn bundled() -> Vec<(&'static str, Model)> {
+/// The bundled robots read with angles snapped at `snap`.
+fn bundled(snap: f64) -> Vec<(&'static str, Model)> {
+    let urdf = |file: &str, options: UrdfOptions| load_str(&description(file), &options.snap(snap)).unwrap();
+    let dh = |file: &str| dh::parse_toml(&description(file)).unwrap().snap(snap).build().unwrap();
     let panda = UrdfOptions::tip("panda_hand_tcp").lock("panda_finger_joint1", 0.0).lock("panda_finger_joint2", 0.0);
     vec![
-        ("panda", load_str(&description("panda.urdf"), &panda).unwrap()),
-        ("ur5", load_str(&description("ur5.urdf"), &UrdfOptions::tip("tool0")).unwrap()),
-        ("iiwa", load_str(&description("iiwa.urdf"), &UrdfOptions::tip("lbr_iiwa_link_7")).unwrap()),
-        ("puma560", dh::load_str(&description("puma560.toml")).unwrap()),
-        ("planar2r", dh::load_str(&description("planar2r.toml")).unwrap()),
-        ("planar3r", dh::load_str(&description("planar3r.toml")).unwrap()),
-        ("panda_mdh", dh::load_str(&description("panda_mdh.toml")).unwrap()),
+        ("panda", urdf("panda.urdf", panda)),
+        ("ur5", urdf("ur5.urdf", UrdfOptions::tip("tool0"))),
+        ("iiwa", urdf("iiwa.urdf", UrdfOptions::tip("lbr_iiwa_link_7"))),
+        ("puma560", dh("puma560.toml")),
+        ("planar2r", dh("planar2r.toml")),
+        ("planar3r", dh("planar3r.toml")),
+        ("panda_mdh", dh("panda_mdh.toml")),
     ]
 }
 
-/// The engine's value of `kind` (snapped model), laid out like the graph's outputs.
+/// The engine's value of `kind`, laid out like the graph's outputs;
+/// forward dynamics by `M⁻¹ (τ − h)`, the algorithm the graph unrolls.
 fn engine(model: &Model, kind: Kind, args: &[Vec<f64>]) -> Vec<f64> {
     let mut d = model.data();
     let pose = |x: &articulate_runtime::spatial::Transform<f64>| {
@@ -47,68 +69,166 @@ fn engine(model: &Model, kind: Kind, args: &[Vec<f64>]) -> Vec<f64> {
         Kind::Rnea => alg::rnea(model, &mut d, &args[0], &args[1], &args[2]).unwrap().as_slice().to_vec(),
         Kind::Gravity => alg::gravity(model, &mut d, &args[0]).unwrap().as_slice().to_vec(),
         Kind::Coriolis => alg::coriolis_matrix(model, &mut d, &args[0], &args[1]).unwrap().as_slice().to_vec(),
-        Kind::ForwardDynamics => alg::aba(model, &mut d, &args[0], &args[1], &args[2]).unwrap().as_slice().to_vec(),
+        Kind::ForwardDynamics => {
+            let h = alg::nonlinear_effects(model, &mut d, &args[0], &args[1]).unwrap().clone();
+            let b: Vec<f64> = args[2].iter().zip(h.iter()).map(|(t, h)| t - h).collect();
+            alg::solve_mass_matrix(model, &mut d, &args[0], &b).unwrap().as_slice().to_vec()
+        }
         Kind::KineticEnergy => vec![alg::kinetic_energy(model, &mut d, &args[0], &args[1]).unwrap()],
         Kind::PotentialEnergy => vec![alg::potential_energy(model, &mut d, &args[0]).unwrap()],
     }
 }
 
-fn compare(name: &str, model: &Model, fs: &[Function], state: &[Vec<f64>]) {
-    let snapped = model.snapped(SNAP_TOLERANCE);
+/// The 2-norm condition number of `M(q)`.
+fn condition(model: &Model, q: &[f64]) -> f64 {
+    let m = alg::crba(model, &mut model.data(), q).unwrap().clone();
+    let e = m.symmetric_eigenvalues();
+    e.max() / e.min()
+}
+
+/// The magnitude an output of `kind` is measured against besides its own
+/// norm (so that an output that cancels to nearly 0, a Coriolis matrix of
+/// one joint or the potential energy of an arm level with its base, is not
+/// held to its own rounding): the sizes of the terms it sums.
+fn natural_scale(model: &Model, kind: Kind, state: &[Vec<f64>]) -> f64 {
+    let mut d = model.data();
+    let poses = alg::forward_kinematics(model, &mut d, &state[0]).unwrap();
+    let reach = poses.iter().fold(1.0f64, |r, x| r.max(x.trans.norm()));
+    let m = alg::crba(model, &mut d, &state[0]).unwrap().norm();
+    let (qd, qdd) = (DVector::from_column_slice(&state[1]).norm(), DVector::from_column_slice(&state[2]).norm());
+    let weight = model.total_mass() * model.gravity.norm() * reach;
+    match kind {
+        Kind::Fk | Kind::FramePoses | Kind::Jacobian => reach,
+        Kind::JacobianDotTimesQd => reach * qd * qd,
+        Kind::MassMatrix => m,
+        Kind::Coriolis => m * qd,
+        Kind::Rnea => m * (qdd + qd * qd) + weight,
+        Kind::Gravity | Kind::PotentialEnergy => weight,
+        Kind::KineticEnergy => m * qd * qd,
+        Kind::ForwardDynamics => 0.0,
+    }
+}
+
+/// The largest `‖graph − engine‖ / max(‖engine‖, natural scale)` over the
+/// functions, each divided by its allowance (`tol`, times `κ(M)` for forward
+/// dynamics); panics past 1.
+fn compare(name: &str, fs: &[Function], model: &Model, state: &[Vec<f64>], tol: f64) -> f64 {
+    let kappa = condition(model, &state[0]);
+    let mut worst: f64 = 0.0;
     for f in fs {
         let args: Vec<&[f64]> = state[..f.kind.args().len()].iter().map(|a| a.as_slice()).collect();
-        let got = f.eval(&args);
-        let expected = engine(&snapped, f.kind, &state[..f.kind.args().len()]);
-        assert_eq!(got.len(), expected.len());
-        let scale = expected.iter().fold(1.0f64, |m, x| m.max(x.abs()));
-        for (k, (g, e)) in got.iter().zip(&expected).enumerate() {
-            assert!((g - e).abs() <= TOL * scale, "{name} {:?}[{k}]: {g} vs {e}", f.kind);
-        }
+        let got = DVector::from_vec(f.eval(&args));
+        let expected = DVector::from_vec(engine(model, f.kind, &state[..f.kind.args().len()]));
+        let allowed = if f.kind == Kind::ForwardDynamics { tol * kappa } else { tol };
+        let scale = expected.norm().max(natural_scale(model, f.kind, state)).max(f64::MIN_POSITIVE);
+        let error = (&got - &expected).norm() / scale;
+        assert!(
+            error <= allowed,
+            "{name} {:?}: off by {error:e} relative, allowed {allowed:e} (κ(M) = {kappa:e})",
+            f.kind
+        );
+        worst = worst.max(error / allowed);
     }
+    worst
 }
 
 fn state(n: usize, seed: f64) -> Vec<Vec<f64>> {
     (0..3).map(|a| (0..n).map(|i| (seed + 1.7 * i as f64 + 2.3 * a as f64).sin() * 1.5).collect()).collect()
 }
 
+/// What `robot!` compiles (`Spec::new`: every function).
+fn traced(model: &Model) -> Vec<Function> {
+    functions(model, &Spec::new("R")).unwrap()
+}
+
 #[test]
-fn bundled_robots() {
-    for (name, model) in bundled() {
-        let fs = functions(&model, &Spec::new("R"));
+fn bundled_robots_equal_the_engine_as_compiled_and_as_written() {
+    for ((name, compiled), (_, written)) in bundled(SNAP_TOLERANCE).into_iter().zip(bundled(0.0)) {
+        let fs = traced(&compiled);
+        let delta = compiled.snapping.largest;
         for seed in 0..5 {
-            compare(name, &model, &fs, &state(model.dof(), seed as f64));
+            let s = state(compiled.dof(), seed as f64);
+            compare(name, &fs, &compiled, &s, TOL);
+            compare(name, &fs, &written, &s, TOL + SNAP_GAIN * delta);
         }
     }
 }
+
+/// `articulate expand`'s table for the bundled robots: mul, add, neg, div,
+/// sin/cos of each function in `Kind::ALL` order. Losing a simplification
+/// fails here; a change that saves operations updates it (and the README).
+#[rustfmt::skip]
+const COUNTS: [(&str, [[usize; 5]; 11]); 7] = [
+    ("panda", [
+        [92, 50, 2, 0, 7], [98, 64, 16, 0, 7], [102, 69, 12, 0, 6], [236, 139, 3, 0, 7],
+        [196, 220, 6, 0, 6], [529, 430, 1, 0, 6], [120, 82, 1, 0, 6], [1907, 1823, 11, 0, 7],
+        [897, 737, 0, 7, 6], [211, 156, 0, 0, 6], [51, 36, 0, 0, 6],
+    ]),
+    ("ur5", [
+        [68, 39, 3, 0, 6], [69, 49, 17, 0, 6], [75, 58, 12, 0, 5], [183, 110, 6, 0, 6],
+        [88, 108, 0, 0, 5], [321, 231, 0, 0, 5], [72, 42, 1, 0, 5], [1350, 1289, 7, 0, 6],
+        [514, 391, 0, 6, 5], [114, 64, 0, 0, 5], [16, 13, 0, 0, 3],
+    ]),
+    ("iiwa", [
+        [77, 42, 2, 0, 7], [77, 48, 13, 0, 7], [87, 61, 11, 0, 6], [201, 119, 3, 0, 7],
+        [147, 160, 3, 0, 5], [451, 355, 2, 0, 6], [108, 71, 1, 0, 6], [1839, 1754, 11, 0, 7],
+        [770, 601, 0, 7, 6], [173, 119, 0, 0, 6], [40, 28, 0, 0, 5],
+    ]),
+    ("puma560", [
+        [61, 30, 6, 0, 6], [61, 32, 14, 0, 6], [57, 34, 9, 0, 5], [164, 95, 0, 0, 6],
+        [85, 97, 6, 0, 4], [327, 245, 0, 0, 5], [76, 45, 2, 0, 5], [1271, 1195, 8, 0, 6],
+        [520, 394, 0, 6, 5], [121, 75, 0, 0, 5], [23, 13, 0, 0, 4],
+    ]),
+    ("planar2r", [
+        [6, 4, 1, 0, 2], [6, 4, 2, 0, 2], [6, 6, 1, 0, 2], [15, 8, 0, 0, 2],
+        [1, 5, 0, 0, 1], [26, 18, 0, 0, 2], [13, 5, 0, 0, 2], [33, 25, 0, 0, 2],
+        [31, 23, 0, 2, 2], [13, 6, 0, 0, 1], [6, 3, 0, 0, 2],
+    ]),
+    ("planar3r", [
+        [12, 8, 1, 0, 3], [12, 8, 3, 0, 3], [12, 12, 1, 0, 3], [30, 18, 0, 0, 3],
+        [6, 15, 0, 0, 2], [55, 41, 0, 0, 3], [25, 13, 1, 0, 3], [75, 66, 0, 0, 3],
+        [75, 60, 0, 3, 3], [26, 15, 0, 0, 2], [14, 8, 0, 0, 3],
+    ]),
+    ("panda_mdh", [
+        [80, 44, 2, 0, 7], [80, 50, 15, 0, 7], [102, 69, 12, 0, 6], [208, 125, 3, 0, 7],
+        [196, 220, 4, 0, 6], [529, 430, 1, 0, 6], [120, 82, 1, 0, 6], [1907, 1823, 11, 0, 7],
+        [897, 737, 0, 7, 6], [211, 156, 0, 0, 6], [51, 36, 0, 0, 6],
+    ]),
+];
 
 #[test]
-fn operation_counts_are_small() {
-    for (name, model) in bundled() {
-        for f in functions(&model, &Spec::new("R")) {
-            let c = f.counts();
-            eprintln!(
-                "{name:10} {:24} {:6} mul {:6} add {:4} neg {:3} div {:2} sincos",
-                f.kind.name(),
-                c.mul,
-                c.add,
-                c.neg,
-                c.div,
-                c.sin_cos
-            );
-            assert!(c.sin_cos <= model.dof(), "{name} {:?}: one sin/cos per joint", f.kind);
-        }
+fn operation_counts_of_the_bundled_robots() {
+    for ((name, model), (expected_name, expected)) in bundled(SNAP_TOLERANCE).into_iter().zip(COUNTS) {
+        assert_eq!(name, expected_name);
+        let counts: Vec<[usize; 5]> = traced(&model)
+            .iter()
+            .map(|f| {
+                let c = f.counts();
+                [c.mul, c.add, c.neg, c.div, c.sin_cos]
+            })
+            .collect();
+        assert_eq!(counts, expected, "{name}: operation counts (mul, add, neg, div, sin/cos) per function");
     }
 }
 
-/// Random DH parameters: angles often exact multiples of π/2, lengths often 0.
+/// An angle: an exact multiple of π/2 as `f64` writes it, one a file writes
+/// to 11 digits (`1.57079632679`: snapped), or any angle.
 fn angle() -> impl Strategy<Value = f64> {
-    prop_oneof![(-2i32..=2).prop_map(|k| k as f64 * std::f64::consts::FRAC_PI_2), -3.2..3.2f64]
+    let quarter = |k: i32| k as f64 * std::f64::consts::FRAC_PI_2;
+    prop_oneof![
+        (-2i32..=2).prop_map(quarter),
+        ((-2i32..=2), -1.0..1.0f64).prop_map(move |(k, e)| quarter(k) + e * 5e-12),
+        -3.2..3.2f64
+    ]
 }
 
+/// A length: often 0, sometimes CAD noise (1e-13), else up to 0.8 m.
 fn length() -> impl Strategy<Value = f64> {
-    prop_oneof![Just(0.0), -0.8..0.8f64]
+    prop_oneof![Just(0.0), -1e-13..1e-13f64, -0.8..0.8f64]
 }
 
+/// A link: mass over five decades (ill-conditioned mass matrices), principal
+/// moments meeting the triangle inequality, products of inertia of CAD noise.
 fn row() -> impl Strategy<Value = DhJoint> {
     (
         any::<bool>(),
@@ -116,13 +236,16 @@ fn row() -> impl Strategy<Value = DhJoint> {
         angle(),
         length(),
         angle(),
-        0.1..4.0f64,
+        -4.0..1.0f64,
         [length(), length(), length()],
         [0.01..0.3f64, 0.01..0.3, 0.0..1.0],
+        [-1e-13..1e-13f64, -1e-13..1e-13, -1e-13..1e-13],
     )
-        .prop_map(|(prismatic, a, alpha, d, offset, mass, com, [i1, i2, t])| {
+        .prop_map(|(prismatic, a, alpha, d, offset, decade, com, [i1, i2, t], products)| {
+            let mass = 10f64.powf(decade);
             let i3 = (i1 - i2).abs() + t * (i1 + i2 - (i1 - i2).abs());
-            let inertia = Matrix3::from_diagonal(&[i1, i2, i3].into());
+            let [xy, xz, yz] = products;
+            let inertia = Matrix3::new(i1, xy, xz, xy, i2, yz, xz, yz, i3) * mass;
             let j = if prismatic {
                 DhJoint::prismatic(a, alpha, offset).d(d)
             } else {
@@ -142,17 +265,27 @@ proptest! {
         for r in rows {
             table = table.joint(r);
         }
-        let model = table.build().unwrap();
-        let fs = functions(&model, &Spec::new("R"));
-        compare("random", &model, &fs, &state(model.dof(), seed));
+        let compiled = table.clone().snap(SNAP_TOLERANCE).build().unwrap();
+        let written = table.build().unwrap();
+        let fs = traced(&compiled);
+        let s = state(compiled.dof(), seed);
+        compare("random", &fs, &compiled, &s, TOL);
+        compare("random", &fs, &written, &s, TOL + SNAP_GAIN * compiled.snapping.largest);
     }
 }
 
 #[test]
+fn an_unsnapped_reading_changes_nothing() {
+    let table = dh::parse_toml(&description("puma560.toml")).unwrap();
+    assert_eq!(table.clone().snap(0.0).build().unwrap().snapping, Snapping::default());
+    assert_eq!(table.clone().build(), table.snap(0.0).build());
+}
+
+#[test]
 fn the_expansion_is_deterministic() {
-    for (name, model) in bundled().into_iter().take(2) {
-        let a = articulate_codegen::expand(&model, &Spec::new("R")).to_string();
-        let b = articulate_codegen::expand(&model, &Spec::new("R")).to_string();
+    for (name, model) in bundled(SNAP_TOLERANCE).into_iter().take(2) {
+        let a = articulate_codegen::expand(&model, &Spec::new("R")).unwrap().to_string();
+        let b = articulate_codegen::expand(&model, &Spec::new("R")).unwrap().to_string();
         assert!(a == b, "{name}: two expansions differ");
     }
 }

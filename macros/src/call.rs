@@ -4,6 +4,7 @@
 use articulate_codegen::{Kind, Scalar};
 use articulate_runtime::model::dh::{Convention, DhJoint};
 use articulate_runtime::model::JointKind;
+use articulate_runtime::model::Snapping;
 use nalgebra::Matrix3;
 use proc_macro2::Span;
 use syn::parse::{Parse, ParseStream};
@@ -368,8 +369,8 @@ impl Parse for Call {
                 "functions" => set(&mut call.functions, functions(input)?, &key)?,
                 "snap" => {
                     let x = number(input)?;
-                    if x < 0.0 {
-                        return error(span, format!("`snap` is a tolerance: it must be ≥ 0, not {x:e}"));
+                    if let Err(e) = Snapping::new(x) {
+                        return error(span, e);
                     }
                     set(&mut call.snap, At { value: x, span }, &key)?
                 }

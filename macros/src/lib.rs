@@ -14,7 +14,8 @@
 //! compile-fail tests use it, trybuild building elsewhere). Options:
 //! `root`, `tip`, `lock` (URDF); `gravity`; `tool = { xyz: [..], rpy: [..], name: "flange" }`
 //! (inline DH); `scalar = f32 | f64`; `functions = [fk, jacobian, ...]`;
-//! `snap = 1e-9` (the angle-snapping tolerance); `runtime = path` (the
+//! `snap = 1e-9` (the angle-snapping tolerance, at most 1e-6: angles closer than it
+//! to a multiple of π/2 are read as exact; lengths and inertias never move); `runtime = path` (the
 //! runtime crate's path in the generated code, default `::articulate::runtime`).
 //!
 //! The stages live in `articulate-codegen`; this crate parses the call
@@ -48,5 +49,5 @@ fn internal_error(panic: &(dyn std::any::Any + Send)) -> String {
 fn expand(input: proc_macro2::TokenStream) -> syn::Result<proc_macro2::TokenStream> {
     let call: call::Call = syn::parse2(input)?;
     let (model, spec) = load::model(&call)?;
-    Ok(articulate_codegen::expand(&model, &spec))
+    articulate_codegen::expand(&model, &spec).map_err(|e| syn::Error::new(call.name.span(), e))
 }

@@ -4,9 +4,9 @@
 
 use crate::call::{At, Call, Source};
 use articulate_codegen::{Scalar, Spec};
-use articulate_runtime::model::dh::{Convention, DhJoint, DhTable};
+use articulate_runtime::model::dh::{self, Convention, DhJoint, DhTable};
 use articulate_runtime::model::urdf::UrdfOptions;
-use articulate_runtime::model::{Error, Model, Problem};
+use articulate_runtime::model::{Error, Model, Problem, SNAP_TOLERANCE};
 use nalgebra::Vector3;
 use proc_macro2::Span;
 use quote::quote;
@@ -98,6 +98,7 @@ fn urdf(call: &Call, path: &LitStr, spec: &mut Spec) -> syn::Result<Model> {
         root: call.root.as_ref().map(LitStr::value),
         tip: call.tip.as_ref().map(LitStr::value),
         lock: call.lock.as_ref().map(|l| l.value.iter().map(|a| a.value.clone()).collect()).unwrap_or_default(),
+        snap: snap(call),
     };
     let file = resolve(path);
     let model = Model::from_urdf_file(&file, &options).map_err(|e| {
@@ -110,7 +111,7 @@ fn urdf(call: &Call, path: &LitStr, spec: &mut Spec) -> syn::Result<Model> {
 
 /// The model of an inline table; a problem of one row is reported at that row.
 fn dh_inline(call: &Call, convention: Convention, rows: &[At<DhJoint>], span: Span) -> syn::Result<Model> {
-    let mut table = DhTable::standard(&call.name.to_string());
+    let mut table = DhTable::standard(&call.name.to_string()).snap(snap(call));
     table.convention = convention;
     table.joints = rows.iter().map(|r| r.value.clone()).collect();
     if let Some(t) = &call.tool {
@@ -216,12 +217,19 @@ fn dh_file(call: &Call, path: &LitStr, spec: &mut Spec) -> syn::Result<Model> {
     reject(span_of(&call.gravity), "the DH file sets `gravity`: change it there")?;
     reject(span_of(&call.tool), "the DH file sets `tool`: change it there")?;
     let file = resolve(path);
-    let model = Model::from_dh_file(&file).map_err(|e| file_error(e, path, path.span(), false))?;
+    let model = dh::read_file(&file)
+        .and_then(|table| table.snap(snap(call)).build().map_err(|e| Error::from(e).in_file(&file)))
+        .map_err(|e| file_error(e, path, path.span(), false))?;
     spec.tracked.push(file);
     Ok(model)
 }
 
-/// The options of the generated code: `scalar`, `functions`, `snap`, `runtime`.
+/// The angle-snapping tolerance the description is read with (checked when parsed).
+fn snap(call: &Call) -> f64 {
+    call.snap.as_ref().map_or(SNAP_TOLERANCE, |s| s.value)
+}
+
+/// The options of the generated code: `scalar`, `functions`, `runtime`.
 fn options(call: &Call, spec: &mut Spec) -> syn::Result<()> {
     if let Some(s) = &call.scalar {
         spec.scalar = s.value;
@@ -231,9 +239,6 @@ fn options(call: &Call, spec: &mut Spec) -> syn::Result<()> {
             return Err(error(f.span, "`functions` is empty: name at least one, or leave the option out for all"));
         }
         spec.functions = f.value.clone();
-    }
-    if let Some(s) = &call.snap {
-        spec.snap = s.value;
     }
     if let Some(p) = &call.runtime {
         spec.krate = quote!(#p);

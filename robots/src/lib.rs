@@ -56,56 +56,71 @@ pub mod descriptions {
     }
 }
 
-/// The bundled robots as [`Model`](articulate_runtime::Model)s, as the reference values (Pinocchio) see them.
+/// The bundled robots as [`Model`](articulate_runtime::Model)s, as the reference values (Pinocchio) see them:
+/// every angle as written.
 pub mod models {
     use super::descriptions::*;
     use articulate_runtime::model::{dh, urdf, urdf::UrdfOptions};
     use articulate_runtime::Model;
 
-    fn urdf(text: &str, options: UrdfOptions) -> Model {
-        urdf::load_str(text, &options).expect("bundled URDF loads")
+    fn urdf(text: &str, options: UrdfOptions, snap: f64) -> Model {
+        urdf::load_str(text, &options.snap(snap)).expect("bundled URDF loads")
     }
 
-    fn dh(text: &str) -> Model {
-        dh::load_str(text).expect("bundled DH table loads")
+    fn dh(text: &str, snap: f64) -> Model {
+        dh::parse_toml(text).expect("bundled DH table parses").snap(snap).build().expect("bundled DH table loads")
     }
 
-    /// Franka Emika Panda, 7 DoF, fingers locked at 0, tip `panda_hand_tcp`.
-    pub fn panda() -> Model {
-        let options = UrdfOptions::chain("panda_link0", "panda_hand_tcp")
-            .lock("panda_finger_joint1", 0.0)
-            .lock("panda_finger_joint2", 0.0);
-        urdf(PANDA_URDF, options)
+    /// Defines each robot's model, read with angles as written, and in
+    /// [`compiled`] as `robot!` reads it (angles snapped at
+    /// [`SNAP_TOLERANCE`](articulate_runtime::model::SNAP_TOLERANCE)).
+    macro_rules! bundled {
+        ($($(#[doc = $doc:literal])* $name:ident($snap:ident) => $load:expr;)*) => {
+            $(
+                $(#[doc = $doc])*
+                pub fn $name() -> Model {
+                    let load = |$snap: f64| $load;
+                    load(0.0)
+                }
+            )*
+
+            /// The bundled robots as `robot!` compiles them: the same models with
+            /// angles within [`SNAP_TOLERANCE`](articulate_runtime::model::SNAP_TOLERANCE)
+            /// of a multiple of π/2 read as exact.
+            pub mod compiled {
+                use super::*;
+                $(
+                    $(#[doc = $doc])*
+                    pub fn $name() -> Model {
+                        let load = |$snap: f64| $load;
+                        load(articulate_runtime::model::SNAP_TOLERANCE)
+                    }
+                )*
+            }
+        };
     }
 
-    /// Universal Robots UR5, 6 DoF, tip `tool0`.
-    pub fn ur5() -> Model {
-        urdf(UR5_URDF, UrdfOptions::tip("tool0"))
-    }
-
-    /// KUKA LBR iiwa 7 (simplified inertias), 7 DoF, tip `lbr_iiwa_link_7`.
-    pub fn iiwa() -> Model {
-        urdf(IIWA_URDF, UrdfOptions::tip("lbr_iiwa_link_7"))
-    }
-
-    /// PUMA 560 in standard DH (Corke's parameters), 6 DoF, tip `link6`.
-    pub fn puma560() -> Model {
-        dh(PUMA560_TOML)
-    }
-
-    /// Planar 2R arm (standard DH), gravity along −y.
-    pub fn planar2r() -> Model {
-        dh(PLANAR2R_TOML)
-    }
-
-    /// Planar 3R arm (standard DH), gravity along −y.
-    pub fn planar3r() -> Model {
-        dh(PLANAR3R_TOML)
-    }
-
-    /// Franka Emika Panda arm in modified DH (no hand), tip `flange`.
-    pub fn panda_mdh() -> Model {
-        dh(PANDA_MDH_TOML)
+    bundled! {
+        /// Franka Emika Panda, 7 DoF, fingers locked at 0, tip `panda_hand_tcp`.
+        panda(snap) => urdf(
+            PANDA_URDF,
+            UrdfOptions::chain("panda_link0", "panda_hand_tcp")
+                .lock("panda_finger_joint1", 0.0)
+                .lock("panda_finger_joint2", 0.0),
+            snap,
+        );
+        /// Universal Robots UR5, 6 DoF, tip `tool0`.
+        ur5(snap) => urdf(UR5_URDF, UrdfOptions::tip("tool0"), snap);
+        /// KUKA LBR iiwa 7 (simplified inertias), 7 DoF, tip `lbr_iiwa_link_7`.
+        iiwa(snap) => urdf(IIWA_URDF, UrdfOptions::tip("lbr_iiwa_link_7"), snap);
+        /// PUMA 560 in standard DH (Corke's parameters), 6 DoF, tip `link6`.
+        puma560(snap) => dh(PUMA560_TOML, snap);
+        /// Planar 2R arm (standard DH), gravity along −y.
+        planar2r(snap) => dh(PLANAR2R_TOML, snap);
+        /// Planar 3R arm (standard DH), gravity along −y.
+        planar3r(snap) => dh(PLANAR3R_TOML, snap);
+        /// Franka Emika Panda arm in modified DH (no hand), tip `flange`.
+        panda_mdh(snap) => dh(PANDA_MDH_TOML, snap);
     }
 
     /// Every bundled robot with its name.

@@ -26,8 +26,13 @@ pub trait Real:
     + num_traits::Zero
     + num_traits::One
 {
+    /// The scalar's machine epsilon (`f64`'s for a symbolic scalar).
+    const EPSILON: f64;
     /// The model constant `x` in this scalar.
     fn from_f64(x: f64) -> Self;
+    /// The number it holds, when it holds one (a symbolic scalar: when it is
+    /// a constant): what the engine's checks of pivots read.
+    fn value(self) -> Option<f64>;
     /// `(sin x, cos x)`, computed together.
     fn sin_cos(self) -> (Self, Self);
     /// `(sin xᵢ, cos xᵢ)` of many angles at once (the generated code's one
@@ -70,9 +75,14 @@ macro_rules! impl_real_float {
     ($t:ty, $sin_cos:path, $sqrt:path, { $($extra:item)* }) => {
         impl Real for $t {
             $($extra)*
+            const EPSILON: f64 = <$t>::EPSILON as f64;
             #[inline(always)]
             fn from_f64(x: f64) -> Self {
                 x as $t
+            }
+            #[inline(always)]
+            fn value(self) -> Option<f64> {
+                Some(self as f64)
             }
             #[inline(always)]
             fn sin_cos(self) -> (Self, Self) {

@@ -6,13 +6,22 @@
 //! `pa = pAᵢ + Ia cᵢ + Uᵢ uᵢ / Dᵢ`. Forward: `aᵢ = ˡXᵢ⁻¹ a_λ + cᵢ`,
 //! `q̈ᵢ = (uᵢ − Uᵢᵀ aᵢ) / Dᵢ`, `aᵢ += S q̈ᵢ`; the base accelerates at `−g`.
 
-use super::{check, gravity_acceleration, joint_effort, joint_velocity, placements, subspace};
+use super::{check, check_pivot, gravity_acceleration, joint_effort, joint_velocity, placements, subspace};
+use crate::model::Joint;
 use crate::model::{Error, Model};
 use crate::spatial::{Force, Inertia, Motion};
 use crate::{Data, Real};
-use nalgebra::DVector;
+use nalgebra::{DVector, Matrix6};
 
-/// Joint accelerations under torques `tau` at `(q, qd)`.
+/// The trace of the block of `ia` that the joint's axis reads (angular for
+/// a rotational joint, linear for a prismatic one): an upper bound of `Sᵀ IA S`.
+fn axis_block_trace<T: Real>(joint: &Joint, ia: &Matrix6<T>) -> T {
+    let k = if joint.kind.is_rotational() { 0 } else { 3 };
+    ia[(k, k)] + ia[(k + 1, k + 1)] + ia[(k + 2, k + 2)]
+}
+
+/// Joint accelerations under torques `tau` at `(q, qd)`; an `Err` naming the
+/// joint whose articulated inertia about its axis vanishes (a singular `M`).
 pub fn aba<'d, T: Real>(
     model: &Model,
     data: &'d mut Data<T>,
@@ -40,6 +49,7 @@ pub fn aba<'d, T: Real>(
         let ia = data.articulated[i];
         let u = Motion::from_vector(&(ia * subspace::<T>(joint).to_vector()));
         let d = joint_effort(joint, &Force { ang: u.ang, lin: u.lin });
+        check_pivot(model, i, d, axis_block_trace(joint, &ia))?;
         let torque = tau[i] - joint_effort(joint, &data.bias[i]);
         data.aba_u[i] = u;
         data.aba_d[i] = d;
@@ -67,4 +77,33 @@ pub fn aba<'d, T: Real>(
         data.a[i] = a + joint_velocity(joint, qdd);
     }
     Ok(&data.qdd)
+}
+
+/// A joint whose pivot of `M` vanishes at both of two generic configurations
+/// (then `M` is singular almost everywhere: its determinant is an analytic
+/// function of `q`), the one farthest from the base; ABA's backward pass
+/// without forces, in O(n) memory.
+pub(crate) fn singular_everywhere(model: &Model) -> Option<usize> {
+    let generic = |a: f64, b: f64| -> Vec<f64> { (0..model.dof()).map(|i| a + b * i as f64).collect() };
+    let first = vanishing_pivot(model, &generic(0.31, 0.73))?;
+    vanishing_pivot(model, &generic(-1.13, 0.47)).map(|second| first.max(second))
+}
+
+/// The joint farthest from the base whose articulated pivot vanishes at `q`.
+fn vanishing_pivot(model: &Model, q: &[f64]) -> Option<usize> {
+    let mut ia: Vec<Matrix6<f64>> = model.joints.iter().map(|j| j.inertia.to_matrix()).collect();
+    let mut found = None;
+    for (i, joint) in model.joints.iter().enumerate().rev() {
+        let u = ia[i] * subspace::<f64>(joint).to_vector();
+        let d = joint_effort(joint, &Force::from_vector(&u));
+        let vanishes = check_pivot(model, i, d, axis_block_trace(joint, &ia[i])).is_err();
+        found = found.or(vanishes.then_some(i));
+        if let Some(p) = joint.parent {
+            // a vanished pivot passes its inertia on whole, as if the joint were locked
+            let projected = if vanishes { ia[i] } else { ia[i] - u * (u.transpose() / d) };
+            let x = joint.transform(q[i]).force_matrix();
+            ia[p] += x * projected * x.transpose();
+        }
+    }
+    found
 }

@@ -1,6 +1,6 @@
 //! `M = L D Lᵀ` and solves with it: `M⁻¹` and `M⁻¹ b`, in place.
 
-use super::{check, crba};
+use super::{check, check_pivot, crba};
 use crate::model::{Error, Model};
 use crate::{Data, Real};
 use nalgebra::{DMatrix, DVector};
@@ -8,8 +8,9 @@ use nalgebra::{DMatrix, DVector};
 /// Factors the mass matrix in `data` into `data.ldlt` (`D` on the diagonal,
 /// unit-lower `L` below it; `D⁻¹` in `data.ldlt_inv_d`):
 /// `D_j = M_jj − Σ_k L_jk² D_k`, `L_ij = (M_ij − Σ_k L_ik L_jk D_k) D_j⁻¹`,
-/// one division per column.
-fn factor<T: Real>(data: &mut Data<T>) {
+/// one division per column; an `Err` naming the joint whose pivot `D_j`
+/// vanishes next to `M_jj` (a singular `M`).
+fn factor<T: Real>(model: &Model, data: &mut Data<T>) -> Result<(), Error> {
     let n = data.mass_matrix.nrows();
     let (m, f, inv) = (&data.mass_matrix, &mut data.ldlt, &mut data.ldlt_inv_d);
     for j in 0..n {
@@ -17,6 +18,7 @@ fn factor<T: Real>(data: &mut Data<T>) {
         for k in 0..j {
             d -= f[(j, k)] * f[(j, k)] * f[(k, k)];
         }
+        check_pivot(model, j, d, m[(j, j)])?;
         f[(j, j)] = d;
         inv[j] = T::one() / d;
         for i in j + 1..n {
@@ -27,6 +29,7 @@ fn factor<T: Real>(data: &mut Data<T>) {
             f[(i, j)] = l * inv[j];
         }
     }
+    Ok(())
 }
 
 /// Overwrites `x` with `(L D Lᵀ)⁻¹ x`.
@@ -49,14 +52,14 @@ fn solve_in_place<T: Real>(f: &DMatrix<T>, inv_d: &[T], x: &mut [T]) {
     }
 }
 
-/// `M(q)⁻¹`.
+/// `M(q)⁻¹`; an `Err` naming the joint where `M` is singular.
 pub fn mass_matrix_inverse<'d, T: Real>(
     model: &Model,
     data: &'d mut Data<T>,
     q: &[T],
 ) -> Result<&'d DMatrix<T>, Error> {
     crba(model, data, q)?;
-    factor(data);
+    factor(model, data)?;
     let n = model.dof();
     for j in 0..n {
         let mut col = data.minv.column_mut(j);
@@ -67,7 +70,7 @@ pub fn mass_matrix_inverse<'d, T: Real>(
     Ok(&data.minv)
 }
 
-/// `M(q)⁻¹ b`, into `data.qdd`.
+/// `M(q)⁻¹ b`, into `data.qdd`; an `Err` naming the joint where `M` is singular.
 pub fn solve_mass_matrix<'d, T: Real>(
     model: &Model,
     data: &'d mut Data<T>,
@@ -76,7 +79,7 @@ pub fn solve_mass_matrix<'d, T: Real>(
 ) -> Result<&'d DVector<T>, Error> {
     check(model, "b", b)?;
     crba(model, data, q)?;
-    factor(data);
+    factor(model, data)?;
     data.qdd.as_mut_slice().copy_from_slice(b);
     solve_in_place(&data.ldlt, &data.ldlt_inv_d, data.qdd.as_mut_slice());
     Ok(&data.qdd)

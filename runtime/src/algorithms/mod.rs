@@ -14,6 +14,7 @@ mod ldlt;
 mod rnea;
 
 pub use aba::aba;
+pub(crate) use aba::singular_everywhere;
 pub use coriolis::coriolis_matrix;
 pub use crba::crba;
 pub use energy::{kinetic_energy, potential_energy};
@@ -33,6 +34,27 @@ pub(crate) fn check<T>(model: &Model, what: &'static str, x: &[T]) -> Result<(),
     } else {
         Err(Problem::Dimension { what, expected: model.dof(), got: x.len() }.into())
     }
+}
+
+/// The relative size below which a pivot of `M` vanishes: `1000 ε` of the scalar.
+pub const PIVOT_TOLERANCE: f64 = 1000.0;
+
+/// `Err` naming joint `j` when its pivot `d` of `M` vanishes next to `scale`,
+/// an upper bound of what it could be (`M_jj` for `L D Lᵀ`, the trace of the
+/// articulated inertia's block that the joint's axis reads for ABA): zero,
+/// negative, not finite, or `d ≤ PIVOT_TOLERANCE · ε · scale`. A symbolic
+/// pivot vanishes only when it is the constant 0.
+pub(crate) fn check_pivot<T: Real>(model: &Model, j: usize, d: T, scale: T) -> Result<(), Error> {
+    let vanishes = match (d.value(), scale.value()) {
+        (Some(d), Some(s)) => !(d.is_finite() && d > PIVOT_TOLERANCE * T::EPSILON * s),
+        (Some(d), None) => d == 0.0,
+        (None, _) => false,
+    };
+    if vanishes {
+        let pivot = d.value().unwrap_or(0.0);
+        return Err(Problem::SingularMassMatrix { joint: model.joints[j].name.clone(), pivot }.into());
+    }
+    Ok(())
 }
 
 /// The joint's motion subspace `S` (its axis as a unit motion) in its frame.

@@ -540,7 +540,10 @@ mod from_dh {
         /// The solver of a standard-DH table of six revolute joints with a spherical
         /// wrist (see the type), its tool transform included.
         pub fn from_dh(table: &DhTable) -> Result<Self, IkError> {
-            let tool = table.tool.as_ref().map_or(Isometry3::identity(), |(_, t)| t.to_isometry());
+            let tool = table
+                .tool
+                .as_ref()
+                .map_or(Isometry3::identity(), |t| crate::spatial::Transform::from_xyz_rpy(t.xyz, t.rpy).to_isometry());
             Self::new(rows(table, "exactly 6 joints")?, tool)
         }
     }

@@ -31,7 +31,7 @@
 //! The model has frames `link0` (the base, DH frame `{0}`), `link1`..`link<n>`
 //! and, with a tool, the tip frame.
 
-use super::{Error, JointKind, Limits, Model, ModelBuilder, Problem};
+use super::{Error, JointKind, Limits, Model, ModelBuilder, Problem, Snapping};
 use crate::spatial::Transform;
 use nalgebra::{Matrix3, Vector3};
 use serde::Deserialize;
@@ -153,8 +153,23 @@ pub struct DhTable {
     pub gravity: [f64; 3],
     /// The rows, from the base: row `i` is joint `i` and the link it moves.
     pub joints: Vec<DhJoint>,
-    /// The tip frame's pose in frame `{n}`, and its name.
-    pub tool: Option<(String, Transform<f64>)>,
+    /// The tip frame, fixed in frame `{n}`.
+    pub tool: Option<Tool>,
+    /// The angle-snapping tolerance, rad (default 0: every angle as written;
+    /// `robot!` reads with [`SNAP_TOLERANCE`](super::SNAP_TOLERANCE)): `α`,
+    /// `θ_offset` and the tool's angles. See [`Snapping`].
+    pub snap: f64,
+}
+
+/// A tip frame at `Trans(xyz) Rz(yaw) Ry(pitch) Rx(roll)` in frame `{n}`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Tool {
+    /// The frame's name.
+    pub name: String,
+    /// Its origin in frame `{n}`, m.
+    pub xyz: [f64; 3],
+    /// Its roll, pitch and yaw, rad.
+    pub rpy: [f64; 3],
 }
 
 impl DhTable {
@@ -166,6 +181,7 @@ impl DhTable {
             gravity: [0.0, 0.0, -9.81],
             joints: vec![],
             tool: None,
+            snap: 0.0,
         }
     }
 
@@ -188,13 +204,20 @@ impl DhTable {
 
     /// A tip frame `name` at `Trans(xyz) Rz(yaw) Ry(pitch) Rx(roll)` in frame `{n}`.
     pub fn tool(mut self, name: &str, xyz: [f64; 3], rpy: [f64; 3]) -> Self {
-        self.tool = Some((name.into(), Transform::from_xyz_rpy(xyz, rpy)));
+        self.tool = Some(Tool { name: name.into(), xyz, rpy });
+        self
+    }
+
+    /// Reads angles within `tolerance` of a multiple of π/2 as exact (see [`Snapping`]).
+    pub fn snap(mut self, tolerance: f64) -> Self {
+        self.snap = tolerance;
         self
     }
 
     /// The model of this table.
     pub fn build(&self) -> Result<Model, Problem> {
         let mut b = ModelBuilder::new(&self.name, "link0", Vector3::from(self.gravity));
+        *b.snapping() = Snapping::new(self.snap)?;
         let mut link_in_joint = Transform::identity(); // frame {i-1} in joint frame i-1
         for (i, row) in self.joints.iter().enumerate() {
             let n = i + 1;
@@ -215,8 +238,9 @@ impl DhTable {
             let tz = Transform::translation(Vector3::new(0.0, 0.0, d));
             let (placement, link) = match self.convention {
                 Convention::Standard => {
-                    let rz = link_in_joint.compose(&Transform::rot_z(offset));
-                    let tail = Transform::translation(Vector3::new(a, 0.0, 0.0)).compose(&Transform::rot_x(alpha));
+                    let rz = link_in_joint.compose(&b.snapping().rotation(&Vector3::z(), offset));
+                    let rx = b.snapping().rotation(&Vector3::x(), alpha);
+                    let tail = Transform::translation(Vector3::new(a, 0.0, 0.0)).compose(&rx);
                     if prismatic {
                         (rz.compose(&tz), tail)
                     } else {
@@ -224,8 +248,10 @@ impl DhTable {
                     }
                 }
                 Convention::Modified => {
-                    let head = Transform::rot_x(alpha).compose(&Transform::translation(Vector3::new(a, 0.0, 0.0)));
-                    (head.compose(&Transform::rot_z(offset)).compose(&tz), Transform::identity())
+                    let rx = b.snapping().rotation(&Vector3::x(), alpha);
+                    let head = rx.compose(&Transform::translation(Vector3::new(a, 0.0, 0.0)));
+                    let rz = b.snapping().rotation(&Vector3::z(), offset);
+                    (head.compose(&rz).compose(&tz), Transform::identity())
                 }
             };
             let limits = match row.qlim {
@@ -253,11 +279,12 @@ impl DhTable {
             b.add_frame(&link_name, Some(j), link)?;
             link_in_joint = link;
         }
-        if let Some((name, tool)) = &self.tool {
+        if let Some(tool) = &self.tool {
             if self.joints.is_empty() {
                 return Err(Problem::NoDof);
             }
-            b.add_frame(name, Some(self.joints.len() - 1), link_in_joint.compose(tool))?;
+            let placement = b.snapping().xyz_rpy(tool.xyz, tool.rpy);
+            b.add_frame(&tool.name, Some(self.joints.len() - 1), link_in_joint.compose(&placement))?;
         }
         b.build()
     }
@@ -334,7 +361,7 @@ pub fn parse_toml(text: &str) -> Result<DhTable, Problem> {
                     t.tip_frame
                 )));
             }
-            Some((t.tip_frame, Transform::from_xyz_rpy(tool.xyz, tool.rpy)))
+            Some(Tool { name: t.tip_frame, xyz: tool.xyz, rpy: tool.rpy })
         }
         None if t.tip_frame == last => None,
         None => {
@@ -366,14 +393,19 @@ pub fn parse_toml(text: &str) -> Result<DhTable, Problem> {
             }
         })
         .collect();
-    Ok(DhTable { name: t.name, convention: t.convention, gravity: t.gravity, joints, tool })
+    Ok(DhTable { name: t.name, convention: t.convention, gravity: t.gravity, joints, tool, snap: 0.0 })
+}
+
+/// Reads the table of a DH TOML file.
+pub fn read_file(path: &Path) -> Result<DhTable, Error> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Error::new(Problem::Io { path: path.display().to_string(), message: e.to_string() }))?;
+    parse_toml(&text).map_err(|e| Error::from(e).in_file(path))
 }
 
 /// Reads a DH TOML file into a model.
 pub fn load_file(path: &Path) -> Result<Model, Error> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| Error::new(Problem::Io { path: path.display().to_string(), message: e.to_string() }))?;
-    load_str(&text).map_err(|e| e.in_file(path))
+    read_file(path)?.build().map_err(|e| Error::from(e).in_file(path))
 }
 
 /// Reads a DH TOML text into a model.

@@ -116,6 +116,32 @@ pub enum Problem {
     Dh(String),
     /// Conflicting or unknown options.
     Option(String),
+    /// A joint, body or frame added to a [`ModelBuilder`](super::ModelBuilder)
+    /// names a joint index that is not there yet (parents come first).
+    BadIndex {
+        /// What named it (e.g. "the parent of joint `j`").
+        what: String,
+        /// The index given.
+        index: usize,
+        /// How many joints there were.
+        joints: usize,
+    },
+    /// A frame index the model does not have.
+    UnknownFrameIndex {
+        /// The index given.
+        index: usize,
+        /// How many frames the model has.
+        frames: usize,
+    },
+    /// Scratch [`Data`](crate::Data) sized for another model.
+    DataMismatch,
+    /// The mass matrix is singular at the state: a pivot vanished.
+    SingularMassMatrix {
+        /// The joint whose pivot vanished (its subtree moves no inertia about its axis).
+        joint: String,
+        /// The pivot's value.
+        pivot: f64,
+    },
     /// A run-time argument of the wrong size.
     Dimension {
         /// Which argument (e.g. `q`, the model's joint list).
@@ -161,6 +187,17 @@ impl fmt::Display for Problem {
             Problem::Dh(m) => write!(f, "{m}"),
             Problem::Option(m) => write!(f, "{m}"),
             Problem::Dimension { what, expected, got } => write!(f, "{what} has {got} entries, the robot needs {expected}"),
+            Problem::BadIndex { what, index, joints } => {
+                write!(f, "{what} is joint index {index}, but there are {joints} joints (a parent is added before its children)")
+            }
+            Problem::UnknownFrameIndex { index, frames } => {
+                write!(f, "frame index {index} is out of range: the model has {frames} frames")
+            }
+            Problem::DataMismatch => write!(f, "the scratch `Data` was made for another model (make it with `Data::new(&model)`)"),
+            Problem::SingularMassMatrix { joint, pivot } => write!(
+                f,
+                "the mass matrix is singular at this state: the pivot of joint `{joint}` is {pivot:e} (nothing it moves has inertia about its axis)"
+            ),
         }
     }
 }
@@ -233,6 +270,11 @@ pub enum Warning {
         /// The joint's name as in the URDF.
         joint: String,
     },
+    /// The mass matrix is singular at every state: forward dynamics cannot be computed.
+    SingularMassMatrix {
+        /// The first joint (in joint order) whose pivot vanishes.
+        joint: String,
+    },
 }
 
 impl fmt::Display for Warning {
@@ -248,6 +290,11 @@ impl fmt::Display for Warning {
             Warning::MimicIgnored { joint, mimics } => {
                 write!(f, "joint `{joint}`: <mimic joint=\"{mimics}\"> ignored, the joint is an independent degree of freedom")
             }
+            Warning::SingularMassMatrix { joint } => write!(
+                f,
+                "the mass matrix is singular at every state: nothing that joint `{joint}` moves has inertia about its axis \
+                 (give its links mass and inertia), so there is no forward dynamics"
+            ),
             Warning::OffChain { joint } => {
                 write!(
                     f,

@@ -14,7 +14,7 @@ pub mod urdf;
 
 pub use check::INERTIA_TOLERANCE;
 pub use error::{Error, Problem, Warning};
-pub use snap::SNAP_TOLERANCE;
+pub use snap::{Snapping, MAX_SNAP_TOLERANCE, SNAP_TOLERANCE};
 
 use crate::spatial::{axis_rotation, vector, Inertia, Transform};
 use crate::Real;
@@ -123,6 +123,8 @@ pub struct Model {
     pub tip: usize,
     /// What the loader noticed but accepted.
     pub warnings: Vec<Warning>,
+    /// How the loader read the description's angles, and what snapping changed.
+    pub snapping: Snapping,
 }
 
 impl Model {
@@ -184,17 +186,26 @@ impl Model {
         dh::load_file(path.as_ref())
     }
 
-    /// Reads a URDF or a DH TOML file, by extension.
+    /// Reads a URDF or a DH TOML file, by extension. For a DH table, `tip`
+    /// chooses the tip among its frames (`link3`) and `snap` applies; `root`
+    /// and `lock` are URDF options.
     pub fn from_file(path: impl AsRef<std::path::Path>, options: &urdf::UrdfOptions) -> Result<Model, Error> {
         let path = path.as_ref();
         match path.extension().and_then(|e| e.to_str()) {
             Some("toml") => {
-                if options.root.is_some() || options.tip.is_some() || !options.lock.is_empty() {
+                if options.root.is_some() || !options.lock.is_empty() {
                     return Err(
-                        Error::new(Problem::Option("root, tip and lock apply to URDF files only".into())).in_file(path)
+                        Error::new(Problem::Option("root and lock apply to URDF files only".into())).in_file(path)
                     );
                 }
-                Self::from_dh_file(path)
+                let mut model =
+                    dh::read_file(path)?.snap(options.snap).build().map_err(|e| Error::from(e).in_file(path))?;
+                if let Some(tip) = &options.tip {
+                    model.tip = model.frame_id(tip).ok_or_else(|| {
+                        Error::from(Problem::UnknownFrame { role: "tip", name: tip.clone() }).in_file(path)
+                    })?;
+                }
+                Ok(model)
             }
             _ => Self::from_urdf_file(path, options),
         }
@@ -212,11 +223,35 @@ impl ModelBuilder {
     pub fn new(name: &str, base: &str, gravity: Vector3<f64>) -> Self {
         let base = Frame { name: base.into(), joint: None, placement: Transform::identity() };
         ModelBuilder {
-            model: Model { name: name.into(), joints: vec![], frames: vec![base], gravity, tip: 0, warnings: vec![] },
+            model: Model {
+                name: name.into(),
+                joints: vec![],
+                frames: vec![base],
+                gravity,
+                tip: 0,
+                warnings: vec![],
+                snapping: Snapping::default(),
+            },
         }
     }
 
-    /// Adds a massless joint below `parent`; returns its index.
+    /// How angles are read (the loaders snap through it; `add_joint` snaps axes).
+    pub fn snapping(&mut self) -> &mut Snapping {
+        &mut self.model.snapping
+    }
+
+    /// `Ok` when `joint` is a joint added already; `what` names the reference.
+    fn check_joint(&self, what: impl FnOnce() -> String, joint: Option<usize>) -> Result<(), Problem> {
+        match joint {
+            Some(index) if index >= self.model.joints.len() => {
+                Err(Problem::BadIndex { what: what(), index, joints: self.model.joints.len() })
+            }
+            _ => Ok(()),
+        }
+    }
+
+    /// Adds a massless joint below `parent` (a joint added before it, or
+    /// `None`: the base); returns its index.
     pub fn add_joint(
         &mut self,
         name: &str,
@@ -228,13 +263,15 @@ impl ModelBuilder {
     ) -> Result<usize, Problem> {
         check::axis(name, &axis)?;
         check::transform(&format!("the origin of joint `{name}`"), &placement)?;
+        self.check_joint(|| format!("the parent of joint `{name}`"), parent)?;
         if self.model.joints.iter().any(|j| j.name == name) {
             return Err(Problem::Duplicate { what: "joint", name: name.into() });
         }
+        let axis = self.model.snapping.axis(&axis);
         self.model.joints.push(Joint {
             name: name.into(),
             kind,
-            axis: axis.normalize(),
+            axis,
             parent,
             placement,
             limits,
@@ -245,7 +282,7 @@ impl ModelBuilder {
 
     /// Adds the body `(mass, com, inertia about the com)` given in the frame
     /// `placement` of `joint` to what that joint carries (the base: ignored).
-    /// `link` names it in messages.
+    /// `link` names it in messages; `joint` is one added already.
     pub fn add_body(
         &mut self,
         link: &str,
@@ -255,18 +292,26 @@ impl ModelBuilder {
         com: Vector3<f64>,
         inertia: Matrix3<f64>,
     ) -> Result<(), Problem> {
+        self.check_joint(|| format!("the joint of link `{link}`"), joint)?;
+        check::transform(&format!("the inertial frame of link `{link}`"), placement)?;
         if let Some(w) = check::inertia(link, mass, &com, &inertia)? {
             self.model.warnings.push(w);
         }
         if let Some(j) = joint {
-            let body = Inertia::from_com(mass, com, inertia).transformed(placement);
+            // one parallel-axis step, from the centre of mass in the joint frame:
+            // structural zeros stay exact (two steps, through the body frame's
+            // origin, would leave their rounding)
+            let rotated = placement.rot * inertia * placement.rot.transpose();
+            let symmetric = (rotated + rotated.transpose()) * 0.5;
+            let body = Inertia::from_com(mass, placement.act_point(&com), symmetric);
             self.model.joints[j].inertia += body;
         }
         Ok(())
     }
 
-    /// Adds a named frame at `placement` in the frame of `joint`.
+    /// Adds a named frame at `placement` in the frame of `joint` (one added already).
     pub fn add_frame(&mut self, name: &str, joint: Option<usize>, placement: Transform<f64>) -> Result<usize, Problem> {
+        self.check_joint(|| format!("the joint of frame `{name}`"), joint)?;
         if self.model.frames.iter().any(|f| f.name == name) {
             return Err(Problem::Duplicate { what: "frame", name: name.into() });
         }
@@ -287,7 +332,8 @@ impl ModelBuilder {
         Ok(())
     }
 
-    /// Validates and returns the model.
+    /// Validates and returns the model; a mass matrix singular at every
+    /// state is a warning ([`Warning::SingularMassMatrix`]).
     pub fn build(mut self) -> Result<Model, Problem> {
         let m = &mut self.model;
         if m.joints.is_empty() {
@@ -298,6 +344,9 @@ impl ModelBuilder {
         }
         if m.tip == 0 {
             m.tip = m.frames.len() - 1;
+        }
+        if let Some(j) = crate::algorithms::singular_everywhere(m) {
+            m.warnings.push(Warning::SingularMassMatrix { joint: m.joints[j].name.clone() });
         }
         Ok(self.model)
     }

@@ -3,7 +3,9 @@
 //! As Pinocchio reads them: the root link is the fixed base; `fixed` joints are
 //! rigid, their child links' inertia lumped into the moving parent; `revolute`,
 //! `continuous` and `prismatic` joints are degrees of freedom, in depth-first
-//! order of the tree (children in file order); `<mimic>` is ignored (a warning);
+//! order of the tree, the children of a link in the byte-wise order of their
+//! joints' names (urdfdom's, so Pinocchio's, KDL's and MoveIt's joint order);
+//! `<mimic>` is ignored (a warning);
 //! `floating`, `planar` and `spherical` joints are an error. Meshes are never read.
 //! A revolute joint without a range (no `<limit>`, or lower = upper) is
 //! continuous (a warning); a NaN limit or lower > upper is an error.
@@ -11,7 +13,7 @@
 //! chosen by its root and tip links: moving joints off that chain are locked
 //! at 0 (a warning) while everything rigidly attached to the chain keeps its mass.
 
-use super::{Error, JointKind, Limits, Model, ModelBuilder, Problem, Warning};
+use super::{Error, JointKind, Limits, Model, ModelBuilder, Problem, Snapping, Warning};
 use crate::spatial::Transform;
 use nalgebra::{Matrix3, Vector3};
 use std::collections::{HashMap, HashSet};
@@ -28,17 +30,26 @@ pub struct UrdfOptions {
     pub tip: Option<String>,
     /// Joints held fixed at a value.
     pub lock: Vec<(String, f64)>,
+    /// The angle-snapping tolerance, rad (default 0: every angle as written;
+    /// `robot!` reads with [`SNAP_TOLERANCE`](super::SNAP_TOLERANCE)). See [`Snapping`].
+    pub snap: f64,
 }
 
 impl UrdfOptions {
     /// The chain from link `root` to link `tip`.
     pub fn chain(root: &str, tip: &str) -> Self {
-        UrdfOptions { root: Some(root.into()), tip: Some(tip.into()), lock: vec![] }
+        UrdfOptions { root: Some(root.into()), tip: Some(tip.into()), ..Default::default() }
     }
 
     /// The chain from the URDF's root link to link `tip`.
     pub fn tip(tip: &str) -> Self {
         UrdfOptions { tip: Some(tip.into()), ..Default::default() }
+    }
+
+    /// Reads angles within `tolerance` of a multiple of π/2 as exact (see [`Snapping`]).
+    pub fn snap(mut self, tolerance: f64) -> Self {
+        self.snap = tolerance;
+        self
     }
 
     /// Also holds joint `joint` fixed at position `q`, rad (m).
@@ -104,10 +115,13 @@ impl<'a> Tree<'a> {
             }
             children.entry(j.parent.link.as_str()).or_default().push(j);
         }
-        let tree = Tree { robot, links, parent_joint, children };
-        for l in &robot.links {
-            tree.ancestors(&l.name)?;
+        // urdfdom keeps joints in a map sorted by name: Pinocchio, KDL and
+        // MoveIt see the children of a link in joint-name order
+        for siblings in children.values_mut() {
+            siblings.sort_by(|a, b| a.name.cmp(&b.name));
         }
+        let tree = Tree { robot, links, parent_joint, children };
+        tree.check_acyclic()?;
         let roots: Vec<String> = robot
             .links
             .iter()
@@ -120,19 +134,36 @@ impl<'a> Tree<'a> {
         Ok(tree)
     }
 
-    /// The joints from `link` up to the root; an error naming a link of the
-    /// loop if they loop (after more steps than joints, the walk is in it).
-    fn ancestors(&self, link: &str) -> Result<Vec<&'a urdf_rs::Joint>, Problem> {
+    /// An error naming a link of a loop if following parents from some link
+    /// comes back to it. O(links): each walk up stops at a link seen before.
+    fn check_acyclic(&self) -> Result<(), Problem> {
+        let mut walked: HashMap<&str, usize> = HashMap::new(); // link → the walk that reached it
+        for (walk, l) in self.robot.links.iter().enumerate() {
+            let mut at = l.name.as_str();
+            loop {
+                match walked.insert(at, walk) {
+                    Some(w) if w == walk => return Err(Problem::Cycle { link: at.into() }),
+                    Some(_) => break,
+                    None => {}
+                }
+                match self.parent_joint.get(at) {
+                    Some(j) => at = j.parent.link.as_str(),
+                    None => break,
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The joints from `link` up to the root (the tree has no loop).
+    fn ancestors(&self, link: &str) -> Vec<&'a urdf_rs::Joint> {
         let mut path = vec![];
         let mut at = link;
         while let Some(j) = self.parent_joint.get(at) {
-            if path.len() > self.robot.joints.len() {
-                return Err(Problem::Cycle { link: at.into() });
-            }
             path.push(*j);
             at = j.parent.link.as_str();
         }
-        Ok(path)
+        path
     }
 
     /// The link without a parent (`Tree::new` made sure there is one unless
@@ -171,8 +202,8 @@ impl<'a> Tree<'a> {
             chain,
             leaf: None,
         };
-        walk.builder.add_body(root, None, &Transform::identity(), 0.0, Vector3::zeros(), Matrix3::zeros())?;
-        walk.children(root, None, Transform::identity())?;
+        *walk.builder.snapping() = Snapping::new(options.snap)?;
+        walk.run(root)?;
         let tip = match &options.tip {
             Some(t) => t.clone(),
             None => walk.leaf.map_or_else(|| root.to_string(), |(name, _)| name),
@@ -189,7 +220,7 @@ impl<'a> Tree<'a> {
         }
         let mut chain = HashSet::new();
         let mut at = tip;
-        for j in self.ancestors(tip)? {
+        for j in self.ancestors(tip) {
             if at == root {
                 break;
             }
@@ -203,10 +234,15 @@ impl<'a> Tree<'a> {
     }
 }
 
-/// The transform of a URDF `<origin>`, checked to be finite; `what` names it.
-fn pose(what: impl FnOnce() -> String, origin: &urdf_rs::Pose) -> Result<Transform<f64>, Problem> {
+/// The transform of a URDF `<origin>`, checked to be finite, its angles
+/// read through the builder's snapping; `what` names it.
+fn pose(
+    b: &mut ModelBuilder,
+    what: impl FnOnce() -> String,
+    origin: &urdf_rs::Pose,
+) -> Result<Transform<f64>, Problem> {
     super::check::finite(what, &[origin.xyz.0, origin.rpy.0].concat())?;
-    Ok(Transform::from_xyz_rpy(origin.xyz.0, origin.rpy.0))
+    Ok(b.snapping().xyz_rpy(origin.xyz.0, origin.rpy.0))
 }
 
 /// The position limits of a revolute or prismatic joint: `None` unless it has
@@ -231,7 +267,8 @@ fn position_limits(j: &urdf_rs::Joint) -> Result<Option<Limits>, Problem> {
     }))
 }
 
-/// The depth-first walk that builds the model.
+/// The depth-first walk that builds the model (an explicit stack: a chain
+/// thousands of links deep does not grow the call stack).
 struct Walk<'t, 'a> {
     tree: &'t Tree<'a>,
     builder: ModelBuilder,
@@ -241,34 +278,26 @@ struct Walk<'t, 'a> {
     leaf: Option<(String, bool)>,
 }
 
-impl Walk<'_, '_> {
-    /// Visits `link`, at `placement` in the frame of `joint`.
-    fn link(&mut self, name: &str, joint: Option<usize>, placement: Transform<f64>) -> Result<(), Problem> {
-        let link = self.tree.links[name];
-        let inertial = &link.inertial;
-        let origin = pose(|| format!("the inertial origin of link `{name}`"), &inertial.origin)?;
-        let i = &inertial.inertia;
-        let tensor = Matrix3::new(i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz);
-        let in_link = origin.rot * tensor * origin.rot.transpose();
-        self.builder.add_body(name, joint, &placement, inertial.mass.value, origin.trans, in_link)?;
-        self.builder.add_frame(name, joint, placement)?;
-        self.children(name, joint, placement)
-    }
+/// A joint still to visit: the joint, and the frame its parent link is in
+/// (the moving joint it rides on, and the link's pose in that joint's frame).
+struct Pending<'a> {
+    joint: &'a urdf_rs::Joint,
+    parent: Option<usize>,
+    placement: Transform<f64>,
+}
 
-    fn children(&mut self, name: &str, joint: Option<usize>, placement: Transform<f64>) -> Result<(), Problem> {
-        let children = self.tree.children.get(name).cloned().unwrap_or_default();
-        if children.is_empty() {
-            let moves = joint.is_some();
-            if moves || !self.leaf.as_ref().is_some_and(|(_, m)| *m) {
-                self.leaf = Some((name.into(), moves));
-            }
-        }
-        for j in children {
-            let origin = pose(|| format!("the origin of joint `{}`", j.name), &j.origin)?;
+impl<'a> Walk<'_, 'a> {
+    /// Visits the tree below `root`: every link before its children, siblings
+    /// in the order of their joints' names.
+    fn run(&mut self, root: &str) -> Result<(), Problem> {
+        let mut stack = vec![];
+        self.children(root, None, Transform::identity(), &mut stack);
+        while let Some(Pending { joint: j, parent, placement }) = stack.pop() {
+            let origin = pose(&mut self.builder, || format!("the origin of joint `{}`", j.name), &j.origin)?;
             let at = placement.compose(&origin);
             let kind = match &j.joint_type {
                 urdf_rs::JointType::Fixed => {
-                    self.link(&j.child.link, joint, at)?;
+                    self.link(&j.child.link, parent, at, &mut stack)?;
                     continue;
                 }
                 urdf_rs::JointType::Revolute => JointKind::Revolute,
@@ -287,8 +316,12 @@ impl Walk<'_, '_> {
             }
             if let Some(q) = lock {
                 super::check::axis(&j.name, &axis)?;
-                let motion = kind.motion(&axis.normalize(), q);
-                self.link(&j.child.link, joint, at.compose(&motion))?;
+                let axis = self.builder.snapping().axis(&axis);
+                let motion = match kind {
+                    JointKind::Prismatic => Transform::translation(axis * q),
+                    _ => self.builder.snapping().rotation(&axis, q),
+                };
+                self.link(&j.child.link, parent, at.compose(&motion), &mut stack)?;
                 continue;
             }
             if let Some(m) = &j.mimic {
@@ -301,9 +334,43 @@ impl Walk<'_, '_> {
             } else {
                 kind
             };
-            let id = self.builder.add_joint(&j.name, kind, axis, joint, at, limits)?;
-            self.link(&j.child.link, Some(id), Transform::identity())?;
+            let id = self.builder.add_joint(&j.name, kind, axis, parent, at, limits)?;
+            self.link(&j.child.link, Some(id), Transform::identity(), &mut stack)?;
         }
         Ok(())
+    }
+
+    /// Adds link `name`, at `placement` in the frame of `joint`, and puts its
+    /// child joints on the stack.
+    fn link(
+        &mut self,
+        name: &str,
+        joint: Option<usize>,
+        placement: Transform<f64>,
+        stack: &mut Vec<Pending<'a>>,
+    ) -> Result<(), Problem> {
+        let link = self.tree.links[name];
+        let inertial = &link.inertial;
+        let origin = pose(&mut self.builder, || format!("the inertial origin of link `{name}`"), &inertial.origin)?;
+        let i = &inertial.inertia;
+        let tensor = Matrix3::new(i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz);
+        let body = placement.compose(&origin);
+        self.builder.add_body(name, joint, &body, inertial.mass.value, Vector3::zeros(), tensor)?;
+        self.builder.add_frame(name, joint, placement)?;
+        self.children(name, joint, placement, stack);
+        Ok(())
+    }
+
+    /// Puts the child joints of link `name` on the stack, the first by name
+    /// on top; a link without children is the default tip so far.
+    fn children(&mut self, name: &str, joint: Option<usize>, placement: Transform<f64>, stack: &mut Vec<Pending<'a>>) {
+        let children = self.tree.children.get(name).map_or(&[][..], Vec::as_slice);
+        if children.is_empty() {
+            let moves = joint.is_some();
+            if moves || !self.leaf.as_ref().is_some_and(|(_, m)| *m) {
+                self.leaf = Some((name.into(), moves));
+            }
+        }
+        stack.extend(children.iter().rev().map(|&j| Pending { joint: j, parent: joint, placement }));
     }
 }

@@ -154,7 +154,10 @@ impl Parsed {
 
     fn model_args(self) -> Result<ModelArgs, String> {
         let file = self.file.ok_or_else(|| format!("`{}` needs a FILE (URDF or DH TOML) {HINT}", self.command))?;
-        Ok(ModelArgs { file: file.into(), options: UrdfOptions { root: self.root, tip: self.tip, lock: self.lock } })
+        Ok(ModelArgs {
+            file: file.into(),
+            options: UrdfOptions { root: self.root, tip: self.tip, lock: self.lock, ..Default::default() },
+        })
     }
 }
 

@@ -3,6 +3,7 @@
 
 use crate::args::ExpandArgs;
 use crate::Output;
+use articulate::runtime::model::{Snapping, SNAP_TOLERANCE};
 use articulate_codegen::{functions, Kind, Scalar, Spec};
 use std::fmt::Write;
 
@@ -36,19 +37,16 @@ fn spec(a: &ExpandArgs, model_name: &str) -> Result<Spec, String> {
             })
             .collect::<Result<_, _>>()?;
     }
-    if let Some(snap) = a.snap {
-        if snap < 0.0 {
-            return Err(format!("`--snap {snap}`: a tolerance must be ≥ 0"));
-        }
-        spec.snap = snap;
-    }
     Ok(spec)
 }
 
 pub fn run(a: &ExpandArgs) -> Result<Output, String> {
-    let model = crate::load(&a.model)?;
+    let mut options = a.model.options.clone();
+    options.snap = a.snap.unwrap_or(SNAP_TOLERANCE);
+    Snapping::new(options.snap).map_err(|e| format!("`--snap`: {e}"))?;
+    let model = crate::load(&crate::args::ModelArgs { file: a.model.file.clone(), options })?;
     let spec = spec(a, &model.name)?;
-    let traced = functions(&model, &spec);
+    let traced = functions(&model, &spec).map_err(|e| e.to_string())?;
     let mut out = format!("// `robot!` expansion of {} ({} DoF)\n//\n", a.model.file.display(), model.dof());
     let _ = writeln!(out, "// {:24} {:>7} {:>7} {:>5} {:>5} {:>8}", "function", "mul", "add", "neg", "div", "sin/cos");
     for f in &traced {
