@@ -156,3 +156,35 @@ fn generated_matches_oracle() {
     check("iiwa", &robots::Iiwa, compiled::iiwa().snapping.largest);
     check("panda", &robots::Panda, compiled::panda().snapping.largest);
 }
+
+articulate::robot!(CadPendulum, urdf = "tests/data/cad_pendulum.urdf", tip = "tip");
+articulate::robot!(CadPendulumAsWritten, urdf = "tests/data/cad_pendulum.urdf", tip = "tip", snap = 0.0);
+
+/// A CAD export (tests/data/cad_pendulum.urdf: COM offsets of 2.6e-13 and
+/// 1.9e-10 m, products of inertia of 1e-13, an ill-conditioned mass matrix)
+/// compiles to its own physics: only its π/2 written to 13 digits and its
+/// 1e-13 axis component snap, and nothing else changes.
+#[test]
+fn a_cad_export_compiles_to_its_own_physics() {
+    use articulate::runtime::model::{urdf::UrdfOptions, SNAP_TOLERANCE};
+    let path = format!("{}/tests/data/cad_pendulum.urdf", env!("CARGO_MANIFEST_DIR"));
+    let written = Model::from_urdf_file(&path, &UrdfOptions::tip("tip")).unwrap();
+    let compiled = Model::from_urdf_file(&path, &UrdfOptions::tip("tip").snap(SNAP_TOLERANCE)).unwrap();
+    assert_eq!(compiled.snapping.snapped, 2, "the rpy's π/2 and the axis' 1e-13");
+    assert!(compiled.snapping.largest < 1e-12, "{:?}", compiled.snapping);
+    let first_moment = |m: &Model| m.joints.iter().map(|j| j.inertia.first_moment).collect::<Vec<_>>();
+    assert_eq!(first_moment(&compiled)[1].x, first_moment(&written)[1].x, "CAD noise kept");
+    // the noise matters: without it q̈ moves by 1e-8 relative, 10⁴ times the tolerance
+    let text = std::fs::read_to_string(&path).unwrap();
+    let cleaned = ["2.60208521396521E-13", "1.89626326467498E-10", "-1.0001234E-12"]
+        .iter()
+        .fold(text, |t, noise| t.replace(noise, "0"));
+    let without_noise = articulate::runtime::model::urdf::load_str(&cleaned, &UrdfOptions::tip("tip")).unwrap();
+    let (q, qd, tau) = ([0.4, 1.3], [1.5, -2.0], [0.3, 0.01]);
+    let fd = |m: &Model| GenericRobot::<2>::new(m.clone()).unwrap().forward_dynamics(&q, &qd, &tau);
+    let change = (fd(&written) - fd(&without_noise)).norm() / fd(&written).norm();
+    assert!(change > 1e-9, "{change:e}");
+    same_as("cad_pendulum", &CadPendulumAsWritten, &written, TOL);
+    same_as("cad_pendulum", &CadPendulum, &compiled, TOL);
+    same_as("cad_pendulum", &CadPendulum, &written, TOL + SNAP_GAIN * compiled.snapping.largest);
+}

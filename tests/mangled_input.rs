@@ -54,17 +54,27 @@ fn mangle(text: &str, kind: u8, a: usize, b: usize, c: usize) -> String {
 /// (each takes a fraction of a second; the engine runs on all of them).
 const COMPILED: usize = 20;
 
-/// Runs the engine on a loaded model at zero and at a few other positions.
+/// `Ok` results must be finite numbers (an `Err` is fine).
+fn finite<'a, E: std::fmt::Display>(what: &str, r: Result<impl IntoIterator<Item = &'a f64>, E>) {
+    if let Ok(values) = r {
+        assert!(values.into_iter().all(|x| x.is_finite()), "{what}: Ok with a non-finite entry");
+    }
+}
+
+/// Runs the engine on a loaded model at zero and at a few other positions:
+/// every result is finite or an `Err`.
 fn exercise(model: &Model) {
     let n = model.dof();
     let mut data = model.data();
     for q in [vec![0.0; n], vec![0.7; n], vec![-2.0; n]] {
         let v = vec![0.3; n];
-        let _ = forward_kinematics(model, &mut data, &q);
-        let _ = frame_jacobian(model, &mut data, &q, model.tip);
-        let _ = crba(model, &mut data, &q);
-        let _ = rnea(model, &mut data, &q, &v, &v);
-        let _ = aba(model, &mut data, &q, &v, &v);
+        let poses = forward_kinematics(model, &mut data, &q)
+            .map(|p| p.iter().flat_map(|x| x.rot.iter().chain(x.trans.iter())).copied().collect::<Vec<_>>());
+        finite("forward kinematics", poses.as_ref().map(|p| p.iter()));
+        finite("jacobian", frame_jacobian(model, &mut data, &q, model.tip).map(|j| j.iter()));
+        finite("mass matrix", crba(model, &mut data, &q).map(|m| m.iter()));
+        finite("rnea", rnea(model, &mut data, &q, &v, &v).map(|t| t.iter()));
+        finite("forward dynamics", aba(model, &mut data, &q, &v, &v).map(|a| a.iter()));
     }
 }
 

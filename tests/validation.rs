@@ -612,3 +612,111 @@ fn the_default_tip_is_the_last_leaf_that_moves() {
     assert!(model.tip_frame().joint.is_some(), "tip `{}` does not move", model.tip_frame().name);
     assert_eq!(model.tip_frame().name, "tool0");
 }
+
+// ----------------------------------------------- singular mass matrices and the builder
+
+#[test]
+fn a_mass_matrix_singular_everywhere_is_a_warning_and_forward_dynamics_an_error() {
+    use articulate::runtime::algorithms::{aba, solve_mass_matrix};
+    use articulate::runtime::model::dh::{DhJoint, DhTable};
+    use articulate::runtime::GenericRobot;
+    use nalgebra::Matrix3;
+    // a massless DH wrist (`DhJoint::revolute` carries no body): nothing turns about joint3
+    let arm = DhTable::standard("arm")
+        .joint(DhJoint::revolute(0.5, 0.0, 0.0).body(2.0, [-0.25, 0.0, 0.0], Matrix3::identity() * 0.05))
+        .joint(DhJoint::revolute(0.4, 0.0, 0.0).body(1.0, [-0.2, 0.0, 0.0], Matrix3::identity() * 0.02))
+        .joint(DhJoint::revolute(0.1, 0.0, 0.0))
+        .build()
+        .unwrap();
+    assert_eq!(
+        warnings(&arm),
+        ["the mass matrix is singular at every state: nothing that joint `joint3` moves has inertia about its axis \
+          (give its links mass and inertia), so there is no forward dynamics"]
+    );
+    let mut data = arm.data();
+    let (q, zero) = ([0.3, -0.5, 0.7], [0.0; 3]);
+    let e = aba(&arm, &mut data, &q, &zero, &zero).unwrap_err().to_string();
+    assert_eq!(
+        e,
+        "the mass matrix is singular at this state: the pivot of joint `joint3` is 0e0 (nothing it moves has inertia about its axis)"
+    );
+    let e = solve_mass_matrix(&arm, &mut data, &q, &zero).unwrap_err().to_string();
+    assert!(e.contains("joint `joint3`"), "{e}");
+    let robot = GenericRobot::<3>::new(arm).unwrap();
+    assert!(robot.try_forward_dynamics(&q, &zero, &zero).is_err());
+    use articulate::runtime::Robot;
+    assert!(robot.forward_dynamics(&q, &zero, &zero).iter().all(|x| x.is_nan()), "NaN, not a number that looks right");
+}
+
+#[test]
+fn a_point_mass_on_the_axis_is_singular_through_rounding() {
+    // the COM lies on the (tilted) joint axis: M = 0 up to rounding of the tilt
+    let text = robot(
+        &[
+            link("base"),
+            "<link name=\"a\"><inertial><origin xyz=\"0 0 0.5\" rpy=\"0 0 0\"/><mass value=\"3\"/>\
+             <inertia ixx=\"0\" iyy=\"0\" izz=\"0\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial></link>"
+                .into(),
+            "<joint name=\"j1\" type=\"continuous\"><parent link=\"base\"/><child link=\"a\"/>\
+             <origin xyz=\"0 0 0\" rpy=\"0.3 0.4 0.5\"/><axis xyz=\"0 0 1\"/></joint>"
+                .into(),
+        ]
+        .concat(),
+    );
+    let m = urdf_model(&text, &UrdfOptions::default());
+    assert!(warnings(&m).iter().any(|w| w.contains("joint `j1`") && w.contains("singular")), "{:?}", warnings(&m));
+}
+
+#[test]
+fn a_well_posed_robot_has_no_singular_warning() {
+    let m = urdf_model(&two_link_chain(), &UrdfOptions::default());
+    assert!(warnings(&m).is_empty(), "{:?}", warnings(&m));
+}
+
+#[test]
+fn the_builder_refuses_joints_it_has_not_seen() {
+    use articulate::runtime::model::ModelBuilder;
+    use articulate::runtime::spatial::Transform;
+    use nalgebra::{Matrix3, Vector3};
+    let mut b = ModelBuilder::new("r", "base", Vector3::zeros());
+    let id = Transform::identity();
+    // itself, forward, out of range: all "not added yet"
+    for parent in [0, 1, 7] {
+        let e = b.add_joint("j", JointKind::Revolute, Vector3::z(), Some(parent), id, None).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            format!("the parent of joint `j` is joint index {parent}, but there are 0 joints (a parent is added before its children)")
+        );
+    }
+    let j = b.add_joint("j", JointKind::Continuous, Vector3::z(), None, id, None).unwrap();
+    let e = b.add_body("l", Some(j + 1), &id, 1.0, Vector3::zeros(), Matrix3::identity()).unwrap_err();
+    assert!(e.to_string().starts_with("the joint of link `l` is joint index 1, but there are 1 joints"), "{e}");
+    let e = b.add_frame("f", Some(5), id).unwrap_err();
+    assert!(e.to_string().starts_with("the joint of frame `f` is joint index 5"), "{e}");
+    assert!(b.add_body("l", Some(j), &id, 1.0, Vector3::zeros(), Matrix3::identity()).is_ok());
+    let e = b.add_joint("j", JointKind::Continuous, Vector3::z(), Some(j), id, None).unwrap_err();
+    assert_eq!(e.to_string(), "two joints are called `j`");
+    assert_eq!(b.build().unwrap().dof(), 1);
+}
+
+#[test]
+fn frame_indices_and_scratch_are_checked() {
+    use articulate::runtime::algorithms::{
+        frame_forward_kinematics, frame_jacobian, frame_jacobian_dot_times_qd, frame_pose,
+    };
+    let m = urdf_model(&two_link_chain(), &UrdfOptions::default());
+    let other =
+        urdf_model(&robot(&[link("base"), link("a"), revolute("j1", "base", "a")].concat()), &UrdfOptions::default());
+    let mut data = m.data();
+    let q = [0.1, 0.2];
+    let k = m.frames.len();
+    let out_of_range = format!("frame index {k} is out of range: the model has {k} frames");
+    assert_eq!(frame_jacobian(&m, &mut data, &q, k).unwrap_err().to_string(), out_of_range);
+    assert_eq!(frame_jacobian_dot_times_qd(&m, &mut data, &q, &q, k).unwrap_err().to_string(), out_of_range);
+    assert_eq!(frame_forward_kinematics(&m, &mut data, &q, k).unwrap_err().to_string(), out_of_range);
+    assert_eq!(frame_pose(&m, &data, k).unwrap_err().to_string(), out_of_range);
+    let mut wrong = other.data();
+    let e = frame_jacobian(&m, &mut wrong, &q, 1).unwrap_err().to_string();
+    assert_eq!(e, "the scratch `Data` was made for another model (make it with `Data::new(&model)`)");
+    assert!(frame_pose(&m, &wrong, 1).is_err());
+}

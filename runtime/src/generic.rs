@@ -38,8 +38,14 @@ impl<const N: usize> GenericRobot<N> {
         &self.model
     }
 
-    /// Runs `f` on the model and scratch; `N` matches the model, so the
-    /// algorithms' size checks cannot fail.
+    /// Forward dynamics `q̈ = M⁻¹ (τ − C q̇ − g)`; an `Err` naming the joint
+    /// where `M(q)` is singular ([`Robot::forward_dynamics`] gives NaN there).
+    pub fn try_forward_dynamics(&self, q: &[f64; N], qd: &[f64; N], tau: &[f64; N]) -> Result<SVector<f64, N>, Error> {
+        aba(&self.model, &mut self.data.borrow_mut(), q, qd, tau).map(vector)
+    }
+
+    /// Runs `f` on the model and scratch; `N` matches the model and the
+    /// frame is its tip, so the algorithms' checks cannot fail.
     fn with<R>(&self, f: impl FnOnce(&Model, &mut Data<f64>) -> Result<R, Error>) -> R {
         let mut data = self.data.borrow_mut();
         match f(&self.model, &mut data) {
@@ -101,8 +107,11 @@ impl<const N: usize> Robot<N> for GenericRobot<N> {
         self.with(|m, d| coriolis_matrix(m, d, q, qd).map(matrix))
     }
 
+    /// NaN where `M(q)` is singular, as the generated code's division by the
+    /// vanished pivot gives ([`GenericRobot::try_forward_dynamics`] says which
+    /// joint; the model's warnings say when `M` is singular everywhere).
     fn forward_dynamics(&self, q: &[f64; N], qd: &[f64; N], tau: &[f64; N]) -> SVector<f64, N> {
-        self.with(|m, d| aba(m, d, q, qd, tau).map(vector))
+        self.try_forward_dynamics(q, qd, tau).unwrap_or_else(|_| SVector::repeat(f64::NAN))
     }
 
     fn kinetic_energy(&self, q: &[f64; N], qd: &[f64; N]) -> f64 {

@@ -6,7 +6,7 @@
 //! prismatic joint `[aⱼ; 0]`, for the joint's world axis `aⱼ` and origin `oⱼ`;
 //! joints that do not move the frame give zero columns.
 
-use super::{motions, placements};
+use super::{check_frame, motions, placements};
 use crate::model::{Error, Model};
 use crate::spatial::{vector, Motion, Transform};
 use crate::{Data, Real};
@@ -19,8 +19,9 @@ pub fn frame_jacobian<'d, T: Real>(
     q: &[T],
     frame: usize,
 ) -> Result<&'d Matrix6xX<T>, Error> {
+    check_frame(model, frame)?;
     placements(model, data, q)?;
-    let pose = super::frame_pose(model, data, frame);
+    let pose = super::kinematics::pose(model, data, frame);
     data.jacobian.fill(T::zero());
     let mut next = model.frames[frame].joint;
     while let Some(j) = next {
@@ -50,6 +51,7 @@ pub fn frame_jacobian_dot_times_qd<T: Real>(
     qd: &[T],
     frame: usize,
 ) -> Result<Vector6<T>, Error> {
+    check_frame(model, frame)?;
     placements(model, data, q)?;
     motions(model, data, Some(qd), None, Motion::zero())?;
     let f = &model.frames[frame];

@@ -80,9 +80,29 @@ pub(crate) fn joint_effort<T: Real>(joint: &Joint, f: &Force<T>) -> T {
     T::combination(&[(a.x, g.x), (a.y, g.y), (a.z, g.z)], 0.0)
 }
 
+/// `Ok` when `k` is one of the model's frames.
+pub(crate) fn check_frame(model: &Model, k: usize) -> Result<(), Error> {
+    if k < model.frames.len() {
+        Ok(())
+    } else {
+        Err(Problem::UnknownFrameIndex { index: k, frames: model.frames.len() }.into())
+    }
+}
+
+/// `Ok` when `data` is sized for `model` (made by `Data::new(model)`).
+pub(crate) fn check_data<T: Real>(model: &Model, data: &Data<T>) -> Result<(), Error> {
+    let n = model.dof();
+    if data.joint_poses.len() == n && data.frame_poses.len() == model.frames.len() && data.mass_matrix.nrows() == n {
+        Ok(())
+    } else {
+        Err(Problem::DataMismatch.into())
+    }
+}
+
 /// Joint placements and poses (`ˡⁱMᵢ`, `⁰Mᵢ`) at `q`.
 pub(crate) fn placements<T: Real>(model: &Model, data: &mut Data<T>, q: &[T]) -> Result<(), Error> {
     check(model, "q", q)?;
+    check_data(model, data)?;
     for (i, joint) in model.joints.iter().enumerate() {
         let motion = joint.kind.motion(&joint.axis, q[i]);
         let local = Transform::from_f64(&joint.placement).compose(&motion);

@@ -216,11 +216,15 @@ impl Model {
 #[derive(Clone, Debug)]
 pub struct ModelBuilder {
     model: Model,
+    /// The joints' and frames' names so far (duplicates are errors).
+    joint_names: std::collections::HashSet<String>,
+    frame_names: std::collections::HashSet<String>,
 }
 
 impl ModelBuilder {
     /// A model with its base frame called `base`.
     pub fn new(name: &str, base: &str, gravity: Vector3<f64>) -> Self {
+        let frame_names = std::collections::HashSet::from([base.to_string()]);
         let base = Frame { name: base.into(), joint: None, placement: Transform::identity() };
         ModelBuilder {
             model: Model {
@@ -232,6 +236,8 @@ impl ModelBuilder {
                 warnings: vec![],
                 snapping: Snapping::default(),
             },
+            frame_names,
+            joint_names: std::collections::HashSet::new(),
         }
     }
 
@@ -264,7 +270,7 @@ impl ModelBuilder {
         check::axis(name, &axis)?;
         check::transform(&format!("the origin of joint `{name}`"), &placement)?;
         self.check_joint(|| format!("the parent of joint `{name}`"), parent)?;
-        if self.model.joints.iter().any(|j| j.name == name) {
+        if !self.joint_names.insert(name.into()) {
             return Err(Problem::Duplicate { what: "joint", name: name.into() });
         }
         let axis = self.model.snapping.axis(&axis);
@@ -312,10 +318,10 @@ impl ModelBuilder {
     /// Adds a named frame at `placement` in the frame of `joint` (one added already).
     pub fn add_frame(&mut self, name: &str, joint: Option<usize>, placement: Transform<f64>) -> Result<usize, Problem> {
         self.check_joint(|| format!("the joint of frame `{name}`"), joint)?;
-        if self.model.frames.iter().any(|f| f.name == name) {
+        check::transform(&format!("the pose of frame `{name}`"), &placement)?;
+        if !self.frame_names.insert(name.into()) {
             return Err(Problem::Duplicate { what: "frame", name: name.into() });
         }
-        check::transform(&format!("the pose of frame `{name}`"), &placement)?;
         self.model.frames.push(Frame { name: name.into(), joint, placement });
         Ok(self.model.frames.len() - 1)
     }

@@ -32,7 +32,7 @@ const HALF_PI_ROUNDING: f64 = 6.123233995736766e-17;
 pub struct Snapping {
     /// The tolerance, rad (0: every angle exactly as written).
     pub tolerance: f64,
-    /// How many angles and axis components were made exact.
+    /// How many angles and axis components were made exact (0 itself excepted).
     pub snapped: usize,
     /// The largest change made, rad: every rotation of the model is within
     /// this angle (three times it for a roll-pitch-yaw origin) of the file's.
@@ -69,7 +69,10 @@ impl Snapping {
         let change = (angle - k * FRAC_PI_2).abs();
         (change <= self.tolerance).then(|| {
             // FRAC_PI_2 itself is π/2 − 6.1e-17: the change is at least that
-            self.record(change + k.abs() * HALF_PI_ROUNDING);
+            let change = change + k.abs() * HALF_PI_ROUNDING;
+            if change > 0.0 {
+                self.record(change);
+            }
             k as i64
         })
     }
@@ -138,7 +141,7 @@ mod tests {
         let x = s.xyz_rpy([0.0, 1e-12, 0.3], [1.57079632679, 0.0, 0.0]);
         assert_eq!(x.rot, Matrix3::new(1.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 1.0, 0.0));
         assert_eq!(x.trans, Vector3::new(0.0, 1e-12, 0.3), "lengths never move");
-        assert_eq!(s.snapped, 3);
+        assert_eq!(s.snapped, 1, "the π/2 (exact zeros are not counted)");
         assert!((s.largest - (std::f64::consts::FRAC_PI_2 - 1.57079632679)).abs() < 1e-16, "{}", s.largest);
         let pi = s.xyz_rpy([0.0; 3], [0.0, std::f64::consts::PI, -FRAC_PI_2]);
         assert_eq!(pi.rot, Matrix3::new(0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, -1.0));

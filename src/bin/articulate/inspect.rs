@@ -28,9 +28,10 @@ pub fn describe(model: &Model, args: &ModelArgs) -> String {
 
     let _ = writeln!(out, "\nkinematic tree (q[i]: index in joint vectors; mass carried, COM in the joint frame):");
     let _ = writeln!(out, "  {} (base)", model.base_frame().name);
+    let mut depths = vec![0; model.dof()];
     for (i, joint) in model.joints.iter().enumerate() {
-        let depth = ancestors(model, i);
-        let _ = writeln!(out, "  {}{}", "  ".repeat(depth + 1), joint_line(i, joint));
+        depths[i] = joint.parent.map_or(0, |p| depths[p] + 1);
+        let _ = writeln!(out, "  {}{}", indent(depths[i]), joint_line(i, joint));
     }
 
     let _ = writeln!(out, "\nframes ({}), each with the joint it rides on:", model.frames.len());
@@ -59,15 +60,18 @@ fn rides_on(model: &Model, joint: Option<usize>) -> String {
     }
 }
 
-/// How many moving joints are above joint `i`.
-fn ancestors(model: &Model, i: usize) -> usize {
-    let mut depth = 0;
-    let mut at = model.joints[i].parent;
-    while let Some(p) = at {
-        depth += 1;
-        at = model.joints[p].parent;
+/// The deepest level of the tree drawn by indentation.
+const MAX_INDENT: usize = 24;
+
+/// The indentation of a joint with `depth` moving joints above it; deeper
+/// than `MAX_INDENT`, the depth is written instead (a chain thousands of
+/// joints deep prints in linear size).
+fn indent(depth: usize) -> String {
+    if depth < MAX_INDENT {
+        "  ".repeat(depth + 1)
+    } else {
+        format!("{}[depth {depth}] ", "  ".repeat(MAX_INDENT + 1))
     }
-    depth
 }
 
 fn joint_line(i: usize, joint: &Joint) -> String {
