@@ -274,6 +274,52 @@ proptest! {
     }
 }
 
+/// One joint of a random tree: its parent (taken modulo the joints before
+/// it), kind, axis (often a coordinate axis), placement, and its body.
+type TreeJoint = (usize, u8, [f64; 3], [f64; 3], [f64; 3], DhJoint);
+
+fn tree_joint() -> impl Strategy<Value = TreeJoint> {
+    let axis = prop_oneof![
+        (0usize..3, any::<bool>()).prop_map(|(k, s)| {
+            let mut a = [0.0; 3];
+            a[k] = if s { 1.0 } else { -1.0 };
+            a
+        }),
+        [-1.0..1.0f64, -1.0..1.0, 0.2..1.0]
+    ];
+    (0usize..8, 0u8..3, axis, [length(), length(), length()], [angle(), angle(), angle()], row())
+}
+
+/// A random tree built with `ModelBuilder` (branches, not only chains), the
+/// same tiny constants and ill-conditioned masses as the DH rows.
+fn tree(joints: &[TreeJoint]) -> Model {
+    use articulate_runtime::model::{JointKind, ModelBuilder};
+    use articulate_runtime::spatial::Transform;
+    let mut b = ModelBuilder::new("tree", "base", nalgebra::Vector3::new(0.3, -1.0, -9.81));
+    for (i, (parent, kind, axis, xyz, rpy, body)) in joints.iter().enumerate() {
+        let parent = (i > 0).then(|| parent % i);
+        let kind = [JointKind::Revolute, JointKind::Continuous, JointKind::Prismatic][*kind as usize];
+        let placement = Transform::from_xyz_rpy(*xyz, *rpy);
+        let j = b.add_joint(&format!("j{i}"), kind, (*axis).into(), parent, placement, None).unwrap();
+        let body_frame = Transform::from_xyz_rpy(body.com, [body.alpha, 0.0, body.theta_offset]);
+        b.add_body(&format!("l{i}"), Some(j), &body_frame, body.mass, nalgebra::Vector3::zeros(), body.inertia)
+            .unwrap();
+        b.add_frame(&format!("f{i}"), Some(j), placement).unwrap();
+    }
+    b.build().unwrap()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 500, ..ProptestConfig::default() })]
+
+    #[test]
+    fn random_trees(joints in prop::collection::vec(tree_joint(), 1..=8), seed in 0.0..10.0f64) {
+        let model = tree(&joints);
+        let fs = traced(&model);
+        compare("tree", &fs, &model, &state(model.dof(), seed), TOL);
+    }
+}
+
 #[test]
 fn an_unsnapped_reading_changes_nothing() {
     let table = dh::parse_toml(&description("puma560.toml")).unwrap();
