@@ -9,36 +9,11 @@ use articulate::runtime::cbf::{Barrier, ClfCbfQp, Lyapunov};
 use articulate::runtime::qp::{ActiveSet, ClarabelQp, ClarabelSettings, DualActiveSet, Qp, Status};
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::{Matrix2, Matrix3x2, Vector2, Vector3};
-use std::alloc::{GlobalAlloc, Layout, System};
 use std::hint::black_box;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn allocations<R>(f: impl FnOnce() -> R) -> (usize, R) {
-    let before = ALLOCATIONS.load(Ordering::Relaxed);
-    let result = f();
-    (ALLOCATIONS.load(Ordering::Relaxed) - before, result)
-}
+#[path = "../tests/counting/mod.rs"]
+mod counting;
+use counting::allocations_of as allocations;
 
 /// The obstacle's centre and radius.
 const OBSTACLE: (f64, f64, f64) = (-2.0, 0.1, 0.6);

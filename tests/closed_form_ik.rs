@@ -5,7 +5,8 @@
 use articulate::robots::{descriptions, Planar2R, Planar3R, Puma560};
 use articulate::runtime::ik::closed_form::{Planar2RIk, Planar3RIk, Solution, SphericalWristIk};
 use articulate::runtime::model::dh::{parse_toml, DhTable};
-use articulate::runtime::rotation::{pose_error, wrap_angle};
+use articulate::runtime::rotation::wrap_angle;
+use articulate::runtime::spatial::Transform;
 use articulate::runtime::Robot;
 use nalgebra::{Isometry3, Vector2};
 use proptest::prelude::RngExt;
@@ -39,6 +40,11 @@ fn assert_limits_flag<const N: usize>(table: &DhTable, s: &Solution<N>) {
         (lower..=upper).contains(q)
     });
     assert_eq!(s.within_limits, inside, "{s:?}");
+}
+
+/// `|pose_error(target, x)|`: position and rotation-vector error together.
+fn pose_error(target: &Isometry3<f64>, x: &Isometry3<f64>) -> nalgebra::Vector6<f64> {
+    articulate::runtime::ik::task::pose_error(&Transform::from_isometry(target), &Transform::from_isometry(x))
 }
 
 fn puma_pose(q: &[f64; 6]) -> Isometry3<f64> {

@@ -4,6 +4,7 @@
 //! largest angle snapping changed; and it matches the Pinocchio oracle to 1e-9.
 
 use articulate::robots::{self, models};
+use articulate::runtime::ik::random::Xorshift64;
 use articulate::runtime::spatial::Transform;
 use articulate::runtime::{GenericRobot, Model, Robot};
 use nalgebra::DMatrix;
@@ -42,13 +43,9 @@ fn outputs<const N: usize, R: Robot<N, Scalar = f64>>(
 
 /// A deterministic pseudo-random state in [-2, 2].
 fn state<const N: usize>(seed: u64, k: u64) -> [f64; N] {
-    let mut x = seed.wrapping_mul(6364136223846793005).wrapping_add(k.wrapping_mul(1442695040888963407));
-    core::array::from_fn(|_| {
-        x ^= x << 13;
-        x ^= x >> 7;
-        x ^= x << 17;
-        (x % 1_000_000) as f64 / 250_000.0 - 2.0
-    })
+    let mut rng =
+        Xorshift64::new(seed.wrapping_mul(6364136223846793005).wrapping_add(k.wrapping_mul(1442695040888963407)));
+    core::array::from_fn(|_| rng.range(-2.0, 2.0))
 }
 
 /// Every output of `generated` within `tol` (relative to max(1, its largest

@@ -3,6 +3,7 @@
 //! 1e-12), on the same states, to `f32` precision.
 
 use super::*;
+use articulate_runtime::ik::random::Xorshift64;
 use articulate_runtime::spatial::Transform;
 use articulate_runtime::Real;
 
@@ -59,13 +60,9 @@ where
 
 /// A deterministic pseudo-random state in [-2, 2], exact in `f32`.
 fn state<const N: usize>(seed: u64, k: u64) -> [f32; N] {
-    let mut x = seed.wrapping_mul(6364136223846793005).wrapping_add(k.wrapping_mul(1442695040888963407)) | 1;
-    core::array::from_fn(|_| {
-        x ^= x << 13;
-        x ^= x >> 7;
-        x ^= x << 17;
-        (x % 65_536) as f32 / 16_384.0 - 2.0
-    })
+    let mut rng =
+        Xorshift64::new(seed.wrapping_mul(6364136223846793005).wrapping_add(k.wrapping_mul(1442695040888963407)));
+    core::array::from_fn(|_| (rng.next_u64() % 65_536) as f32 / 16_384.0 - 2.0)
 }
 
 /// `f32` against `f64` on `states` states; returns the worst relative error

@@ -15,7 +15,7 @@
 //! `θ = 1e-8`, and off by 0.6 in `R` at `θ = π`). The functions here reproduce
 //! `R` to rounding everywhere; the tests show both.
 
-use nalgebra::{Isometry3, Matrix3, RealField, Rotation3, SMatrix, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{Matrix3, RealField, Rotation3, SMatrix, UnitQuaternion, Vector3};
 
 /// `x` wrapped into `(−π, π]`: `x − 2π ⌈(x − π) / 2π⌉`.
 ///
@@ -62,21 +62,6 @@ pub fn log_map<T: RealField + Copy>(r: &Rotation3<T>) -> Vector3<T> {
 /// ```
 pub fn axis_angle<T: RealField + Copy>(r: &Rotation3<T>) -> Option<(nalgebra::Unit<Vector3<T>>, T)> {
     UnitQuaternion::from_rotation_matrix(r).axis_angle()
-}
-
-/// The pose error `e = [p_d − p; log(R_d Rᵀ)]` of `x` from `desired`, both in the
-/// base frame (linear then angular, the Jacobian's row order): zero iff the poses coincide.
-///
-/// ```
-/// use articulate_runtime::rotation::pose_error;
-/// use nalgebra::{Isometry3, Vector3};
-/// let x = Isometry3::new(Vector3::new(0.1, 0.2, 0.3), Vector3::new(0.0, 0.4, 0.0));
-/// assert!(pose_error(&x, &x).norm() == 0.0);
-/// ```
-pub fn pose_error<T: RealField + Copy>(desired: &Isometry3<T>, x: &Isometry3<T>) -> Vector6<T> {
-    let dp = desired.translation.vector - x.translation.vector;
-    let dr = (desired.rotation * x.rotation.inverse()).scaled_axis();
-    Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z)
 }
 
 /// An Euler-angle sequence about the moving axes.
@@ -417,18 +402,6 @@ mod tests {
             assert!(distance(&Rotation3::new(r.scaled_axis()), &r) > 1e-9, "θ = {theta}");
             assert!(distance(&Rotation3::new(log_map(&r)), &r) < 1e-15, "θ = {theta}");
         }
-    }
-
-    #[test]
-    fn pose_error_is_the_log_of_the_relative_rotation() {
-        let mut rng = rng();
-        let r = random_rotation(&mut rng);
-        let x = Isometry3::from_parts(Vector3::new(0.1, 0.2, 0.3).into(), UnitQuaternion::from_rotation_matrix(&r));
-        let w = Vector3::new(0.01, -0.02, 0.03);
-        let desired =
-            Isometry3::from_parts(Vector3::new(0.2, 0.2, 0.3).into(), UnitQuaternion::from_scaled_axis(w) * x.rotation);
-        let e = pose_error(&desired, &x);
-        assert!((e - Vector6::new(0.1, 0.0, 0.0, w.x, w.y, w.z)).norm() < 1e-15);
     }
 
     /// `ω ≈ log(R(φ + h φ̇) R(φ − h φ̇)ᵀ) / 2h`.

@@ -149,6 +149,11 @@ impl Transform<f64> {
         Self::new(Matrix3::identity(), p)
     }
 
+    /// The transform of an `Isometry3`.
+    pub fn from_isometry(x: &nalgebra::Isometry3<f64>) -> Self {
+        Self::new(*x.rotation.to_rotation_matrix().matrix(), x.translation.vector)
+    }
+
     /// As an `Isometry3` (the rotation re-orthonormalised into a quaternion).
     pub fn to_isometry(&self) -> nalgebra::Isometry3<f64> {
         let rot = nalgebra::Rotation3::from_matrix_unchecked(self.rot);

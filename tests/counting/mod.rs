@@ -1,5 +1,6 @@
-//! A counting global allocator for the allocation tests: each test binary
-//! that declares `mod counting;` installs it (the global allocator is per binary).
+//! A counting global allocator for the allocation tests and benches: each
+//! binary that declares `mod counting;` (benches: with `#[path]`) installs it
+//! (the global allocator is per binary).
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -33,8 +34,14 @@ unsafe impl GlobalAlloc for Counting {
 static GLOBAL: Counting = Counting;
 
 /// How many allocations `f` makes on this thread.
+#[allow(dead_code)] // not every binary that counts uses both
 pub fn allocations(f: impl FnOnce()) -> usize {
+    allocations_of(f).0
+}
+
+/// How many allocations `f` makes on this thread, and what it returns.
+pub fn allocations_of<R>(f: impl FnOnce() -> R) -> (usize, R) {
     let before = ALLOCATIONS.with(Cell::get);
-    f();
-    ALLOCATIONS.with(Cell::get) - before
+    let result = f();
+    (ALLOCATIONS.with(Cell::get) - before, result)
 }
