@@ -191,10 +191,124 @@ fn eval_text_and_other_frames() {
 
 #[test]
 fn help() {
-    for args in [&[][..], &["--help"], &["eval", "--help"]] {
+    for args in [&[][..], &["--help"], &["help"]] {
         let out = ok(args);
-        assert!(out.contains("usage:") && out.contains("articulate eval FILE --q"), "{out}");
+        assert!(out.contains("Usage: articulate") && out.contains("--version"), "{out}");
+        for command in ["inspect", "eval", "expand"] {
+            assert!(out.lines().any(|l| l.trim_start().starts_with(command)), "no `{command}`:\n{out}");
+        }
     }
+    for (command, flags) in [
+        ("inspect", &["--root", "--tip", "--lock"][..]),
+        ("eval", &["--q <Q1,Q2,...>", "--qd", "--qdd", "--frame", "--json", "--tip", "--lock"]),
+        ("expand", &["--name", "--scalar", "--functions", "--snap", "--root", "--tip", "--lock"]),
+    ] {
+        for help in [&[command, "--help"][..], &[command, "-h"], &["help", command]] {
+            let out = ok(help);
+            assert!(out.contains(&format!("Usage: articulate {command} ")), "{help:?}:\n{out}");
+            for flag in flags {
+                assert!(out.contains(flag), "{help:?}: no {flag}:\n{out}");
+            }
+        }
+    }
+    let out = ok(&["eval", "--help"]);
+    assert!(out.contains("geometric Jacobian") && out.contains("Joint positions, one per degree of freedom"), "{out}");
+}
+
+#[test]
+fn version() {
+    assert_eq!(ok(&["--version"]), format!("articulate {}\n", env!("CARGO_PKG_VERSION")));
+}
+
+/// `--q=-0.5,...` and `--q -0.5,...`: a value may start with a minus sign.
+#[test]
+fn negative_values_after_a_space_or_an_equals_sign() {
+    let file = root("robots/descriptions/puma560.toml");
+    let q = "-0.5,1,-0.25,0.1,-1e-1,2";
+    let joined = ok(&["eval", &file, &format!("--q={q}"), &format!("--qd={q}"), "--json"]);
+    let spaced = ok(&["eval", &file, "--q", q, "--qd", q, "--json"]);
+    assert_eq!(joined, spaced);
+    let out: Value = serde_json::from_str(&spaced).unwrap();
+    assert_eq!(flat(&out["q"]), [-0.5, 1.0, -0.25, 0.1, -0.1, 2.0]);
+    assert_eq!(flat(&out["qd"]), flat(&out["q"]));
+}
+
+/// `--tip` on a DH table picks one of its frames: the pose is `--frame`'s.
+#[test]
+fn tip_of_a_dh_table() {
+    let file = root("robots/descriptions/puma560.toml");
+    let q = "0.1,-0.2,0.3,-0.4,0.5,-0.6";
+    let tip: Value = serde_json::from_str(&ok(&["eval", &file, "--tip", "link3", "--q", q, "--json"])).unwrap();
+    let frame: Value = serde_json::from_str(&ok(&["eval", &file, "--frame", "link3", "--q", q, "--json"])).unwrap();
+    assert_eq!(tip["frame"], "link3");
+    assert_eq!(tip["pose"], frame["pose"]);
+    assert_eq!(tip["jacobian"], frame["jacobian"]);
+    let out = ok(&["inspect", &file, "--tip", "link3"]);
+    assert!(out.contains("tip frame: link3 (on joint3)"), "{out}");
+}
+
+/// Usage errors are clap's (exit code 2); nothing panics, whatever the arguments.
+#[test]
+fn usage_errors() {
+    let puma = root("robots/descriptions/puma560.toml");
+    let err = fails(&["eval", &puma, "--q", "0,0,0,0,0,0", "--speed", "3"]);
+    assert!(err.contains("unexpected argument '--speed' found") && err.contains("Usage: articulate eval"), "{err}");
+    let err = fails(&["eval", &puma, "--q", "0,0,zero,0,0,0"]);
+    assert!(err.contains("invalid value '0,0,zero,0,0,0' for '--q <Q1,Q2,...>': value 3: `zero` is not a number"));
+    let err = fails(&["eval", &puma, "--q", "0,0,0,0,0,0", "--qdd", "1,,"]);
+    assert!(err.contains("'--qdd <QDD1,...>': value 2: a value is missing"), "{err}");
+    for args in [
+        &["eval", &puma, "--q", ",,"][..],
+        &["eval", &puma, "--q", "0,0,0,0,0,inf"],
+        &["eval", &puma, "--q"],
+        &["eval", &puma, "--q", "0,0,0,0,0,0", "--q", "0,0,0,0,0,0"],
+        &["eval", "", "--q", "0"],
+        &["inspect", ""],
+        &["inspect", &puma, "--lock", "=1"],
+        &["expand", &puma, "--snap", "nan"],
+        &["expand", &puma, "--snap", "1e-3"],
+        &["expand", &puma, "--snap", "-1"],
+        &["expand", &puma, "--snap", "x"],
+        &["expand", &puma, "--scalar", "f16"],
+        &["--frobnicate"],
+    ] {
+        fails(args);
+    }
+    let err = fails(&["expand", &puma, "--snap", "1e-3"]);
+    assert!(err.contains("too large"), "{err}");
+}
+
+#[cfg(unix)]
+#[test]
+fn arguments_that_are_not_utf8() {
+    use std::ffi::OsStr;
+    use std::os::unix::ffi::OsStrExt;
+    let bad = OsStr::from_bytes(b"link\xff");
+    let puma = root("robots/descriptions/puma560.toml");
+    let (inspect, tip) = (OsStr::new("inspect"), OsStr::new("--tip"));
+    for args in [&[inspect, OsStr::new(&puma), tip, bad][..], &[bad], &[inspect, bad]] {
+        let out = Command::new(env!("CARGO_BIN_EXE_articulate")).args(args).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.starts_with("error: ") && !err.contains("panicked"), "{args:?}: {err}");
+    }
+}
+
+/// `articulate expand robot.urdf | head`: a closed pipe is not an error (the
+/// Panda's expansion is larger than a pipe's buffer).
+#[cfg(unix)]
+#[test]
+fn a_closed_stdout_is_not_an_error() {
+    use std::process::Stdio;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_articulate"))
+        .args(["expand", &root("robots/descriptions/panda.urdf")])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
 }
 
 #[test]
@@ -206,9 +320,9 @@ fn errors_exit_with_code_2_and_say_why() {
     let err = fails(&["eval", &puma, "--q", "0,0,0,0,0,0", "--qd", "1"]);
     assert!(err.contains("`--qd` has 1 value,"), "{err}");
     let err = fails(&["eval", &puma, "--q", "0,0,0,0,0,0", "--speed", "3"]);
-    assert!(err.contains("unknown option `--speed`"), "{err}");
+    assert!(err.contains("unexpected argument '--speed'"), "{err}");
     let err = fails(&["inspect", &puma, "--json"]);
-    assert!(err.contains("unknown option `--json` for `inspect`"), "{err}");
+    assert!(err.contains("unexpected argument '--json'") && err.contains("Usage: articulate inspect"), "{err}");
     let err = fails(&["eval", &puma, "--q", "0,0,zero,0,0,0"]);
     assert!(err.contains("`zero` is not a number"), "{err}");
     let err = fails(&["eval", &puma]);
@@ -227,9 +341,9 @@ fn errors_exit_with_code_2_and_say_why() {
     let err = fails(&["inspect", &puma, "--tip", "link9"]);
     assert!(err.contains("puma560.toml") && err.contains("unknown frame `link9`"), "{err}");
     let err = fails(&["inspect"]);
-    assert!(err.contains("needs a FILE"), "{err}");
+    assert!(err.contains("required arguments were not provided") && err.contains("<FILE>"), "{err}");
     let err = fails(&["simulate", &puma]);
-    assert!(err.contains("unknown command `simulate`"), "{err}");
+    assert!(err.contains("unrecognized subcommand 'simulate'"), "{err}");
 }
 
 #[test]

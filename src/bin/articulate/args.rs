@@ -1,214 +1,206 @@
-//! Command-line parsing, by hand.
+//! The command line, declared with clap.
 
 use articulate::runtime::model::urdf::UrdfOptions;
+use articulate::runtime::model::{Snapping, SNAP_TOLERANCE};
+use articulate::runtime::Model;
+use articulate_codegen::{Kind, Scalar};
+use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 
-/// A parsed command line.
-#[derive(Debug)]
+/// Kinematics and dynamics of a robot model
+///
+/// FILE is a URDF (any extension but .toml) or a DH table (.toml).
+/// Each command has its own help: `articulate eval --help`.
+#[derive(Debug, Parser)]
+#[command(version, verbatim_doc_comment)]
+#[command(after_help = "\
+Options take their value as the next argument or after `=` (--q=0,0,0).
+Errors print `error: <message>` on stderr and exit with code 2.")]
+pub struct Cli {
+    /// What to do (without one, this help).
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// A command and its arguments.
+#[derive(Debug, Subcommand)]
 pub enum Command {
-    Help,
+    /// Print the model: frames, kinematic tree, masses and warnings
+    ///
+    /// Prints the model: name, base and tip frames, degrees of freedom, the
+    /// kinematic tree (each joint under its parent, with its type, axis,
+    /// limits and the mass it carries), the frames, total mass, gravity and
+    /// the loader's warnings.
+    #[command(verbatim_doc_comment)]
     Inspect(ModelArgs),
+    /// Evaluate the kinematics and dynamics at one state (q, qd, qdd)
+    ///
+    /// Computes, at the state (q, qd, qdd): the pose of the tip frame (or of
+    /// --frame) in the base frame, its geometric Jacobian (6 x n, rows linear
+    /// then angular velocity, base frame), the mass matrix M(q), the inverse
+    /// dynamics tau = M qdd + C qd + g (RNEA) and the gravity torques g(q).
+    #[command(verbatim_doc_comment)]
     Eval(EvalArgs),
+    /// Print the code `robot!` generates for the model
+    ///
+    /// Prints the code `robot!` generates for the model (what
+    /// `robot!(NAME, urdf = FILE, ...)` expands to), formatted, after a
+    /// table of each function's operation counts.
+    #[command(verbatim_doc_comment)]
     Expand(ExpandArgs),
 }
 
-/// `expand`'s arguments.
-#[derive(Debug)]
-pub struct ExpandArgs {
-    pub model: ModelArgs,
-    pub name: Option<String>,
-    pub scalar: Option<String>,
-    pub functions: Option<Vec<String>>,
-    pub snap: Option<f64>,
+/// Which model to load: the file and how to read it.
+#[derive(Debug, Args)]
+#[command(next_help_heading = "Model options")]
+pub struct ModelArgs {
+    /// The robot: a URDF (any extension but .toml) or a DH table (.toml)
+    #[arg(value_name = "FILE", help_heading = None)]
+    pub file: PathBuf,
+    /// The base link (default: the URDF's root link); URDF files only
+    #[arg(long, value_name = "LINK")]
+    pub root: Option<String>,
+    /// The tip frame. URDF: a link; only the chain root -> tip moves, other
+    /// moving joints are locked at 0 (default: the whole tree).
+    /// DH table: one of its frames, e.g. link3 (default: the last).
+    #[arg(long, value_name = "FRAME", verbatim_doc_comment)]
+    pub tip: Option<String>,
+    /// Hold JOINT fixed at VALUE (repeatable); URDF files only
+    #[arg(long, value_name = "JOINT=VALUE", value_parser = lock)]
+    pub lock: Vec<(String, f64)>,
 }
 
-/// Which model to load: the file and the URDF options.
-#[derive(Debug)]
-pub struct ModelArgs {
-    pub file: PathBuf,
-    pub options: UrdfOptions,
+impl ModelArgs {
+    /// Loads the model, snapping angles within `snap` rad of a multiple of π/2
+    /// (0: as written); the error is the loader's message (with the file).
+    pub fn load(&self, snap: f64) -> Result<Model, String> {
+        let options = UrdfOptions { root: self.root.clone(), tip: self.tip.clone(), lock: self.lock.clone(), snap };
+        Model::from_file(&self.file, &options).map_err(|e| e.to_string())
+    }
 }
 
 /// `eval`'s arguments.
-#[derive(Debug)]
+#[derive(Debug, Args)]
 pub struct EvalArgs {
-    pub model: ModelArgs,
-    pub q: Vec<f64>,
-    pub qd: Option<Vec<f64>>,
-    pub qdd: Option<Vec<f64>>,
+    // `::std::vec::Vec`: one value, split by `numbers` (a plain `Vec` would be one value per flag).
+    /// Joint positions, one per degree of freedom, in joint order
+    /// (rad for revolute joints, m for prismatic ones)
+    #[arg(long, value_name = "Q1,Q2,...", value_parser = numbers, allow_hyphen_values = true, verbatim_doc_comment)]
+    pub q: ::std::vec::Vec<f64>,
+    /// Joint velocities (default: zeros)
+    #[arg(long, value_name = "QD1,...", value_parser = numbers, allow_hyphen_values = true)]
+    pub qd: Option<::std::vec::Vec<f64>>,
+    /// Joint accelerations (default: zeros)
+    #[arg(long, value_name = "QDD1,...", value_parser = numbers, allow_hyphen_values = true)]
+    pub qdd: Option<::std::vec::Vec<f64>>,
+    /// The frame to evaluate (default: the model's tip frame)
+    #[arg(long, value_name = "NAME")]
     pub frame: Option<String>,
+    /// Print one JSON object, full precision, with the keys joint_names,
+    /// q, qd, qdd, frame, pose, jacobian, mass_matrix, rnea, gravity
+    /// (matrices as lists of rows, like tests/oracle/*.json)
+    #[arg(long, verbatim_doc_comment)]
     pub json: bool,
+    #[command(flatten)]
+    pub model: ModelArgs,
 }
 
-const HINT: &str = "(see `articulate --help`)";
-
-/// Parses the arguments after the program name.
-pub fn parse(args: &[String]) -> Result<Command, String> {
-    let Some((command, rest)) = args.split_first() else {
-        return Ok(Command::Help);
-    };
-    if rest.iter().any(|a| a == "--help" || a == "-h") {
-        return Ok(Command::Help);
-    }
-    match command.as_str() {
-        "--help" | "-h" | "help" => Ok(Command::Help),
-        "inspect" => {
-            let p = Parsed::new("inspect", rest, &[])?;
-            Ok(Command::Inspect(p.model_args()?))
-        }
-        "eval" => {
-            let mut p = Parsed::new("eval", rest, &["--q", "--qd", "--qdd", "--frame"])?;
-            let q = p.take("--q").ok_or_else(|| format!("`eval` needs the joint positions: --q Q1,Q2,... {HINT}"))?;
-            let q = numbers("--q", &q)?;
-            let qd = p.take("--qd").map(|v| numbers("--qd", &v)).transpose()?;
-            let qdd = p.take("--qdd").map(|v| numbers("--qdd", &v)).transpose()?;
-            let frame = p.take("--frame");
-            let json = p.json;
-            Ok(Command::Eval(EvalArgs { model: p.model_args()?, q, qd, qdd, frame, json }))
-        }
-        "expand" => {
-            let mut p = Parsed::new("expand", rest, &["--name", "--scalar", "--functions", "--snap"])?;
-            let name = p.take("--name");
-            let scalar = p.take("--scalar");
-            let functions = p.take("--functions").map(|f| f.split(',').map(|s| s.trim().to_string()).collect());
-            let snap = p.take("--snap").map(|s| number("--snap", &s)).transpose()?;
-            Ok(Command::Expand(ExpandArgs { model: p.model_args()?, name, scalar, functions, snap }))
-        }
-        other if other.starts_with('-') => Err(format!("unknown option `{other}`: expected a command {HINT}")),
-        other => Err(format!("unknown command `{other}`: the commands are `inspect`, `eval` and `expand` {HINT}")),
-    }
-}
-
-/// The options of one command, checked against the ones it takes.
-struct Parsed {
-    command: &'static str,
-    file: Option<String>,
-    root: Option<String>,
-    tip: Option<String>,
-    lock: Vec<(String, f64)>,
-    json: bool,
-    /// Single-valued options of the command, by flag.
-    values: Vec<(&'static str, String)>,
-}
-
-impl Parsed {
-    fn new(command: &'static str, args: &[String], flags: &[&'static str]) -> Result<Self, String> {
-        let mut p = Parsed { command, file: None, root: None, tip: None, lock: vec![], json: false, values: vec![] };
-        let mut args = args.iter().peekable();
-        let mut positional_only = false;
-        while let Some(arg) = args.next() {
-            if positional_only || !arg.starts_with('-') || arg == "-" {
-                if let Some(file) = &p.file {
-                    return Err(format!("unexpected argument `{arg}`: `{command}` takes one FILE (already `{file}`)"));
-                }
-                p.file = Some(arg.clone());
-                continue;
-            }
-            if arg == "--" {
-                positional_only = true;
-                continue;
-            }
-            let (flag, inline) = match arg.split_once('=') {
-                Some((f, v)) if f.starts_with("--") => (f, Some(v.to_string())),
-                _ => (arg.as_str(), None),
-            };
-            if flag == "--json" && command == "eval" {
-                if inline.is_some() {
-                    return Err("`--json` takes no value".into());
-                }
-                p.json = true;
-                continue;
-            }
-            let known = ["--root", "--tip", "--lock"].contains(&flag) || flags.contains(&flag);
-            if !known {
-                return Err(format!("unknown option `{flag}` for `{command}` {HINT}"));
-            }
-            let value = match inline {
-                Some(v) => v,
-                // A value never starts with `--` (negative numbers start with one dash).
-                None => match args.next_if(|v| !v.starts_with("--")) {
-                    Some(v) => v.clone(),
-                    None => return Err(format!("option `{flag}` needs a value {HINT}")),
-                },
-            };
-            match flag {
-                "--root" => set_once(&mut p.root, flag, value)?,
-                "--tip" => set_once(&mut p.tip, flag, value)?,
-                "--lock" => p.lock.push(lock(&value)?),
-                _ => {
-                    let flag = flags.iter().copied().find(|f| *f == flag).unwrap_or("");
-                    if p.values.iter().any(|(f, _)| *f == flag) {
-                        return Err(format!("option `{flag}` is given twice"));
-                    }
-                    p.values.push((flag, value));
-                }
-            }
-        }
-        Ok(p)
-    }
-
-    fn take(&mut self, flag: &str) -> Option<String> {
-        let i = self.values.iter().position(|(f, _)| *f == flag)?;
-        Some(self.values.swap_remove(i).1)
-    }
-
-    fn model_args(self) -> Result<ModelArgs, String> {
-        let file = self.file.ok_or_else(|| format!("`{}` needs a FILE (URDF or DH TOML) {HINT}", self.command))?;
-        Ok(ModelArgs {
-            file: file.into(),
-            options: UrdfOptions { root: self.root, tip: self.tip, lock: self.lock, ..Default::default() },
-        })
-    }
-}
-
-fn set_once(slot: &mut Option<String>, flag: &str, value: String) -> Result<(), String> {
-    if slot.is_some() {
-        return Err(format!("option `{flag}` is given twice"));
-    }
-    *slot = Some(value);
-    Ok(())
+/// `expand`'s arguments.
+#[derive(Debug, Args)]
+pub struct ExpandArgs {
+    /// The generated type's name (default: the robot's name in CamelCase)
+    #[arg(long, value_name = "NAME")]
+    pub name: Option<String>,
+    /// The scalar of the generated code
+    #[arg(long, value_name = "f32|f64", value_parser = scalar, default_value = "f64")]
+    pub scalar: Scalar,
+    /// The functions to generate (default: all): fk, frame_poses,
+    /// jacobian, jacobian_dot_times_qd, mass_matrix, rnea, gravity,
+    /// coriolis, forward_dynamics, kinetic_energy, potential_energy
+    #[arg(long, value_name = "F1,F2,...", value_parser = function, value_delimiter = ',', verbatim_doc_comment)]
+    pub functions: Option<Vec<Kind>>,
+    /// The angle-snapping tolerance: angles within TOL rad of a multiple of π/2
+    /// are read as exact
+    #[arg(long, value_name = "TOL", value_parser = snap, default_value_t = SNAP_TOLERANCE, allow_negative_numbers = true)]
+    #[arg(verbatim_doc_comment)]
+    pub snap: f64,
+    #[command(flatten)]
+    pub model: ModelArgs,
 }
 
 /// `JOINT=VALUE`.
 fn lock(spec: &str) -> Result<(String, f64), String> {
     match spec.split_once('=') {
-        Some((joint, value)) if !joint.trim().is_empty() => {
-            Ok((joint.trim().to_string(), number(&format!("`--lock {spec}`"), value)?))
-        }
-        _ => Err(format!("`--lock {spec}`: expected JOINT=VALUE, e.g. --lock panda_finger_joint1=0")),
+        Some((joint, value)) if !joint.trim().is_empty() => Ok((joint.trim().to_string(), number(value)?)),
+        _ => Err("expected JOINT=VALUE, e.g. --lock panda_finger_joint1=0".into()),
     }
 }
 
-fn number(what: &str, text: &str) -> Result<f64, String> {
+/// A finite number.
+fn number(text: &str) -> Result<f64, String> {
     let text = text.trim();
     match text.parse::<f64>() {
         Ok(x) if x.is_finite() => Ok(x),
-        Ok(_) => Err(format!("{what}: `{text}` is not a finite number")),
-        Err(_) if text.is_empty() => Err(format!("{what}: a value is missing")),
-        Err(_) => Err(format!("{what}: `{text}` is not a number")),
+        Ok(_) => Err(format!("`{text}` is not a finite number")),
+        Err(_) if text.is_empty() => Err("a value is missing".into()),
+        Err(_) => Err(format!("`{text}` is not a number")),
     }
 }
 
-/// A comma-separated list of numbers.
-fn numbers(flag: &str, text: &str) -> Result<Vec<f64>, String> {
+/// A comma-separated list of numbers (empty: none); an error names the entry.
+fn numbers(text: &str) -> Result<Vec<f64>, String> {
     if text.trim().is_empty() {
         return Ok(vec![]);
     }
-    text.split(',').enumerate().map(|(i, x)| number(&format!("`{flag}` value {}", i + 1), x)).collect()
+    // Values may start with `-`, so `--q --json` reads `--json` as the list.
+    if text.starts_with("--") {
+        return Err(format!("expected numbers, not `{text}`"));
+    }
+    text.split(',').enumerate().map(|(i, x)| number(x).map_err(|e| format!("value {}: {e}", i + 1))).collect()
+}
+
+fn scalar(text: &str) -> Result<Scalar, String> {
+    match text {
+        "f64" => Ok(Scalar::F64),
+        "f32" => Ok(Scalar::F32),
+        _ => Err("expected f32 or f64".into()),
+    }
+}
+
+fn function(name: &str) -> Result<Kind, String> {
+    let name = name.trim();
+    Kind::from_name(name).ok_or_else(|| {
+        let all: Vec<&str> = Kind::ALL.iter().map(|k| k.name()).collect();
+        format!("unknown function `{name}`: expected one of {}", all.join(", "))
+    })
+}
+
+/// A tolerance [`Snapping::new`] accepts.
+fn snap(text: &str) -> Result<f64, String> {
+    let tolerance = text.trim().parse::<f64>().map_err(|_| format!("`{text}` is not a number"))?;
+    Snapping::new(tolerance).map_err(|e| e.to_string())?;
+    Ok(tolerance)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use clap::CommandFactory;
 
-    fn args(line: &str) -> Vec<String> {
-        line.split_whitespace().map(String::from).collect()
+    fn parse(line: &str) -> Result<Option<Command>, String> {
+        let args = std::iter::once("articulate").chain(line.split_whitespace());
+        Cli::try_parse_from(args).map(|cli| cli.command).map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn the_declaration_is_consistent() {
+        Cli::command().debug_assert();
     }
 
     #[test]
     fn eval_arguments() {
-        let Command::Eval(e) =
-            parse(&args("eval r.urdf --q=-1,2.5e-1 --qd -0.5,1 --json --lock a=1 --lock=b=-2 --tip t")).unwrap()
+        let Ok(Some(Command::Eval(e))) =
+            parse("eval r.urdf --q=-1,2.5e-1 --qd -0.5,1 --json --lock a=1 --lock=b=-2 --tip t")
         else {
             panic!("not eval")
         };
@@ -217,32 +209,42 @@ mod tests {
         assert_eq!(e.qdd, None);
         assert!(e.json);
         assert_eq!(e.model.file, PathBuf::from("r.urdf"));
-        assert_eq!(e.model.options, UrdfOptions::tip("t").lock("a", 1.0).lock("b", -2.0));
+        assert_eq!(e.model.tip.as_deref(), Some("t"));
+        assert_eq!(e.model.lock, [("a".to_string(), 1.0), ("b".to_string(), -2.0)]);
     }
 
     #[test]
-    fn help() {
-        assert!(matches!(parse(&[]), Ok(Command::Help)));
-        assert!(matches!(parse(&args("--help")), Ok(Command::Help)));
-        assert!(matches!(parse(&args("eval x --help")), Ok(Command::Help)));
+    fn expand_arguments() {
+        let Ok(Some(Command::Expand(e))) = parse("expand r.toml --functions fk,rnea --scalar f32") else {
+            panic!("not expand")
+        };
+        assert_eq!(e.functions, Some(vec![Kind::Fk, Kind::Rnea]));
+        assert_eq!(e.scalar, Scalar::F32);
+        assert_eq!(e.snap, SNAP_TOLERANCE);
+        assert!(matches!(parse("expand r.toml"), Ok(Some(Command::Expand(ExpandArgs { functions: None, .. })))));
     }
 
     #[test]
     fn errors() {
-        let err = |line: &str| parse(&args(line)).unwrap_err();
-        assert!(err("frobnicate x").contains("unknown command `frobnicate`"));
-        assert!(err("inspect x --q 1").contains("unknown option `--q` for `inspect`"));
-        assert!(err("inspect x --json").contains("unknown option `--json`"));
-        assert!(err("eval x --q 1,zz").contains("`--q` value 2: `zz` is not a number"));
-        assert!(err("eval x --q 1,,2").contains("`--q` value 2: a value is missing"));
-        assert!(err("eval x --q 1,nan").contains("not a finite number"));
-        assert!(err("eval x --q").contains("option `--q` needs a value"));
-        assert!(err("eval x --q --json").contains("option `--q` needs a value"));
-        assert!(err("eval x").contains("needs the joint positions"));
-        assert!(err("eval --q 1").contains("needs a FILE"));
-        assert!(err("eval x y --q 1").contains("unexpected argument `y`"));
-        assert!(err("eval x --q 1 --q 2").contains("given twice"));
+        let err = |line: &str| parse(line).unwrap_err();
+        assert!(err("frobnicate x").contains("unrecognized subcommand 'frobnicate'"));
+        assert!(err("inspect x --q 1").contains("unexpected argument '--q'"));
+        assert!(err("inspect x --json").contains("unexpected argument '--json'"));
+        assert!(err("eval x --q 1,zz").contains("'--q <Q1,Q2,...>': value 2: `zz` is not a number"));
+        assert!(err("eval x --q 1,,2").contains("value 2: a value is missing"));
+        assert!(err("eval x --q 1,nan").contains("`nan` is not a finite number"));
+        assert!(err("eval x --q").contains("a value is required for '--q <Q1,Q2,...>'"));
+        assert!(err("eval x --q --json").contains("'--q <Q1,Q2,...>': expected numbers, not `--json`"));
+        assert!(err("eval x").contains("--q <Q1,Q2,...>"));
+        assert!(err("eval --q 1").contains("<FILE>"));
+        assert!(err("eval x y --q 1").contains("unexpected argument 'y'"));
+        assert!(err("eval x --q 1 --q 2").contains("cannot be used multiple times"));
         assert!(err("inspect x --lock j").contains("expected JOINT=VALUE"));
         assert!(err("inspect x --lock j=abc").contains("`abc` is not a number"));
+        assert!(err("expand x --scalar f16").contains("expected f32 or f64"));
+        assert!(err("expand x --functions fk,fly").contains("unknown function `fly`"));
+        assert!(err("expand x --snap nan").contains("must be ≥ 0"));
+        assert!(err("expand x --snap -1").contains("must be ≥ 0"));
+        assert!(err("expand x --snap 1e-3").contains("too large"));
     }
 }

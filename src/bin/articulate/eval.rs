@@ -24,7 +24,7 @@ struct Results {
 }
 
 pub fn run(args: &EvalArgs) -> Result<Output, String> {
-    let model = crate::load(&args.model)?;
+    let model = args.model.load(0.0)?;
     let results = compute(&model, args)?;
     let stdout = if args.json { json(&model, &results) } else { text(&model, &results) };
     let notes = model.warnings.iter().map(|w| format!("warning: {w}")).collect();

@@ -3,8 +3,7 @@
 
 use crate::args::ExpandArgs;
 use crate::Output;
-use articulate::runtime::model::{Snapping, SNAP_TOLERANCE};
-use articulate_codegen::{functions, Kind, Scalar, Spec};
+use articulate_codegen::{functions, Spec};
 use std::fmt::Write;
 
 /// `puma560` → `Puma560`, `lbr-iiwa_7` → `LbrIiwa7`.
@@ -23,28 +22,15 @@ fn spec(a: &ExpandArgs, model_name: &str) -> Result<Spec, String> {
         return Err(format!("`--name {name}` is not a Rust identifier"));
     }
     let mut spec = Spec::new(&name);
-    spec.scalar = match a.scalar.as_deref() {
-        None | Some("f64") => Scalar::F64,
-        Some("f32") => Scalar::F32,
-        Some(other) => return Err(format!("`--scalar {other}`: expected f32 or f64")),
-    };
-    if let Some(names) = &a.functions {
-        let all: Vec<&str> = Kind::ALL.iter().map(|k| k.name()).collect();
-        spec.functions = names
-            .iter()
-            .map(|n| {
-                Kind::from_name(n).ok_or_else(|| format!("unknown function `{n}`: expected one of {}", all.join(", ")))
-            })
-            .collect::<Result<_, _>>()?;
+    spec.scalar = a.scalar;
+    if let Some(functions) = &a.functions {
+        spec.functions.clone_from(functions);
     }
     Ok(spec)
 }
 
 pub fn run(a: &ExpandArgs) -> Result<Output, String> {
-    let mut options = a.model.options.clone();
-    options.snap = a.snap.unwrap_or(SNAP_TOLERANCE);
-    Snapping::new(options.snap).map_err(|e| format!("`--snap`: {e}"))?;
-    let model = crate::load(&crate::args::ModelArgs { file: a.model.file.clone(), options })?;
+    let model = a.model.load(a.snap)?;
     let spec = spec(a, &model.name)?;
     let traced = functions(&model, &spec).map_err(|e| e.to_string())?;
     let mut out = format!("// `robot!` expansion of {} ({} DoF)\n//\n", a.model.file.display(), model.dof());

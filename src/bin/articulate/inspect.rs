@@ -8,7 +8,7 @@ use articulate::runtime::Model;
 use std::fmt::Write;
 
 pub fn run(args: &ModelArgs) -> Result<Output, String> {
-    let model = crate::load(args)?;
+    let model = args.load(0.0)?;
     Ok(Output { stdout: describe(&model, args), notes: vec![] })
 }
 
@@ -21,8 +21,8 @@ pub fn describe(model: &Model, args: &ModelArgs) -> String {
     let _ = writeln!(out, "base frame: {}", model.base_frame().name);
     let _ = writeln!(out, "tip frame: {} ({})", tip.name, rides_on(model, tip.joint));
     let _ = writeln!(out, "DoF: {}", model.dof());
-    if !args.options.lock.is_empty() {
-        let locks: Vec<String> = args.options.lock.iter().map(|(j, q)| format!("{j} = {}", num(*q))).collect();
+    if !args.lock.is_empty() {
+        let locks: Vec<String> = args.lock.iter().map(|(j, q)| format!("{j} = {}", num(*q))).collect();
         let _ = writeln!(out, "locked joints: {}", locks.join(", "));
     }
 
