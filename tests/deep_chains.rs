@@ -61,6 +61,10 @@ fn the_command_line_reads_a_deep_chain() {
     let inspect = run(&["inspect", path]); // linear in size: about 220 bytes a link
     assert_eq!(inspect.status.code(), Some(0), "{}", String::from_utf8_lossy(&inspect.stderr));
     assert!(inspect.stdout.len() < 400 * LINKS, "inspect printed {} bytes", inspect.stdout.len());
+    let q = vec!["0"; LINKS].join(",");
+    let eval = run(&["eval", path, "--q", &q]);
+    assert_eq!(eval.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&eval.stderr).contains("at most 2000"));
     let expand = run(&["expand", path]);
     assert_eq!(expand.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&expand.stderr).contains("degrees of freedom"));

@@ -23,8 +23,19 @@ struct Results {
     gravity: Vec<f64>,
 }
 
+/// The most degrees of freedom `eval` prints the n × n mass matrix of (its
+/// scratch holds n × n matrices: 32 MB each at this size).
+const MAX_DOF: usize = 2000;
+
 pub fn run(args: &EvalArgs) -> Result<Output, String> {
     let model = args.model.load(0.0)?;
+    if model.dof() > MAX_DOF {
+        return Err(format!(
+            "the robot has {} degrees of freedom: `eval` prints n × n matrices for at most {MAX_DOF} \
+             (the engine, `articulate::runtime::algorithms`, takes any model)",
+            model.dof()
+        ));
+    }
     let results = compute(&model, args)?;
     let stdout = if args.json { json(&model, &results) } else { text(&model, &results) };
     let notes = model.warnings.iter().map(|w| format!("warning: {w}")).collect();
