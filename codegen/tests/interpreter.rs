@@ -267,6 +267,11 @@ proptest! {
         }
         let compiled = table.clone().snap(SNAP_TOLERANCE).build().unwrap();
         let written = table.build().unwrap();
+        let placements = compiled.joints.iter().map(|j| &j.placement).chain(compiled.frames.iter().map(|f| &f.placement));
+        for x in placements {
+            let error = (x.rot.transpose() * x.rot - Matrix3::identity()).amax();
+            prop_assert!(error <= 4.0 * f64::EPSILON, "a snapped rotation {error:e} from orthonormal");
+        }
         let fs = traced(&compiled);
         let s = state(compiled.dof(), seed);
         compare("random", &fs, &compiled, &s, TOL);

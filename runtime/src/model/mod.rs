@@ -1,8 +1,9 @@
 //! The robot model: a kinematic tree of moving joints, the bodies they carry,
 //! and named frames. Immutable once built; per-call scratch lives in [`crate::Data`].
 //!
-//! Joints are numbered in depth-first order of the tree (the URDF's order), and
-//! every joint-space vector and matrix follows that order. Joint `i` carries
+//! Joints are numbered in depth-first order of the tree, the children of a link
+//! in the byte-wise order of their joints' names (Pinocchio's order, see
+//! [`urdf`]), and every joint-space vector and matrix follows that order. Joint `i` carries
 //! one body whose inertia (the link behind the joint plus everything rigidly
 //! attached to it through fixed or locked joints) is expressed in the joint frame.
 
@@ -113,7 +114,7 @@ pub struct Frame {
 pub struct Model {
     /// The robot's name (the URDF's `<robot name>`, the DH table's `name`).
     pub name: String,
-    /// The moving joints, in depth-first order: joint `i` is the `i`-th degree of freedom.
+    /// The moving joints, parents before children (depth first): joint `i` is the `i`-th degree of freedom.
     pub joints: Vec<Joint>,
     /// The named frames; the first is the base frame.
     pub frames: Vec<Frame>,
