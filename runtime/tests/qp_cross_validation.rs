@@ -58,10 +58,10 @@ fn feasible<const N: usize, const M: usize>(rng: &mut Rng) -> Qp<f64, N, M> {
     for i in 0..M {
         let a = rng.vector::<N>(1.0);
         if i < equalities {
-            qp.set_row(i, Row::Equality, a, a.dot(&x0));
+            qp.set_row(i, Row::Equality, a, a.dot(&x0)).unwrap();
         } else {
             let slack = if rng.chance(0.3) { 0.0 } else { rng.uniform(0.0, 1.0) };
-            qp.set_row(i, Row::Inequality, a, a.dot(&x0) + slack);
+            qp.set_row(i, Row::Inequality, a, a.dot(&x0) + slack).unwrap();
         }
     }
     for j in 0..N {
@@ -87,13 +87,13 @@ fn degenerate<const N: usize, const M: usize>(rng: &mut Rng) -> Qp<f64, N, M> {
             let factor = if rng.chance(0.5) { 1.0 } else { rng.uniform(0.5, 3.0) };
             let a: SVector<f64, N> = qp.a.row(source).transpose() * factor;
             let b = qp.b[source] * factor;
-            qp.set_row(i, Row::Inequality, a, b);
+            qp.set_row(i, Row::Inequality, a, b).unwrap();
             continue;
         }
         let a = rng.vector::<N>(1.0);
         let active = i < N && rng.chance(0.7);
         let slack = if active { 0.0 } else { rng.uniform(0.1, 1.0) };
-        qp.set_row(i, Row::Inequality, a, a.dot(&x) + slack);
+        qp.set_row(i, Row::Inequality, a, a.dot(&x) + slack).unwrap();
         if active && rng.chance(0.66) {
             lambda[i] = rng.uniform(0.1, 2.0);
         }
@@ -111,12 +111,12 @@ fn infeasible<const N: usize, const M: usize>(rng: &mut Rng) -> Qp<f64, N, M> {
         let a2 = rng.vector::<N>(1.0);
         let b2 = rng.uniform(-1.0, 1.0);
         let rows = [M - 3, M - 2, M - 1];
-        qp.set_row(rows[0], Row::Inequality, a1, b1);
-        qp.set_row(rows[1], Row::Inequality, a2, b2);
-        qp.set_row(rows[2], Row::Inequality, -(a1 + a2), -(b1 + b2) - gap);
+        qp.set_row(rows[0], Row::Inequality, a1, b1).unwrap();
+        qp.set_row(rows[1], Row::Inequality, a2, b2).unwrap();
+        qp.set_row(rows[2], Row::Inequality, -(a1 + a2), -(b1 + b2) - gap).unwrap();
     } else if M >= 2 {
-        qp.set_row(M - 2, Row::Inequality, a1, b1);
-        qp.set_row(M - 1, Row::Inequality, -a1, -b1 - gap);
+        qp.set_row(M - 2, Row::Inequality, a1, b1).unwrap();
+        qp.set_row(M - 1, Row::Inequality, -a1, -b1 - gap).unwrap();
     } else {
         let j = rng.below(N);
         qp.lower[j] = rng.uniform(-1.0, 1.0);

@@ -298,10 +298,11 @@ impl<'a, T: RealField + Copy, const N: usize, const M: usize> Dual<'a, T, N, M> 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::qp::RowOutOfRange;
     use nalgebra::{Matrix2, Vector2};
 
     fn nearest_point_above_line() -> Qp<f64, 2, 1> {
-        Qp::new(Matrix2::identity(), Vector2::zeros()).inequality(0, Vector2::new(-1.0, -1.0), -1.0)
+        Qp::new(Matrix2::identity(), Vector2::zeros()).inequality(0, Vector2::new(-1.0, -1.0), -1.0).unwrap()
     }
 
     #[test]
@@ -324,22 +325,24 @@ mod tests {
     }
 
     #[test]
-    fn contradictory_half_spaces_are_infeasible() {
+    fn contradictory_half_spaces_are_infeasible() -> Result<(), RowOutOfRange> {
         let qp = nearest_point_above_line();
-        let qp: Qp<f64, 2, 2> = Qp::new(qp.h, qp.f).inequality(0, Vector2::new(-1.0, -1.0), -1.0).inequality(
+        let qp: Qp<f64, 2, 2> = Qp::new(qp.h, qp.f).inequality(0, Vector2::new(-1.0, -1.0), -1.0)?.inequality(
             1,
             Vector2::new(1.0, 1.0),
             0.5,
-        );
+        )?;
         let solution = DualActiveSet::default().solve(&qp, ActiveSet::EMPTY);
         assert_eq!(solution.status, Status::Infeasible);
         assert!(solution.x.iter().all(|x| x.is_finite()));
+        Ok(())
     }
 
     #[test]
     fn the_solver_runs_in_f32() {
-        let qp =
-            Qp::<f32, 2, 1>::new(Matrix2::identity(), Vector2::zeros()).inequality(0, Vector2::new(-1.0, -1.0), -1.0);
+        let qp = Qp::<f32, 2, 1>::new(Matrix2::identity(), Vector2::zeros())
+            .inequality(0, Vector2::new(-1.0, -1.0), -1.0)
+            .unwrap();
         let solution = DualActiveSet::default().solve(&qp, ActiveSet::EMPTY);
         assert_eq!(solution.status, Status::Solved);
         assert!((solution.x - Vector2::new(0.5, 0.5)).norm() < 1e-6);

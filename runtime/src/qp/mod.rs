@@ -10,7 +10,7 @@
 //! use articulate_runtime::qp::{ActiveSet, DualActiveSet, Qp, Status};
 //! use nalgebra::{Matrix2, Vector2};
 //! // the point of x + y ≥ 1 nearest to the origin
-//! let qp = Qp::<f64, 2, 1>::new(Matrix2::identity(), Vector2::zeros()).inequality(0, Vector2::new(-1.0, -1.0), -1.0);
+//! let qp = Qp::<f64, 2, 1>::new(Matrix2::identity(), Vector2::zeros()).inequality(0, Vector2::new(-1.0, -1.0), -1.0)?;
 //! let solution = DualActiveSet::default().solve(&qp, ActiveSet::EMPTY);
 //! assert_eq!(solution.status, Status::Solved);
 //! assert!((solution.x - Vector2::new(0.5, 0.5)).norm() < 1e-12);
@@ -18,6 +18,7 @@
 //! // next tick: start from this active set
 //! let again = DualActiveSet::default().solve(&qp, solution.active);
 //! assert_eq!(again.iterations, 0);
+//! # Ok::<(), articulate_runtime::qp::RowOutOfRange>(())
 //! ```
 
 mod active_set;
@@ -38,5 +39,5 @@ pub use active_set::ActiveSet;
 #[cfg(feature = "std")]
 pub use clarabel::ClarabelQp;
 pub use dual::DualActiveSet;
-pub use problem::{Qp, Row};
+pub use problem::{Qp, Row, RowOutOfRange};
 pub use solution::{KktResiduals, Solution, Status};

@@ -21,6 +21,24 @@ pub enum Row {
     Equality,
 }
 
+/// A row index past the problem's `M` rows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RowOutOfRange {
+    /// The index asked for.
+    pub row: usize,
+    /// The problem's number of rows `M`.
+    pub rows: usize,
+}
+
+impl core::fmt::Display for RowOutOfRange {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(f, "row {} is out of range: the QP's rows are 0..{}", self.row, self.rows)
+    }
+}
+
+#[cfg(feature = "std")]
+impl std::error::Error for RowOutOfRange {}
+
 /// A dense QP in `N` variables with `M` constraint rows and simple bounds.
 ///
 /// Constraints are numbered `0..M` for the rows, `M + j` for the upper bound
@@ -59,16 +77,16 @@ impl<T: RealField + Copy, const N: usize, const M: usize> Qp<T, N, M> {
         }
     }
 
-    /// Sets row `i` to `a x ≤ b`.
-    pub fn inequality(mut self, i: usize, a: SVector<T, N>, b: T) -> Self {
-        self.set_row(i, Row::Inequality, a, b);
-        self
+    /// Sets row `i` to `a x ≤ b`; `Err` unless `i < M`.
+    pub fn inequality(mut self, i: usize, a: SVector<T, N>, b: T) -> Result<Self, RowOutOfRange> {
+        self.set_row(i, Row::Inequality, a, b)?;
+        Ok(self)
     }
 
-    /// Sets row `i` to `a x = b`.
-    pub fn equality(mut self, i: usize, a: SVector<T, N>, b: T) -> Self {
-        self.set_row(i, Row::Equality, a, b);
-        self
+    /// Sets row `i` to `a x = b`; `Err` unless `i < M`.
+    pub fn equality(mut self, i: usize, a: SVector<T, N>, b: T) -> Result<Self, RowOutOfRange> {
+        self.set_row(i, Row::Equality, a, b)?;
+        Ok(self)
     }
 
     /// Sets the bounds `lo ≤ x ≤ hi`.
@@ -78,11 +96,16 @@ impl<T: RealField + Copy, const N: usize, const M: usize> Qp<T, N, M> {
         self
     }
 
-    /// Overwrites row `i` (for the per-tick update of a problem built once).
-    pub fn set_row(&mut self, i: usize, kind: Row, a: SVector<T, N>, b: T) {
+    /// Overwrites row `i` (for the per-tick update of a problem built once);
+    /// `Err`, leaving the problem as it was, unless `i < M`.
+    pub fn set_row(&mut self, i: usize, kind: Row, a: SVector<T, N>, b: T) -> Result<(), RowOutOfRange> {
+        if i >= M {
+            return Err(RowOutOfRange { row: i, rows: M });
+        }
         self.a.set_row(i, &a.transpose());
         self.b[i] = b;
         self.rows[i] = kind;
+        Ok(())
     }
 
     /// `½ (H + Hᵀ)`, the Hessian the solvers use.
@@ -112,5 +135,25 @@ impl<T: RealField + Copy, const N: usize, const M: usize> Qp<T, N, M> {
             return Some("a bound is NaN, a lower bound +∞ or an upper bound -∞");
         }
         None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Matrix2, Vector2};
+
+    #[test]
+    fn a_row_past_m_is_an_err_and_changes_nothing() {
+        let qp = Qp::<f64, 2, 1>::new(Matrix2::identity(), Vector2::zeros());
+        let e = qp.clone().inequality(1, Vector2::new(1.0, 0.0), 1.0).unwrap_err();
+        assert_eq!(e, RowOutOfRange { row: 1, rows: 1 });
+        assert_eq!(e.to_string(), "row 1 is out of range: the QP's rows are 0..1");
+        assert_eq!(qp.clone().equality(7, Vector2::new(1.0, 0.0), 1.0), Err(RowOutOfRange { row: 7, rows: 1 }));
+        let mut edited = qp.clone();
+        assert!(edited.set_row(usize::MAX, Row::Equality, Vector2::new(1.0, 0.0), 1.0).is_err());
+        assert_eq!(edited, qp);
+        edited.set_row(0, Row::Equality, Vector2::new(1.0, 0.0), 1.0).unwrap();
+        assert_eq!((edited.rows, edited.b[0]), ([Row::Equality], 1.0));
     }
 }
