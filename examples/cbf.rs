@@ -97,11 +97,11 @@ fn swap() -> Result<(Vec<Vec<Vector2<f64>>>, f64)> {
     let mut closest = f64::INFINITY;
     for _ in 0..1500 {
         for (i, track) in tracks.iter_mut().enumerate() {
-            track.push(BarrierCertificate::<f64, 16, 28>::robot(&positions, i));
+            track.push(BarrierCertificate::<f64, 16, 28>::robot(&positions, i).expect("eight robots"));
         }
         let error = goals - positions;
         let nominal = SVector::<f64, 16>::from_iterator((0..8).flat_map(|i| {
-            let u = turn * BarrierCertificate::<f64, 16, 28>::robot(&error, i);
+            let u = turn * BarrierCertificate::<f64, 16, 28>::robot(&error, i).expect("eight robots");
             [u.x, u.y]
         }));
         positions += certificate.filter(&positions, &nominal).u * DT;

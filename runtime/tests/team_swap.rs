@@ -42,7 +42,7 @@ fn stack(points: impl Fn(usize) -> Vector2<f64>) -> SVector<f64, 16> {
 /// The stacked nominal inputs `k R(β) (goalᵢ − pᵢ)`.
 fn nominal(goals: &SVector<f64, 16>, positions: &SVector<f64, 16>) -> SVector<f64, 16> {
     let turn = nalgebra::Rotation2::new(TURN).into_inner() * GAIN;
-    stack(|i| turn * Certificate::robot(&(goals - positions), i))
+    stack(|i| turn * Certificate::robot(&(goals - positions), i).unwrap())
 }
 
 /// The smallest distance between two robots.
@@ -50,7 +50,8 @@ fn min_distance(positions: &SVector<f64, 16>) -> f64 {
     let mut min = f64::INFINITY;
     for i in 0..ROBOTS {
         for j in i + 1..ROBOTS {
-            min = min.min((Certificate::robot(positions, i) - Certificate::robot(positions, j)).norm());
+            min =
+                min.min((Certificate::robot(positions, i).unwrap() - Certificate::robot(positions, j).unwrap()).norm());
         }
     }
     min
@@ -80,7 +81,7 @@ fn single_integrators_swap_without_collision() {
         closest = closest.min(min_distance(&positions));
         assert!(closest >= SAFETY, "two robots {closest} m apart at step {k}");
     }
-    let error = (0..ROBOTS).map(|i| (Certificate::robot(&(goals - positions), i)).norm()).fold(0.0, f64::max);
+    let error = (0..ROBOTS).map(|i| (Certificate::robot(&(goals - positions), i).unwrap()).norm()).fold(0.0, f64::max);
     eprintln!(
         "single integrators: closest approach {closest:.6} m (Dₛ = {SAFETY}), worst final error {error:.2e} m, \
          clarabel's inputs within {disagreement:.1e}"
@@ -108,14 +109,14 @@ fn unicycles_swap_without_collision() {
         let safe = certificate.filter(&points, &nominal(&goals, &points));
         assert_eq!(safe.status, Status::Solved, "step {k}");
         for (i, pose) in poses.iter_mut().enumerate() {
-            let input = offset.inputs(pose, &Certificate::robot(&safe.u, i));
+            let input = offset.inputs(pose, &Certificate::robot(&safe.u, i).unwrap());
             *pose = rk4_step(&Unicycle, 0.0, pose, DT, |_, _| input);
         }
         closest = closest.min(min_distance(&axles(&poses)));
         assert!(closest >= SAFETY, "two axles {closest} m apart at step {k}");
     }
     let points = stack(|i| offset.position(&poses[i]));
-    let error = (0..ROBOTS).map(|i| (Certificate::robot(&(goals - points), i)).norm()).fold(0.0, f64::max);
+    let error = (0..ROBOTS).map(|i| (Certificate::robot(&(goals - points), i).unwrap()).norm()).fold(0.0, f64::max);
     eprintln!("unicycles: closest axle approach {closest:.4} m (Dₛ = {SAFETY}), worst final point error {error:.2e} m");
     assert!(error < 1e-4, "a robot's point is {error} m from its goal");
 }

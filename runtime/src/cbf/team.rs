@@ -69,17 +69,21 @@ impl<T: RealField + Copy, const V: usize, const M: usize> BarrierCertificate<T, 
         Ok(Self { safety_distance, gamma, max_speed, solver: DualActiveSet::default(), warm: ActiveSet::EMPTY })
     }
 
-    /// Robot `i`'s entries `(2i, 2i + 1)` of a stacked vector.
-    pub fn robot(stacked: &SVector<T, V>, i: usize) -> Vector2<T> {
-        stacked.fixed_rows::<2>(2 * i).into_owned()
+    /// Robot `i`'s entries `(2i, 2i + 1)` of a stacked vector; `None` unless `i < R`.
+    pub fn robot(stacked: &SVector<T, V>, i: usize) -> Option<Vector2<T>> {
+        (i < Self::ROBOTS).then(|| stacked.fixed_rows::<2>(2 * i).into_owned())
+    }
+
+    /// `pᵢ − pⱼ` of a pair from [`pairs`] (both in range).
+    fn difference(positions: &SVector<T, V>, (i, j): (usize, usize)) -> Vector2<T> {
+        positions.fixed_rows::<2>(2 * i) - positions.fixed_rows::<2>(2 * j)
     }
 
     /// `hᵢⱼ = ‖pᵢ − pⱼ‖² − Dₛ²` for every pair `i < j`, in row order.
     pub fn barriers(&self, positions: &SVector<T, V>) -> SVector<T, M> {
         let mut h = SVector::zeros();
-        for (row, (i, j)) in pairs(Self::ROBOTS).enumerate() {
-            h[row] = (Self::robot(positions, i) - Self::robot(positions, j)).norm_squared()
-                - self.safety_distance * self.safety_distance;
+        for (row, pair) in pairs(Self::ROBOTS).enumerate() {
+            h[row] = Self::difference(positions, pair).norm_squared() - self.safety_distance * self.safety_distance;
         }
         h
     }
@@ -90,7 +94,7 @@ impl<T: RealField + Copy, const V: usize, const M: usize> BarrierCertificate<T, 
         let mut qp = Qp::new(SMatrix::identity(), -u_nom).bounds(-speed, speed);
         let h = self.barriers(positions);
         for (row, (i, j)) in pairs(Self::ROBOTS).enumerate() {
-            let d = (Self::robot(positions, i) - Self::robot(positions, j)) * (T::one() + T::one());
+            let d = Self::difference(positions, (i, j)) * (T::one() + T::one());
             for k in 0..2 {
                 qp.a[(row, 2 * i + k)] = -d[k];
                 qp.a[(row, 2 * j + k)] = d[k];
@@ -140,5 +144,13 @@ mod tests {
             BarrierCertificate::<f64, 4, 1>::new(0.5, f64::NAN, 1.0).unwrap_err(),
             InvalidParameter { name: "gamma" }
         );
+    }
+
+    #[test]
+    fn a_robot_past_the_team_is_none() {
+        let stacked = Vector4::new(1.0, 2.0, 3.0, 4.0);
+        assert_eq!(BarrierCertificate::<f64, 4, 1>::robot(&stacked, 1), Some(Vector2::new(3.0, 4.0)));
+        assert_eq!(BarrierCertificate::<f64, 4, 1>::robot(&stacked, 2), None);
+        assert_eq!(BarrierCertificate::<f64, 4, 1>::robot(&stacked, usize::MAX), None);
     }
 }
