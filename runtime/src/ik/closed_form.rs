@@ -6,8 +6,8 @@
 //! Each solver is built from the DH parameters ([`DhRow`]s, or a
 //! [`DhTable`](crate::model::dh::DhTable) through `from_dh`), which are checked
 //! for the structure it needs: an `Err` names the row and the parameter that does
-//! not fit. A target out of reach is an `Err` naming the distance that fails,
-//! never a NaN.
+//! not fit (a NaN or an infinity fits nothing). A target out of reach is an `Err`
+//! naming the distance that fails, a non-finite target an `Err` too: never a NaN.
 //!
 //! Joint angles are wrapped into `(−π, π]`; when that value lies outside the
 //! joint's limits but `q ± 2π` lies inside, the latter is returned. Every
@@ -75,7 +75,13 @@ impl DhRow {
 
 /// Why a closed-form solver cannot be built or cannot reach a target.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum IkError {
+    /// An input holds a NaN or an infinity (`what` names it, e.g. "the target").
+    NonFinite {
+        /// The input, in words.
+        what: &'static str,
+    },
     /// The target is out of reach: which distance fails, and by how much (m).
     Unreachable {
         /// Which distance fails, in words.
@@ -104,6 +110,7 @@ pub enum IkError {
 impl core::fmt::Display for IkError {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         match self {
+            IkError::NonFinite { what } => write!(f, "{what} is not finite"),
             IkError::Unreachable { reason, by } => write!(f, "target out of reach: {reason} (by {by:.3e} m)"),
             IkError::Parameter { row, required, found } => {
                 write!(f, "DH row {row} does not fit the solver: {required}, found {found}")
@@ -191,9 +198,28 @@ fn two_link(l1: f64, l2: f64, x: f64, y: f64) -> Result<([[f64; 2]; 2], bool), I
     Ok(([[t1(s2), t2], [t1(-s2), -t2]], s2 < SINGULARITY_TOLERANCE))
 }
 
-/// Checks the rows of a planar chain: revolute joints about parallel axes (`α = 0`) and
-/// nonzero first two lengths.
+/// `Err` naming `what` unless every value is finite.
+fn finite(what: &'static str, values: &[f64]) -> Result<(), IkError> {
+    match values.iter().all(|v| v.is_finite()) {
+        true => Ok(()),
+        false => Err(IkError::NonFinite { what }),
+    }
+}
+
+/// Checks that every row's `a`, `α`, `d` and offset are finite.
+fn check_finite<const N: usize>(rows: &[DhRow; N]) -> Result<(), IkError> {
+    for (i, row) in rows.iter().enumerate() {
+        if let Some(&found) = [row.a, row.alpha, row.d, row.theta_offset].iter().find(|v| !v.is_finite()) {
+            return Err(IkError::Parameter { row: i + 1, required: "finite a, alpha, d and offset", found });
+        }
+    }
+    Ok(())
+}
+
+/// Checks the rows of a planar chain: finite, revolute joints about parallel axes (`α = 0`)
+/// and nonzero first two lengths.
 fn check_planar<const N: usize>(rows: &[DhRow; N]) -> Result<(), IkError> {
+    check_finite(rows)?;
     for (i, row) in rows.iter().enumerate() {
         if row.alpha.sin().abs() > STRUCTURE_TOLERANCE || row.alpha.cos() < 0.0 {
             return Err(IkError::Parameter {
@@ -239,8 +265,10 @@ impl Planar2RIk {
         Ok(Planar2RIk { rows })
     }
 
-    /// Both elbows for the tip position `(x, y)` (positive `sin θ₂` first).
+    /// Both elbows for the tip position `(x, y)` (positive `sin θ₂` first); `Err` for a
+    /// non-finite target.
     pub fn solve(&self, target: &Vector2<f64>) -> Result<Solutions<2>, IkError> {
+        finite("the target", target.as_slice())?;
         let [r1, r2] = &self.rows;
         let (elbows, singular) = two_link(r1.a, r2.a, target.x, target.y)?;
         let mut solutions = Solutions::new();
@@ -276,8 +304,10 @@ impl Planar3RIk {
         Ok(Planar3RIk { rows })
     }
 
-    /// Both elbows for the tip position `(x, y)` and orientation `φ`.
+    /// Both elbows for the tip position `(x, y)` and orientation `φ`; `Err` for a
+    /// non-finite target.
     pub fn solve(&self, target: &Vector2<f64>, phi: f64) -> Result<Solutions<3>, IkError> {
+        finite("the target", &[target.x, target.y, phi])?;
         let [r1, r2, r3] = &self.rows;
         let wrist = target - Vector2::new(phi.cos(), phi.sin()) * r3.a;
         let (elbows, singular) = two_link(r1.a, r2.a, wrist.x, wrist.y)?;
@@ -350,6 +380,12 @@ pub struct SphericalWristIk {
     signs: [f64; 3],
 }
 
+/// The translation and the quaternion's coordinates.
+fn isometry_coordinates(x: &Isometry3<f64>) -> [f64; 7] {
+    let (t, q) = (x.translation.vector, x.rotation.coords);
+    [t.x, t.y, t.z, q.x, q.y, q.z, q.w]
+}
+
 /// `Rz(θ)` of `(sin θ, cos θ)`.
 fn rot_z((s, c): (f64, f64)) -> Rotation3<f64> {
     Rotation3::from_matrix_unchecked(Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0))
@@ -358,6 +394,8 @@ fn rot_z((s, c): (f64, f64)) -> Rotation3<f64> {
 impl SphericalWristIk {
     /// The solver of six rows with the structure above, the tip at `tool` in frame {6}.
     pub fn new(rows: [DhRow; 6], tool: Isometry3<f64>) -> Result<Self, IkError> {
+        check_finite(&rows)?;
+        finite("the tool transform", &isometry_coordinates(&tool))?;
         let right_angle = |row: usize, required| {
             let alpha = rows[row - 1].alpha;
             match alpha.cos().abs() < STRUCTURE_TOLERANCE {
@@ -403,8 +441,10 @@ impl SphericalWristIk {
         Ok(SphericalWristIk { rows, tool_inverse: tool.inverse(), forearm, twists, flange_to_wrist, signs })
     }
 
-    /// Every solution reaching the tip pose `target` (base frame): up to 8.
+    /// Every solution reaching the tip pose `target` (base frame): up to 8; `Err` for a
+    /// non-finite target.
     pub fn solve(&self, target: &Isometry3<f64>) -> Result<Solutions<6>, IkError> {
+        finite("the target", &isometry_coordinates(target))?;
         let [r1, r2, r3, ..] = &self.rows;
         let [rx1, rx3, wrist_rest] = &self.twists;
         let [s1, s4, sixth_sign] = self.signs;
@@ -592,5 +632,106 @@ mod tests {
         rows[4].d = 0.05;
         let e = SphericalWristIk::new(rows, Isometry3::identity()).unwrap_err();
         assert_eq!(e, IkError::Parameter { row: 5, required: "d = 0 (spherical wrist)", found: 0.05 });
+        rows[4].d = f64::NAN;
+        let e = SphericalWristIk::new(rows, Isometry3::identity()).unwrap_err();
+        assert!(matches!(e, IkError::Parameter { row: 5, required: "finite a, alpha, d and offset", .. }), "{e}");
+        let e = Planar2RIk::new([DhRow::new(1.0, 0.0, 0.0), DhRow::new(f64::INFINITY, 0.0, 0.0)]).unwrap_err();
+        assert_eq!(e, IkError::Parameter { row: 2, required: "finite a, alpha, d and offset", found: f64::INFINITY });
+    }
+
+    const H: f64 = core::f64::consts::FRAC_PI_2;
+
+    /// The PUMA 560's table, with the shoulder offset `d₃` given.
+    fn puma(d3: f64) -> [DhRow; 6] {
+        [
+            DhRow::new(0.0, H, 0.0),
+            DhRow::new(0.4318, 0.0, 0.0),
+            DhRow::new(0.0203, -H, d3),
+            DhRow::new(0.0, H, 0.4318),
+            DhRow::new(0.0, -H, 0.0),
+            DhRow::new(0.0, 0.0, 0.0),
+        ]
+    }
+
+    /// `Π Rz(qᵢ + θ_offset,i) Tz(dᵢ) Tx(aᵢ) Rx(αᵢ)`.
+    fn fk<const N: usize>(rows: &[DhRow; N], q: &[f64; N]) -> Isometry3<f64> {
+        rows.iter().zip(q).fold(Isometry3::identity(), |pose, (row, q)| {
+            pose * Isometry3::rotation(Vector3::z() * (q + row.theta_offset))
+                * Isometry3::translation(row.a, 0.0, row.d)
+                * Isometry3::rotation(Vector3::x() * row.alpha)
+        })
+    }
+
+    #[test]
+    fn non_finite_targets_are_errors() {
+        let not_finite = IkError::NonFinite { what: "the target" };
+        let two = Planar2RIk::new([DhRow::new(1.0, 0.0, 0.0), DhRow::new(0.8, 0.0, 0.0)]).unwrap();
+        for target in [Vector2::new(f64::NAN, 0.0), Vector2::new(1.0, f64::INFINITY)] {
+            assert_eq!(two.solve(&target).unwrap_err(), not_finite);
+        }
+        let three = Planar3RIk::new([DhRow::new(1.0, 0.0, 0.0); 3]).unwrap();
+        assert_eq!(three.solve(&Vector2::new(1.0, 1.0), f64::NAN).unwrap_err(), not_finite);
+        assert_eq!(three.solve(&Vector2::new(f64::NEG_INFINITY, 1.0), 0.0).unwrap_err(), not_finite);
+        let wrist = SphericalWristIk::new(puma(0.15), Isometry3::identity()).unwrap();
+        assert_eq!(wrist.solve(&Isometry3::translation(0.5, f64::NAN, 0.2)).unwrap_err(), not_finite);
+        let nan_rotation = nalgebra::UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(f64::NAN, 0.0, 0.0, 0.0));
+        assert_eq!(
+            wrist.solve(&Isometry3::from_parts(Vector3::new(0.5, 0.1, 0.2).into(), nan_rotation)).unwrap_err(),
+            not_finite
+        );
+        let e = SphericalWristIk::new(puma(0.15), Isometry3::translation(0.0, 0.0, f64::NAN)).unwrap_err();
+        assert_eq!(e.to_string(), "the tool transform is not finite");
+    }
+
+    #[test]
+    fn planar_targets_on_the_workspace_boundary_have_finite_solutions() {
+        let (l1, l2) = (1.0, 0.8);
+        let two = Planar2RIk::new([DhRow::new(l1, 0.0, 0.0), DhRow::new(l2, 0.0, 0.0)]).unwrap();
+        let three =
+            Planar3RIk::new([DhRow::new(l1, 0.0, 0.0), DhRow::new(l2, 0.0, 0.0), DhRow::new(0.5, 0.0, 0.0)]).unwrap();
+        // stretched, folded, and just beyond each within the reach slack
+        for radius in [l1 + l2, l1 - l2, (l1 + l2) * (1.0 + 1e-13), (l1 - l2) * (1.0 - 1e-13)] {
+            for k in 0..64 {
+                let angle = k as f64 * core::f64::consts::TAU / 64.0;
+                let target = Vector2::new(angle.cos(), angle.sin()) * radius;
+                let solutions = two.solve(&target).unwrap();
+                assert!(solutions.iter().all(|s| s.singular && s.q.iter().all(|q| q.is_finite())), "{target}");
+                let wrist = target + Vector2::new(0.3f64.cos(), 0.3f64.sin()) * 0.5;
+                let solutions = three.solve(&wrist, 0.3).unwrap();
+                assert!(solutions.iter().all(|s| s.singular && s.q.iter().all(|q| q.is_finite())), "{wrist}");
+            }
+        }
+        // equal links reaching their base: the shoulder is free
+        let equal = Planar2RIk::new([DhRow::new(0.7, 0.0, 0.0); 2]).unwrap();
+        let solutions = equal.solve(&Vector2::zeros()).unwrap();
+        assert!(solutions.iter().all(|s| s.q.iter().all(|q| q.is_finite())), "{solutions:?}");
+    }
+
+    #[test]
+    fn puma_singular_poses_have_finite_exact_solutions() {
+        let offset = SphericalWristIk::new(puma(0.15), Isometry3::identity()).unwrap();
+        let no_offset = SphericalWristIk::new(puma(0.0), Isometry3::identity()).unwrap();
+        let stretched = -offset.forearm.1;
+        let folded = PI - offset.forearm.1;
+        let cases = [
+            (offset, [0.1, 0.5, -0.3, 0.2, 0.0, -0.4]),      // wrist: θ₅ = 0
+            (offset, [0.1, 0.5, -0.3, 0.2, PI, -0.4]),       // wrist: θ₅ = π
+            (offset, [0.3, -0.2, stretched, 0.4, 0.6, 0.1]), // elbow stretched
+            (offset, [0.3, -0.2, folded, 0.4, 0.6, 0.1]),    // elbow folded
+            (no_offset, [0.0, H, stretched, 0.4, 0.6, 0.1]), // wrist centre on z₀, elbow stretched
+            (no_offset, [0.0, H, stretched, 0.0, 0.0, 0.0]), // and the wrist too
+            (no_offset, [0.2, 0.4, 0.3 - no_offset.forearm.1, 0.5, 0.7, 0.9]), // regular
+        ];
+        for (ik, q) in cases {
+            let target = fk(&ik.rows, &q);
+            let solutions = ik.solve(&target).unwrap();
+            assert!(!solutions.is_empty(), "{q:?}");
+            for s in solutions.iter() {
+                assert!(s.q.iter().all(|q| q.is_finite()), "{q:?}: {s:?}");
+                let reached = fk(&ik.rows, &s.q);
+                assert!((reached.translation.vector - target.translation.vector).norm() < 1e-6, "{q:?}: {s:?}");
+                assert!(reached.rotation.angle_to(&target.rotation) < 1e-6, "{q:?}: {s:?}");
+            }
+        }
     }
 }
