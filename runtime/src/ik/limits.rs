@@ -29,13 +29,25 @@ pub fn contains<T: RealField + Copy, const N: usize>(q: &[T; N], limits: &JointL
     q.iter().zip(limits).all(|(qi, [lo, hi])| lo <= qi && qi <= hi)
 }
 
-/// A uniform draw within the limits (within `[-π, π]` where a bound is infinite).
+/// The window a draw covers for one joint: `[lower, upper]` when both are finite,
+/// the `2π` from the finite bound when the other is infinite (or NaN), `[−π, π]` when
+/// neither is finite. A revolute joint's pose repeats every `2π`.
+fn window<T: RealField + Copy>([lo, hi]: [T; 2]) -> [T; 2] {
+    let pi = T::pi();
+    match (lo.is_finite(), hi.is_finite()) {
+        (true, true) => [lo, hi],
+        (true, false) => [lo, lo + pi + pi],
+        (false, true) => [hi - pi - pi, hi],
+        (false, false) => [-pi, pi],
+    }
+}
+
+/// A uniform draw within each joint's limits (limits that pass [`check`]); where a
+/// bound is infinite, within the `2π` from the finite one, or in `[−π, π]` if neither is.
 pub fn random_within<T: RealField + Copy, const N: usize>(rng: &mut Xorshift64, limits: &JointLimits<T, N>) -> [T; N] {
-    let pi = core::f64::consts::PI;
-    let bound = |x: T, infinite: f64| nalgebra::try_convert::<T, f64>(x).filter(|x| x.is_finite()).unwrap_or(infinite);
     core::array::from_fn(|i| {
-        let [lo, hi] = limits[i];
-        nalgebra::convert(rng.range(bound(lo, -pi), bound(hi, pi)))
+        let [lo, hi] = window(limits[i]).map(|x| x.to_subset().unwrap_or(0.0));
+        nalgebra::convert(rng.range(lo, hi))
     })
 }
 
@@ -48,17 +60,14 @@ pub fn random_within<T: RealField + Copy, const N: usize>(rng: &mut Xorshift64, 
 /// targets from home, up to 50 restarts, default options otherwise: 17.9
 /// iterations per target with these windows against 22.0 with the whole ranges).
 pub fn random_guess<T: RealField + Copy, const N: usize>(rng: &mut Xorshift64, limits: &JointLimits<T, N>) -> [T; N] {
-    let pi: T = nalgebra::convert(core::f64::consts::PI);
-    let window: JointLimits<T, N> = core::array::from_fn(|i| match limits[i] {
+    let middle_turn: JointLimits<T, N> = core::array::from_fn(|i| match limits[i] {
         [lo, hi] if lo.is_finite() && hi.is_finite() => {
             let middle = (lo + hi) * nalgebra::convert(0.5);
-            [lo.max(middle - pi), hi.min(middle + pi)]
+            [lo.max(middle - T::pi()), hi.min(middle + T::pi())]
         }
-        [lo, _] if lo.is_finite() => [lo, lo + pi + pi],
-        [_, hi] if hi.is_finite() => [hi - pi - pi, hi],
-        _ => [-pi, pi],
+        unbounded => unbounded, // random_within's windows
     });
-    random_within(rng, &window)
+    random_within(rng, &middle_turn)
 }
 
 /// The limits of a model's joints (infinite where a joint has none).
@@ -134,8 +143,14 @@ mod tests {
             assert!(contains(&q, &limits) && q[2].abs() <= core::f64::consts::PI);
         }
         let inf = f64::INFINITY;
-        let wide = [[-7.0, 7.0], [1.0, 9.0], [-inf, 2.0], [4.0, inf], [-inf, inf], [0.2, 0.3]];
         let pi = core::f64::consts::PI;
+        let half_infinite = [[4.0, inf], [-inf, -4.0], [-inf, inf], [inf, -inf]];
+        for _ in 0..1000 {
+            let q = random_within(&mut rng, &half_infinite);
+            assert!((4.0..=4.0 + 2.0 * pi).contains(&q[0]) && (-4.0 - 2.0 * pi..=-4.0).contains(&q[1]), "{q:?}");
+            assert!(q[2].abs() <= pi && q[3].abs() <= pi, "{q:?}");
+        }
+        let wide = [[-7.0, 7.0], [1.0, 9.0], [-inf, 2.0], [4.0, inf], [-inf, inf], [0.2, 0.3]];
         for _ in 0..1000 {
             let q = random_guess(&mut rng, &wide);
             assert!(contains(&q, &wide), "{q:?}");
