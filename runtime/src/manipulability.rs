@@ -183,7 +183,8 @@ pub enum Threshold<T> {
     Manipulability(T),
 }
 
-/// Is `q` singular for the block of `J(q)`, by the threshold: `σ_min < s` or `w < w_min`.
+/// Is `q` singular for the block of `J(q)`, by the threshold: `true` unless `σ_min ≥ s`
+/// (or `w ≥ w_min`) holds, so a NaN in `q`, `J` or the threshold counts as singular.
 ///
 /// ```
 /// use articulate_runtime::manipulability::{is_singular, Block, Threshold};
@@ -208,10 +209,11 @@ where
     R: Robot<N>,
     R::Scalar: RealField + Copy,
 {
-    match threshold {
-        Threshold::SmallestSingularValue(s) => smallest_singular_value(robot, q, block) < s,
-        Threshold::Manipulability(w) => manipulability(robot, q, block) < w,
-    }
+    let (value, threshold) = match threshold {
+        Threshold::SmallestSingularValue(s) => (smallest_singular_value(robot, q, block), s),
+        Threshold::Manipulability(w) => (manipulability(robot, q, block), w),
+    };
+    value.partial_cmp(&threshold).is_none_or(|o| o.is_lt())
 }
 
 #[cfg(test)]
@@ -244,5 +246,24 @@ mod tests {
         let e = ellipsoid(&j);
         assert_eq!(e.semi_axes[2], 0.0);
         assert!((manipulability_of(&j) - 2.0).abs() < 1e-12);
+    }
+
+    #[test]
+    #[cfg(feature = "std")]
+    fn nan_counts_as_singular() {
+        use crate::model::dh::{DhJoint, DhTable};
+        let model = DhTable::standard("2r")
+            .joint(DhJoint::revolute(1.0, 0.0, 0.0))
+            .joint(DhJoint::revolute(0.8, 0.0, 0.0))
+            .build()
+            .unwrap();
+        let robot = crate::GenericRobot::<2>::new(model).unwrap();
+        let (regular, nan) = ([0.2, 0.5], [0.2, f64::NAN]);
+        for threshold in [Threshold::SmallestSingularValue(1e-3), Threshold::Manipulability(1e-3)] {
+            assert!(!is_singular(&robot, &regular, Block::Linear, threshold));
+            assert!(is_singular(&robot, &nan, Block::Linear, threshold));
+            assert!(is_singular(&robot, &nan, Block::Full, threshold));
+        }
+        assert!(is_singular(&robot, &regular, Block::Linear, Threshold::SmallestSingularValue(f64::NAN)));
     }
 }
