@@ -19,7 +19,7 @@ pub fn main() -> Result<()> {
     let dir = plots::output_dir()?;
     let (start, goal) = (Vector3::new(0.0, 0.0, 0.0), Vector3::new(1.0, 2.0, 0.0));
     let primitives = rotate_drive_rotate(&start, &goal, 0.5, 1.0)?.simulate(&Unicycle, &start, 1e-3)?;
-    let sinusoids = SinusoidalSteering::new(&start, &goal, 2.0, 6.0)?.simulate(4000);
+    let sinusoids = SinusoidalSteering::new(&start, &goal, 2.0, 6.0)?.simulate(4000)?;
     for (name, path) in [("primitives", &primitives), ("sinusoids", &sinusoids)] {
         let end = path[path.len() - 1];
         println!("{name}: end ({:.6}, {:.6}, {:.6}), error {:.1e}", end[0], end[1], end[2], (end - goal).norm());

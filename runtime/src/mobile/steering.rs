@@ -11,6 +11,18 @@ use crate::affine::{rk4_step, ControlAffine};
 use core::f64::consts::PI;
 use nalgebra::{SVector, Vector2, Vector3};
 
+/// The most steps a simulation here takes (10⁷: 240 MB of unicycle states); a
+/// step or step count asking for more is an `Err`, not an allocation that fails.
+pub const MAX_STEPS: usize = 10_000_000;
+
+/// The step count `steps` if it is at most [`MAX_STEPS`]; else `Err` naming `name = value`.
+fn capped(steps: f64, name: &'static str, value: f64) -> Result<usize, Error> {
+    match steps <= MAX_STEPS as f64 {
+        true => Ok(steps as usize),
+        false => Err(Error::Parameter { name, value, expected: "within MAX_STEPS = 10⁷ steps in all" }),
+    }
+}
+
 /// An input held constant for a duration.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Segment {
@@ -41,7 +53,9 @@ impl Manoeuvre {
 
     /// The states from `x0` through every segment by RK4, each segment cut into
     /// equal steps no longer than `max_step` (so no step straddles a switch);
-    /// the first entry is `x0`, the last the end state.
+    /// the first entry is `x0`, the last the end state. `Err` for a non-finite `x0`
+    /// or segment input, a duration or `max_step` not finite and positive, or more
+    /// than [`MAX_STEPS`] steps in all.
     pub fn simulate<S, const NX: usize>(
         &self,
         system: &S,
@@ -52,9 +66,17 @@ impl Manoeuvre {
         S: ControlAffine<NX, 2>,
     {
         positive("max step", max_step)?;
-        let mut states = vec![*x0];
+        super::finite("start state", x0)?;
         for segment in &self.segments {
-            let steps = (segment.duration / max_step).ceil().max(1.0) as usize;
+            positive("segment duration", segment.duration)?;
+            super::finite("segment input", &segment.input)?;
+        }
+        let steps = |segment: &Segment| (segment.duration / max_step).ceil().max(1.0);
+        let total = capped(self.segments.iter().map(steps).sum(), "max step", max_step)?;
+        let mut states = Vec::with_capacity(total + 1);
+        states.push(*x0);
+        for segment in &self.segments {
+            let steps = steps(segment) as usize;
             let dt = segment.duration / steps as f64;
             for _ in 0..steps {
                 let x = states[states.len() - 1];
@@ -249,13 +271,18 @@ impl SinusoidalSteering {
     }
 
     /// The unicycle's states by RK4 from the plan's start, `steps` equal steps
-    /// in each phase (the inputs jump between phases, so no step straddles the switch).
-    pub fn simulate(&self, steps: usize) -> Vec<Vector3<f64>> {
-        let steps = steps.max(1);
-        let mut states = vec![self.pose(0.0)];
+    /// in each phase (the inputs jump between phases, so no step straddles the switch);
+    /// `Err` for no steps or more than [`MAX_STEPS`] in all.
+    pub fn simulate(&self, steps: usize) -> Result<Vec<Vector3<f64>>, Error> {
+        if steps == 0 {
+            return Err(Error::Parameter { name: "steps", value: 0.0, expected: "at least 1" });
+        }
+        let total = capped(2.0 * steps as f64, "steps", steps as f64)?;
+        let mut states = Vec::with_capacity(total + 1);
+        states.push(self.pose(0.0));
         self.run_phase(&mut states, 0.0, self.approach, steps, |_| self.drive);
         self.run_phase(&mut states, self.approach, 2.0 * PI / self.frequency, steps, |t| self.sinusoid(t));
-        states
+        Ok(states)
     }
 }
 

@@ -126,11 +126,38 @@ fn sinusoidal_steering_reaches_the_goal() {
     let start = Vector3::new(0.0, 0.0, 0.0);
     for goal in poses().step_by(4) {
         let plan = SinusoidalSteering::new(&start, &goal, 2.0, 6.0).unwrap();
-        let end = *plan.simulate(2000).last().unwrap();
+        let end = *plan.simulate(2000).unwrap().last().unwrap();
         assert!(same_pose(&end, &goal, 1e-6), "{end} vs {goal}");
         assert!(same_pose(&plan.pose(plan.duration()), &goal, 1e-12));
     }
     assert!(SinusoidalSteering::new(&start, &start, 1.0, -1.0).is_err());
+}
+
+/// A step count past the cap, or a bad step or segment, is an `Err` before anything is allocated.
+#[test]
+fn simulations_refuse_huge_step_counts_and_bad_steps() {
+    let start = Vector3::new(0.0, 0.0, 0.0);
+    let plan = rotate_drive_rotate(&start, &Vector3::new(1.0, 2.0, 0.5), 0.5, 1.0).unwrap();
+    for max_step in [1e-12, 5e-324, 0.0, -1.0, f64::NAN, f64::INFINITY] {
+        assert!(matches!(plan.simulate(&Unicycle, &start, max_step), Err(Error::Parameter { name: "max step", .. })));
+    }
+    // a million steps in all (a few more: each segment rounds up), within the cap
+    let states = plan.simulate(&Unicycle, &start, plan.duration() / 1e6).unwrap().len();
+    assert!((1_000_001..=1_000_005).contains(&states), "{states}");
+    assert!(plan.simulate(&Unicycle, &Vector3::new(f64::NAN, 0.0, 0.0), 0.01).is_err());
+    for duration in [f64::NAN, f64::INFINITY, -1.0] {
+        let mut bad = plan.clone();
+        bad.segments[0].duration = duration;
+        assert!(matches!(
+            bad.simulate(&Unicycle, &start, 0.01),
+            Err(Error::Parameter { name: "segment duration", .. })
+        ));
+    }
+    let sinusoids = SinusoidalSteering::new(&start, &Vector3::new(0.0, 1.0, 0.0), 1.0, 4.0).unwrap();
+    for steps in [0, steering::MAX_STEPS / 2 + 1, usize::MAX] {
+        assert!(matches!(sinusoids.simulate(steps), Err(Error::Parameter { name: "steps", .. })), "{steps}");
+    }
+    assert_eq!(sinusoids.simulate(3).unwrap().len(), 7);
 }
 
 /// A parallel park ends `offset` sideways, same heading and position along
