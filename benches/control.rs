@@ -62,7 +62,7 @@ fn control_tick(c: &mut Criterion) {
         group.bench_function(format!("{method:?}"), |b| {
             b.iter(|| {
                 let mut s = black_box(state);
-                step(&Panda, method, 0.0, 1e-3, &mut s, |_, _| tau);
+                step(&Panda, method, 0.0, 1e-3, &mut s, |_, _| tau).expect("a stable step");
                 s
             })
         });

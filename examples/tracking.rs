@@ -12,7 +12,7 @@
 use articulate::robots::Puma560;
 use articulate::runtime::control::{ComputedTorque, JointGains, JointState, PdGravity};
 use articulate::runtime::nalgebra::SVector;
-use articulate::runtime::sim::{step, Integrator};
+use articulate::runtime::sim::{self, step, Integrator};
 use articulate::runtime::trajectory::{JointTrajectory, Limits};
 use articulate::runtime::Robot;
 use plotters::prelude::*;
@@ -25,14 +25,14 @@ fn track(
     trajectory: &JointTrajectory<f64, 6>,
     end: f64,
     torque: impl Fn(&JointState<f64, 6>, f64) -> SVector<f64, 6>,
-) -> Vec<(f64, f64)> {
+) -> Result<Vec<(f64, f64)>, sim::Error> {
     let mut state = JointState { q: trajectory.sample(0.0).q, qd: SVector::zeros() };
     (0..(end / DT).round() as usize)
         .map(|k| {
             let t = k as f64 * DT;
             let tau = torque(&state, t);
-            step(&Puma560, Integrator::Rk4, t, DT, &mut state, |_, _| tau);
-            (t + DT, (trajectory.sample(t + DT).q - state.q).norm())
+            step(&Puma560, Integrator::Rk4, t, DT, &mut state, |_, _| tau)?;
+            Ok((t + DT, (trajectory.sample(t + DT).q - state.q).norm()))
         })
         .collect()
 }
@@ -62,8 +62,8 @@ pub fn main() -> Result<(), Box<dyn std::error::Error>> {
         core::array::from_fn(|i| 2.0 * omega * m[(i, i)]),
     )?);
     let ct = ComputedTorque::new(JointGains::from_natural_frequency(omega, 1.0)?);
-    let pd_error = track(&trajectory, end, |s, t| pd.torque(&Puma560, s, &trajectory.sample(t)));
-    let ct_error = track(&trajectory, end, |s, t| ct.torque(&Puma560, s, &trajectory.sample(t)));
+    let pd_error = track(&trajectory, end, |s, t| pd.torque(&Puma560, s, &trajectory.sample(t)))?;
+    let ct_error = track(&trajectory, end, |s, t| ct.torque(&Puma560, s, &trajectory.sample(t)))?;
     let worst = |e: &[(f64, f64)]| e.iter().map(|p| p.1).fold(0.0, f64::max);
     println!(
         "largest |q_d − q|: PD + gravity {:.2e} rad, computed torque {:.2e} rad",

@@ -6,8 +6,8 @@ use articulate::robots::{Panda, Puma560};
 use articulate::runtime::control::*;
 use articulate::runtime::ik::redundancy::{damped_pseudo_inverse, null_space_projector};
 use articulate::runtime::manipulability::{smallest_singular_value, Block};
-use articulate::runtime::nalgebra::{Rotation3, SVector, Vector3, Vector6};
-use articulate::runtime::sim::{energy, simulate, step, step_kinematic, Integrator};
+use articulate::runtime::nalgebra::{Rotation3, SMatrix, SVector, Vector3, Vector6};
+use articulate::runtime::sim::{self, energy, max_stable_dt, simulate, step, step_kinematic, Integrator};
 use articulate::runtime::spatial::Transform;
 use articulate::runtime::trajectory::JointTrajectory;
 use articulate::runtime::{GenericRobot, Robot};
@@ -54,7 +54,7 @@ fn pd_with_gravity_reaches_the_set_point_and_plain_pd_sags_as_predicted() {
     let goal = JointReference::set_point(target);
     let run = |torque: &dyn Fn(&JointState<f64, 6>) -> SVector<f64, 6>| {
         let mut state = JointState::at_rest([0.0; 6]);
-        simulate(&Puma560, Integrator::Rk4, (0.0, DT, 4000), &mut state, |_, s| torque(s), |_, _| {});
+        simulate(&Puma560, Integrator::Rk4, (0.0, DT, 4000), &mut state, |_, s| torque(s), |_, _| {}).unwrap();
         state
     };
 
@@ -91,7 +91,8 @@ fn computed_torque_follows_its_error_dynamics(robot: &impl Robot<6, Scalar = f64
             let expected = (e0 + (ed0 + e0 * omega) * t) * (-omega * t).exp();
             worst = worst.max((trajectory.sample(t).q - s.q - expected).amax());
         },
-    );
+    )
+    .unwrap();
     worst
 }
 
@@ -141,10 +142,10 @@ fn track_circle(continuous: bool) -> (f64, f64) {
     for k in 0..1600 {
         let t = k as f64 * DT;
         if continuous {
-            step(&Puma560, Integrator::Rk4, t, DT, &mut state, torque);
+            step(&Puma560, Integrator::Rk4, t, DT, &mut state, torque).unwrap();
         } else {
             let tau = torque(t, &state);
-            step(&Puma560, Integrator::Rk4, t, DT, &mut state, |_, _| tau);
+            step(&Puma560, Integrator::Rk4, t, DT, &mut state, |_, _| tau).unwrap();
         }
         let e = pose_error(&reference(t + DT).pose, &Puma560.fk(&state.q.into()));
         if t >= 0.6 {
@@ -182,7 +183,7 @@ fn impedance_deflects_by_the_compliance_times_the_force() {
         // a 1 kHz controller; the push acts continuously
         let tau = control.torque(&Puma560, &state, &goal, &force, &SVector::zeros()).unwrap();
         let push = |s: &JointState<f64, 6>| Puma560.jacobian(&s.q.into()).tr_mul(&force);
-        step(&Puma560, Integrator::Rk4, k as f64 * DT, DT, &mut state, |_, s| tau + push(s));
+        step(&Puma560, Integrator::Rk4, k as f64 * DT, DT, &mut state, |_, s| tau + push(s)).unwrap();
     }
     let deflection = -pose_error(&goal.pose, &Puma560.fk(&state.q.into()));
     let expected = force.component_div(&Vector6::from(stiffness));
@@ -247,7 +248,8 @@ fn the_null_space_torque_leaves_the_task_trajectory_alone() {
         let mut state = JointState::at_rest(PANDA_Q);
         let mut tip = Vec::new();
         let torque = |_: f64, s: &JointState<f64, 7>| control.torque(&Panda, s, &goal, &null(s)).unwrap();
-        simulate(&Panda, Integrator::Rk4, (0.0, DT, 800), &mut state, torque, |_, s| tip.push(Panda.fk(&s.q.into())));
+        simulate(&Panda, Integrator::Rk4, (0.0, DT, 800), &mut state, torque, |_, s| tip.push(Panda.fk(&s.q.into())))
+            .unwrap();
         (state, tip)
     };
     let (free, free_tip) = run(&|_| SVector::zeros());
@@ -378,7 +380,7 @@ fn sampled<const N: usize>(
 ) {
     for k in 0..steps {
         let tau = law(state);
-        step(robot, Integrator::Rk4, k as f64 * DT, DT, state, |_, _| tau);
+        step(robot, Integrator::Rk4, k as f64 * DT, DT, state, |_, _| tau).unwrap();
     }
 }
 
@@ -396,7 +398,7 @@ fn jacobian_transpose_control_regulates_the_tip_and_its_null_space_torque_moves_
     let mut puma = JointState::at_rest(PUMA_Q);
     // continuous (the torque at each RK4 stage): sampled at 1 kHz, K_d dt / I > 2 on its light wrist
     let torque = |_: f64, s: &JointState<f64, 6>| control.torque(&Puma560, s, &puma_goal, &SVector::zeros()).unwrap();
-    simulate(&Puma560, Integrator::Rk4, (0.0, DT, 6000), &mut puma, torque, |_, _| {});
+    simulate(&Puma560, Integrator::Rk4, (0.0, DT, 6000), &mut puma, torque, |_, _| {}).unwrap();
     let puma_error = pose_error(&puma_goal.pose, &Puma560.fk(&puma.q.into())).amax();
 
     // on the redundant Panda (a 1 kHz controller) the null space needs a torque of its
@@ -450,14 +452,17 @@ fn operational_space_damping_keeps_the_torque_bounded_at_the_stretched_singulari
         let mut state = JointState::at_rest(start);
         let (mut largest, mut closest, mut diverged) = (0.0f64, f64::INFINITY, None);
         for k in 0..3000 {
-            // a non-finite state (Err) or torque counts as diverged
+            // a non-finite state (Err), a torque past 10⁶ N m or a diverged step counts as diverged
             let tau = control.torque(&Puma560, &state, &goal, &SVector::zeros()).unwrap_or(SVector::repeat(f64::NAN));
             if !tau.iter().all(|t| t.is_finite() && t.abs() < 1e6) {
                 diverged = Some(k);
                 break;
             }
             largest = largest.max(tau.amax());
-            step(&Puma560, Integrator::Rk4, k as f64 * DT, DT, &mut state, |_, _| tau);
+            if step(&Puma560, Integrator::Rk4, k as f64 * DT, DT, &mut state, |_, _| tau).is_err() {
+                diverged = Some(k);
+                break;
+            }
             closest = closest.min(smallest_singular_value(&Puma560, &state.q.into(), Block::Full));
         }
         (largest, closest, diverged, state)
@@ -501,7 +506,8 @@ fn energy_drift<const N: usize>(
         &mut state,
         |_, _| SVector::zeros(),
         |_, s| worst = worst.max((energy(robot, s) - e0).abs()),
-    );
+    )
+    .unwrap();
     worst / k0
 }
 
@@ -517,7 +523,8 @@ fn the_integrators_converge_at_their_orders() {
             &mut state,
             |_, _| SVector::zeros(),
             |_, _| {},
-        );
+        )
+        .unwrap();
         state
     };
     let reference = run(Integrator::Rk4, 2.5e-5);
@@ -587,4 +594,33 @@ fn bad_gains_are_errors_with_messages() {
         message(control.torque(&Puma560, &nan, &goal, &SVector::zeros()).unwrap_err()),
         "q[1] is NaN: it must be finite"
     );
+}
+
+/// Uniform gains on the Panda's light wrist: RK4 10 % past `max_stable_dt` stops with
+/// an `Err` before any NaN, 10 % under it the same run settles.
+#[test]
+fn a_step_past_max_stable_dt_diverges_into_an_err() {
+    let ready = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785];
+    let bound = max_stable_dt(&Panda, Integrator::Rk4, &ready, &SMatrix::from_diagonal_element(20.0)).unwrap();
+    assert!((bound - 9.06e-4).abs() < 1e-6, "{bound}");
+    let control = PdGravity::new(JointGains::new([100.0; 7], [20.0; 7]).unwrap());
+    let goal = JointReference::set_point(PANDA_Q);
+    let run = |dt: f64| {
+        let mut state = JointState::at_rest(ready);
+        let result = simulate(
+            &Panda,
+            Integrator::Rk4,
+            (0.0, dt, 2000),
+            &mut state,
+            |_, s| control.torque(&Panda, s, &goal),
+            |_, s| assert!(s.q.iter().chain(&s.qd).all(|x| x.is_finite())),
+        );
+        (result, state)
+    };
+    let (result, state) = run(1.1 * bound);
+    assert!(matches!(result, Err(sim::Error::Diverged { step, joint: 6, .. }) if step < 100), "{result:?}");
+    assert!(state.qd.amax() * 1.1 * bound <= std::f64::consts::PI, "the last good state is kept");
+    let (result, state) = run(0.9 * bound);
+    assert_eq!(result, Ok(()));
+    assert!((state.q - goal.q).amax() < 1e-3, "{:?}", state.q - goal.q);
 }

@@ -63,7 +63,7 @@ fn closed_loop_allocations<const N: usize>(robot: &impl Robot<N, Scalar = f64>) 
             for method in [Integrator::Rk4, Integrator::SemiImplicitEuler] {
                 // short steps: the light wrists make uniform gains stiff
                 let mut state = JointState::at_rest(q0);
-                simulate(robot, method, (0.0, 1e-5, 5), &mut state, law, |_, _| {});
+                simulate(robot, method, (0.0, 1e-5, 5), &mut state, law, |_, _| {}).unwrap();
                 assert!(state.q.iter().all(|q| q.is_finite()));
             }
         }

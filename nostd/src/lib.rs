@@ -13,7 +13,7 @@
 use articulate_macros::robot;
 use articulate_runtime::control::{JointGains, JointReference, JointState, PdGravity};
 use articulate_runtime::nalgebra::RealField;
-use articulate_runtime::sim::{simulate, Integrator};
+use articulate_runtime::sim::{self, simulate, Integrator};
 use articulate_runtime::{Real, Robot};
 
 robot!(Puma560F32, dh = "../robots/descriptions/puma560.toml", scalar = f32, runtime = ::articulate_runtime);
@@ -30,14 +30,14 @@ robot!(
 );
 
 /// The PUMA 560 under [`PdGravity`] towards `target`: `steps` semi-implicit
-/// Euler steps of `dt` from `state`.
+/// Euler steps of `dt` from `state` (`Err` where the simulation diverges).
 pub fn puma560_regulate(
     state: &mut JointState<f32, 6>,
     target: &JointReference<f32, 6>,
     gains: &JointGains<f32, 6>,
     dt: f32,
     steps: usize,
-) {
+) -> Result<(), sim::Error> {
     regulate(&Puma560F32, state, target, gains, (dt, steps))
 }
 
@@ -48,19 +48,20 @@ pub fn planar2r_regulate(
     gains: &JointGains<f32, 2>,
     dt: f32,
     steps: usize,
-) {
+) -> Result<(), sim::Error> {
     regulate(&Planar2RF32, state, target, gains, (dt, steps))
 }
 
 /// `steps` semi-implicit Euler steps of `dt` under [`PdGravity`] towards `target`,
-/// the torque computed once a step (a sampled controller).
+/// the torque computed once a step (a sampled controller); `Err` where it diverges.
 pub fn regulate<const N: usize, R: Robot<N>>(
     robot: &R,
     state: &mut JointState<R::Scalar, N>,
     target: &JointReference<R::Scalar, N>,
     gains: &JointGains<R::Scalar, N>,
     (dt, steps): (R::Scalar, usize),
-) where
+) -> Result<(), sim::Error>
+where
     R::Scalar: RealField,
 {
     let control = PdGravity::new(*gains);
@@ -71,7 +72,7 @@ pub fn regulate<const N: usize, R: Robot<N>>(
         state,
         |_, s| control.torque(robot, s, target),
         |_, _| {},
-    );
+    )
 }
 
 #[cfg(all(articulate_nostd_check, not(test)))]

@@ -148,7 +148,7 @@ fn pd_gravity_regulates_to_the_set_point() {
     let target = JointReference::set_point([0.6, -0.4]);
     let mut state = JointState::at_rest([0.0f32; 2]);
     let m = Planar2RF32::mass_matrix(&[0.0; 2]);
-    planar2r_regulate(&mut state, &target, &gains(core::array::from_fn(|i| m[(i, i)])), 1e-3, 3_000);
+    planar2r_regulate(&mut state, &target, &gains(core::array::from_fn(|i| m[(i, i)])), 1e-3, 3_000).unwrap();
     for i in 0..2 {
         assert!((state.q[i] - target.q[i]).abs() < 1e-3 && state.qd[i].abs() < 1e-3, "planar2r joint {i}: {state:?}");
     }
@@ -156,7 +156,7 @@ fn pd_gravity_regulates_to_the_set_point() {
     let target = JointReference::set_point([0.3, 0.5, -0.8, 0.2, 0.4, -0.3]);
     let mut state = JointState::at_rest([0.0f32; 6]);
     let m = Puma560F32::mass_matrix(&[0.0; 6]);
-    puma560_regulate(&mut state, &target, &gains(core::array::from_fn(|i| m[(i, i)])), 1e-3, 3_000);
+    puma560_regulate(&mut state, &target, &gains(core::array::from_fn(|i| m[(i, i)])), 1e-3, 3_000).unwrap();
     for i in 0..6 {
         assert!((state.q[i] - target.q[i]).abs() < 1e-3 && state.qd[i].abs() < 1e-3, "puma560 joint {i}: {state:?}");
     }

@@ -37,10 +37,10 @@ impl<T: RealField + Copy, const N: usize> Pd<T, N> {
 /// let mut state = JointState::at_rest([0.0, 0.0]);
 /// for k in 0..3000 {
 ///     let tau = control.torque(&arm, &state, &goal);
-///     step(&arm, Integrator::Rk4, k as f64 * 1e-3, 1e-3, &mut state, |_, _| tau);
+///     step(&arm, Integrator::Rk4, k as f64 * 1e-3, 1e-3, &mut state, |_, _| tau)?;
 /// }
 /// assert!((state.q - goal.q).norm() < 1e-4, "{}", state.q - goal.q);
-/// # Ok::<(), articulate_runtime::control::Error>(())
+/// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PdGravity<T: RealField + Copy, const N: usize> {
@@ -78,12 +78,12 @@ impl<T: RealField + Copy, const N: usize> PdGravity<T, N> {
 /// let goal = JointReference::set_point([0.6, -0.4]);
 /// let mut state = JointState::at_rest([0.0, 0.0]);
 /// for k in 0..1000 {
-///     step(&arm, Integrator::Rk4, k as f64 * 1e-3, 1e-3, &mut state, |_, s| control.torque(&arm, s, &goal));
+///     step(&arm, Integrator::Rk4, k as f64 * 1e-3, 1e-3, &mut state, |_, s| control.torque(&arm, s, &goal))?;
 /// }
 /// // e(t) = e₀ (1 + ωt) e^{−ωt} at t = 1 s, ω = 10 rad/s
 /// let e = (goal.q - state.q).norm();
 /// assert!((e - (goal.q.norm() * 11.0 * (-10.0f64).exp())).abs() < 1e-9);
-/// # Ok::<(), articulate_runtime::control::Error>(())
+/// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ComputedTorque<T: RealField + Copy, const N: usize> {
