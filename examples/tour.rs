@@ -227,7 +227,7 @@ fn task_priority() -> Result<(), Box<dyn std::error::Error>> {
                 failed = Some(e);
                 SVector::zeros()
             })
-        });
+        })?;
         if let Some(e) = failed {
             return Err(e.into());
         }

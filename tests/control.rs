@@ -272,7 +272,7 @@ fn resolved_rate<const N: usize>(
 ) {
     let mut q = SVector::from(q0);
     for k in 0..steps {
-        step_kinematic(k as f64 * DT, DT, &mut q, |_, q| u(q));
+        step_kinematic(k as f64 * DT, DT, &mut q, |_, q| u(q)).unwrap();
         observe((k + 1) as f64 * DT, &q);
     }
 }

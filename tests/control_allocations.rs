@@ -55,8 +55,8 @@ fn closed_loop_allocations<const N: usize>(robot: &impl Robot<N, Scalar = f64>) 
     allocations(|| {
         let mut q = SVector::from(q0);
         for k in 0..5 {
-            step_kinematic(k as f64 * 1e-3, 1e-3, &mut q, resolved_rate);
-            step_kinematic(k as f64 * 1e-3, 1e-3, &mut q, single_task);
+            step_kinematic(k as f64 * 1e-3, 1e-3, &mut q, resolved_rate).unwrap();
+            step_kinematic(k as f64 * 1e-3, 1e-3, &mut q, single_task).unwrap();
         }
         assert!(q.iter().all(|q| q.is_finite()));
         for law in laws {

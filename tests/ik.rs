@@ -7,10 +7,11 @@ use articulate::runtime::ik::limits::{self, JointLimits};
 use articulate::runtime::ik::numerical::{Method, Objective, Options, Solver, Status};
 use articulate::runtime::ik::random::Xorshift64;
 use articulate::runtime::ik::redundancy::{
-    damped_pseudo_inverse, manipulability, manipulability_gradient, null_space_motion, task_priority,
+    damped_pseudo_inverse, manipulability_gradient, null_space_motion, task_priority,
 };
 use articulate::runtime::ik::task::{residuals, Target};
 use articulate::runtime::ik::Error;
+use articulate::runtime::manipulability::{manipulability, Block};
 use articulate::runtime::nalgebra::{SMatrix, SVector, Vector3};
 use articulate::runtime::{GenericRobot, Robot};
 use std::f64::consts::PI;
@@ -210,7 +211,7 @@ fn null_space_motion_raises_the_manipulability_without_moving_the_tip() {
     // from a nearly stretched arm (the elbow, joint 4, almost straight)
     let q0 = [0.1, 0.4, -0.2, -0.25, 0.3, 1.9, 0.5];
     let start = Panda::fk(&q0);
-    let w = |q: &[f64; 7]| manipulability(&Panda::jacobian(q).fixed_rows::<3>(0).into_owned());
+    let w = |q: &[f64; 7]| manipulability(&Panda, q, Block::Linear);
     let w0 = w(&q0);
     let gradient = |q: &[f64; 7]| manipulability_gradient::<_, _, 3, 7>(&Panda, q, 1e-6);
     let q = null_space_ascent(q0, 20.0, gradient, |before, after| {

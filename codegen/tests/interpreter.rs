@@ -88,8 +88,9 @@ fn condition(model: &Model, q: &[f64]) -> f64 {
 
 /// The magnitude an output of `kind` is measured against besides its own
 /// norm (so that an output that cancels to nearly 0, a Coriolis matrix of
-/// one joint or the potential energy of an arm level with its base, is not
-/// held to its own rounding): the sizes of the terms it sums.
+/// one joint, the potential energy of an arm level with its base, `q̈` where
+/// `τ` nearly holds gravity, is not held to its own rounding): the sizes of
+/// the terms it sums.
 fn natural_scale(model: &Model, kind: Kind, state: &[Vec<f64>]) -> f64 {
     let mut d = model.data();
     let poses = alg::forward_kinematics(model, &mut d, &state[0]).unwrap();
@@ -97,6 +98,8 @@ fn natural_scale(model: &Model, kind: Kind, state: &[Vec<f64>]) -> f64 {
     let m = alg::crba(model, &mut d, &state[0]).unwrap().norm();
     let (qd, qdd) = (DVector::from_column_slice(&state[1]).norm(), DVector::from_column_slice(&state[2]).norm());
     let weight = model.total_mass() * model.gravity.norm() * reach;
+    let tau = DVector::from_column_slice(&state[2]).norm();
+    let h = alg::nonlinear_effects(model, &mut d, &state[0], &state[1]).unwrap().norm();
     match kind {
         Kind::Fk | Kind::FramePoses | Kind::Jacobian => reach,
         Kind::JacobianDotTimesQd => reach * qd * qd,
@@ -105,7 +108,7 @@ fn natural_scale(model: &Model, kind: Kind, state: &[Vec<f64>]) -> f64 {
         Kind::Rnea => m * (qdd + qd * qd) + weight,
         Kind::Gravity | Kind::PotentialEnergy => weight,
         Kind::KineticEnergy => m * qd * qd,
-        Kind::ForwardDynamics => 0.0,
+        Kind::ForwardDynamics => (tau + h) / m,
     }
 }
 

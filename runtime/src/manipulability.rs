@@ -63,22 +63,50 @@ where
     Ellipsoid { semi_axes, axes }
 }
 
-/// Yoshikawa's manipulability of the block `j`: `w = √det(J Jᵀ)` for `N ≥ M`, and the
-/// product of the `N` singular values `σ₁ ⋯ σ_N = √det(JᵀJ)` for `N < M`.
+/// Yoshikawa's manipulability of the block `j`: the product of its `min(M, N)`
+/// singular values, `w = √det(J Jᵀ)` for `N ≥ M` and `√det(JᵀJ)` for `N < M`
+/// (the volume of its velocity ellipsoid in the directions it reaches); NaN
+/// for a Jacobian that is not finite. Computed without squaring `J`, as the
+/// volume spanned by the rows (`N ≥ M`) or the columns of `J` (modified
+/// Gram–Schmidt: `Π |Rᵢᵢ|` of a QR factorisation), so it is accurate to
+/// `ε σ₁ᵐ`, and a singular `J` gives a `w` at rounding level.
 ///
 /// ```
 /// use articulate_runtime::manipulability::manipulability_of;
-/// use nalgebra::Matrix2;
+/// use nalgebra::{Matrix2, Matrix3x2};
 /// assert!((manipulability_of(&Matrix2::new(2.0f64, 1.0, 0.0, 3.0)) - 6.0).abs() < 1e-12);
+/// // two joints, three rows: σ₁ σ₂, not the 0 of det(J Jᵀ)
+/// assert!((manipulability_of(&Matrix3x2::new(2.0f64, 0.0, 0.0, 3.0, 0.0, 0.0)) - 6.0).abs() < 1e-12);
 /// ```
-pub fn manipulability_of<T, const M: usize, const N: usize>(j: &SMatrix<T, M, N>) -> T
-where
-    T: RealField + Copy,
-    Const<M>: DimSub<U1>,
-    DefaultAllocator: Allocator<DimDiff<Const<M>, U1>>,
-{
-    let sigma = ellipsoid(j).semi_axes;
-    sigma.iter().take(M.min(N)).fold(T::one(), |w, &s| w * s)
+pub fn manipulability_of<T: RealField + Copy, const M: usize, const N: usize>(j: &SMatrix<T, M, N>) -> T {
+    if !j.iter().all(|x| x.is_finite()) {
+        return T::zero() / T::zero();
+    }
+    if N >= M {
+        volume(&j.transpose())
+    } else {
+        volume(j)
+    }
+}
+
+/// The `R`-volume spanned by the columns of `a`: `Π ‖aᵢ − Σ_{k<i} (uₖ·aᵢ) uₖ‖`
+/// (modified Gram–Schmidt).
+fn volume<T: RealField + Copy, const K: usize, const R: usize>(a: &SMatrix<T, K, R>) -> T {
+    let mut a = *a;
+    let mut w = T::one();
+    for i in 0..R {
+        let norm = a.column(i).norm();
+        if norm == T::zero() {
+            return T::zero();
+        }
+        w *= norm;
+        let u = a.column(i) / norm;
+        for k in i + 1..R {
+            let c = u.dot(&a.column(k));
+            a.column_mut(k).axpy(-c, &u, T::one());
+        }
+    }
+    w
 }
 
 /// The singular values of the chosen block of `J(q)`, descending, in the first
@@ -103,8 +131,9 @@ where
     (sigma, rows.min(N))
 }
 
-/// Yoshikawa's manipulability `w(q) = √det(J Jᵀ)` of a block of the robot's Jacobian
-/// (the product of its singular values when the robot has fewer joints than rows).
+/// Yoshikawa's manipulability `w(q)` of a block of the robot's Jacobian
+/// ([`manipulability_of`]: `√det(J Jᵀ)`, the product of the singular values
+/// when the robot has fewer joints than rows).
 ///
 /// ```
 /// use articulate_runtime::manipulability::{manipulability, Block};
@@ -123,8 +152,12 @@ where
     R: Robot<N>,
     R::Scalar: RealField + Copy,
 {
-    let (sigma, rank) = block_singular_values(robot, q, block);
-    sigma.iter().take(rank).fold(nalgebra::one(), |w, &s| w * s)
+    let j = robot.jacobian(q);
+    match block {
+        Block::Full => manipulability_of(&j),
+        Block::Linear => manipulability_of(&j.fixed_rows::<3>(0).into_owned()),
+        Block::Angular => manipulability_of(&j.fixed_rows::<3>(3).into_owned()),
+    }
 }
 
 /// The smallest singular value `σ_min(q)` of a block of `J(q)` among the `min(rows, N)`

@@ -62,11 +62,12 @@
 use super::limits::{self, JointLimits};
 use super::random::Xorshift64;
 use super::redundancy::{
-    damped_least_squares, damped_pseudo_inverse, manipulability, manipulability_damping, manipulability_gradient,
-    max_abs, null_space_motion,
+    damped_least_squares, damped_pseudo_inverse, manipulability_damping, manipulability_gradient, max_abs,
+    null_space_motion,
 };
 use super::task::{pose_error, Target};
 use super::Error;
+use crate::manipulability::manipulability_of;
 use crate::spatial::Transform;
 use crate::{Real, Robot};
 use nalgebra::{ComplexField, RealField, SMatrix, SVector};
@@ -401,7 +402,7 @@ where
                 damped_least_squares(j, ComplexField::sqrt(lambda), e)
             }
             Method::NullSpace { gain, max_damping, threshold, .. } => {
-                let lambda = manipulability_damping(manipulability(j), threshold, max_damping);
+                let lambda = manipulability_damping(manipulability_of(j), threshold, max_damping);
                 let j_pinv = damped_pseudo_inverse(j, lambda)?;
                 Some(null_space_motion(j, &j_pinv, e, g, gain))
             }

@@ -12,6 +12,7 @@
 //!   manipulability-dependent damping of Nakamura and Hanafusa (1986).
 
 use crate::linalg::{self, Ldlt};
+use crate::manipulability::manipulability_of;
 use crate::Robot;
 use nalgebra::{ComplexField, RealField, SMatrix, SVector};
 
@@ -94,15 +95,6 @@ pub fn task_priority<T: RealField + Copy, const M1: usize, const M2: usize, cons
     Some(primary + p1 * (j2p1_pinv * (xd2 - j2 * primary)))
 }
 
-/// Yoshikawa's manipulability `w = √det(J Jᵀ)` (the product of the singular
-/// values), from the Cholesky factor `L` of `J Jᵀ`: `w = Π Lᵢᵢ`; 0 at a singularity.
-pub fn manipulability<T: RealField + Copy, const M: usize, const N: usize>(j: &SMatrix<T, M, N>) -> T {
-    match (j * j.transpose()).cholesky() {
-        Some(c) => c.l_dirty().diagonal().iter().fold(T::one(), |w, l| w * *l),
-        None => T::zero(),
-    }
-}
-
 /// The gradient `∂w/∂q` of the manipulability of the first `M` rows of the tip
 /// Jacobian (`M = 3`: position, `M = 6`: pose), by central differences of step `h`
 /// (`2N` Jacobians): `∂w/∂qᵢ ≈ (w(q + h eᵢ) − w(q − h eᵢ)) / 2h`.
@@ -111,7 +103,7 @@ where
     T: RealField + Copy,
     R: Robot<N, Scalar = T>,
 {
-    let w = |q: &[T; N]| manipulability(&robot.jacobian(q).fixed_rows::<M>(0).into_owned());
+    let w = |q: &[T; N]| manipulability_of(&robot.jacobian(q).fixed_rows::<M>(0).into_owned());
     SVector::from_fn(|i, _| {
         let (mut plus, mut minus) = (*q, *q);
         plus[i] += h;
@@ -215,8 +207,11 @@ mod tests {
     fn manipulability_is_the_product_of_singular_values() {
         let j = sample();
         let s = DMatrix::from_fn(3, 5, |r, c| j[(r, c)]).singular_values();
-        assert!((manipulability(&j) - s.iter().product::<f64>()).abs() < 1e-12);
-        assert_eq!(manipulability(&SMatrix::<f64, 3, 5>::zeros()), 0.0);
+        assert!((manipulability_of(&j) - s.iter().product::<f64>()).abs() < 1e-12);
+        assert_eq!(manipulability_of(&SMatrix::<f64, 3, 5>::zeros()), 0.0);
+        let jt = j.transpose(); // five rows, three joints: the same three singular values
+        assert!((manipulability_of(&jt) - s.iter().product::<f64>()).abs() < 1e-12);
+        assert!(manipulability_of(&SMatrix::<f64, 3, 5>::from_element(f64::NAN)).is_nan());
         assert_eq!(manipulability_damping(0.2, 0.1, 0.05), 0.0);
         assert!((manipulability_damping(0.025, 0.1, 0.05) - 0.0375).abs() < 1e-15);
     }

@@ -245,14 +245,30 @@ fn advance<T: Real + RealField, const N: usize, R: Robot<N, Scalar = T>>(
 
 /// Advances the joint positions `q` of a velocity-controlled arm (the joints
 /// follow the commanded rate exactly, as under resolved-rate control) from time
-/// `t` by `dt` under `q̇ = velocity(t, q)`, by RK4.
+/// `t` by `dt` under `q̇ = velocity(t, q)`, by RK4. `Err` as [`step`]: for a `t`
+/// or `dt` out of range, and for a new `q` that is not finite or has moved a
+/// joint by more than π (the rate `Δq / dt` is reported); `q` then stays.
 pub fn step_kinematic<T: RealField + Copy, const N: usize>(
     t: T,
     dt: T,
     q: &mut SVector<T, N>,
     mut velocity: impl FnMut(T, &SVector<T, N>) -> SVector<T, N>,
-) {
-    *q = rk4(t, dt, *q, |t, q| velocity(t, &q));
+) -> Result<(), Error> {
+    check("t", t, false)?;
+    check("dt", dt, true)?;
+    let next = rk4(t, dt, *q, |t, q| velocity(t, &q));
+    let time = to_f64(t + dt);
+    for joint in 0..N {
+        if !next[joint].is_finite() {
+            return Err(Error::NonFinite { step: 0, time, joint });
+        }
+        let moved = next[joint] - q[joint];
+        if moved.abs() > T::pi() {
+            return Err(Error::Diverged { step: 0, time, joint, rate: to_f64(moved / dt) });
+        }
+    }
+    *q = next;
+    Ok(())
 }
 
 /// `steps` [`step`]s of `dt` from time `t0`, calling `observe(t, state)` after each.
@@ -404,6 +420,21 @@ mod tests {
         }
         let e = simulate(&arm, Integrator::Rk4, (f64::NAN, 1e-3, 1), &mut state, |_, _| SVector::zeros(), |_, _| {});
         assert!(matches!(e, Err(Error::Parameter { name: "t0", .. })));
+    }
+
+    #[test]
+    fn a_kinematic_step_that_runs_away_is_an_err_and_q_stays() {
+        let mut q = SVector::from([0.1, 0.2]);
+        let fast = |_: f64, _: &SVector<f64, 2>| SVector::from([0.0, 4000.0]);
+        let e = step_kinematic(0.0, 1e-3, &mut q, fast).unwrap_err();
+        assert!(matches!(e, Error::Diverged { joint: 1, .. }), "{e}");
+        let nan = |_: f64, _: &SVector<f64, 2>| SVector::from([f64::NAN, 0.0]);
+        assert_eq!(step_kinematic(0.0, 1e-3, &mut q, nan), Err(Error::NonFinite { step: 0, time: 1e-3, joint: 0 }));
+        assert!(step_kinematic(0.0, -1e-3, &mut q, fast).is_err());
+        assert_eq!(q, SVector::from([0.1, 0.2]));
+        let slow = |_: f64, _: &SVector<f64, 2>| SVector::from([1.0, -1.0]);
+        step_kinematic(0.0, 1e-3, &mut q, slow).unwrap();
+        assert!((q - SVector::from([0.101, 0.199])).norm() < 1e-15);
     }
 
     /// A prismatic joint carrying `m`, no gravity, under `τ = −k_d q̇`: `q̈ = −(k_d / m) q̇`.
