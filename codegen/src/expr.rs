@@ -12,7 +12,7 @@
 //! runs over [`Expr`] (see [`record`]); node ids are in creation order, which is
 //! a topological order.
 
-use articulate_runtime::Real;
+use articulate_model::Real;
 use std::cell::RefCell;
 use std::collections::HashMap;
 use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};

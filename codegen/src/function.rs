@@ -3,10 +3,10 @@
 //! the outputs. Only the nodes the outputs need are kept (dead values dropped).
 
 use crate::expr::{record, Expr, Graph, Node, Unnegated};
-use articulate_runtime::algorithms as alg;
-use articulate_runtime::model::Model;
-use articulate_runtime::spatial::Transform;
-use articulate_runtime::{Data, Error};
+use articulate_model::algorithms as alg;
+use articulate_model::model::Model;
+use articulate_model::spatial::Transform;
+use articulate_model::{Data, Error};
 
 /// What a function computes; also its name in generated code.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -226,7 +226,7 @@ fn forward_dynamics<'d>(
     model: &Model,
     data: &'d mut Data<Expr>,
     args: &[Vec<Expr>],
-) -> Result<&'d nalgebra::DVector<Expr>, articulate_runtime::Error> {
+) -> Result<&'d nalgebra::DVector<Expr>, articulate_model::Error> {
     let h = alg::nonlinear_effects(model, data, &args[0], &args[1])?.clone();
     let b: Vec<Expr> = args[2].iter().zip(h.iter()).map(|(t, h)| *t - *h).collect();
     alg::solve_mass_matrix(model, data, &args[0], &b)

@@ -3,7 +3,7 @@
 //! Its stages, each testable on its own:
 //! 1. the model (loaded and validated by the runtime, the same types the
 //!    generic engine reads; `robot!` loads it with its angles snapped, see
-//!    [`articulate_runtime::model::Snapping`]);
+//!    [`articulate_model::model::Snapping`]);
 //! 2. symbolic evaluation ([`function::trace`]): the engine's algorithms run
 //!    over the symbolic scalar [`expr::Expr`], recording a hash-consed,
 //!    constant-folded expression graph;
@@ -20,7 +20,7 @@ pub mod emit;
 pub mod expr;
 pub mod function;
 
-use articulate_runtime::model::Model;
+use articulate_model::model::Model;
 pub use emit::{Scalar, Target};
 pub use function::{trace, Counts, Function, Kind};
 use proc_macro2::{Ident, Span, TokenStream};
@@ -75,7 +75,7 @@ pub enum Error {
         joint: String,
     },
     /// The engine failed while being traced.
-    Engine(articulate_runtime::Error),
+    Engine(articulate_model::Error),
 }
 
 impl std::fmt::Display for Error {
@@ -106,7 +106,7 @@ pub fn functions(model: &Model, spec: &Spec) -> Result<Vec<Function>, Error> {
     }
     if spec.functions.contains(&Kind::ForwardDynamics) {
         for w in &model.warnings {
-            if let articulate_runtime::model::Warning::SingularMassMatrix { joint } = w {
+            if let articulate_model::model::Warning::SingularMassMatrix { joint } = w {
                 return Err(Error::SingularMassMatrix { joint: joint.clone() });
             }
         }

@@ -14,10 +14,10 @@
 //!   times the condition number `κ(M)`, which amplifies any rounding of `M`.
 
 use articulate_codegen::{functions, Function, Kind, Spec};
-use articulate_runtime::algorithms as alg;
-use articulate_runtime::model::dh::{DhJoint, DhTable};
-use articulate_runtime::model::urdf::{load_str, UrdfOptions};
-use articulate_runtime::model::{dh, Model, Snapping, SNAP_TOLERANCE};
+use articulate_model::algorithms as alg;
+use articulate_model::model::dh::{DhJoint, DhTable};
+use articulate_model::model::urdf::{load_str, UrdfOptions};
+use articulate_model::model::{dh, Model, Snapping, SNAP_TOLERANCE};
 use nalgebra::{DVector, Matrix3};
 use proptest::prelude::*;
 
@@ -53,7 +53,7 @@ fn bundled(snap: f64) -> Vec<(&'static str, Model)> {
 /// forward dynamics by `M⁻¹ (τ − h)`, the algorithm the graph unrolls.
 fn engine(model: &Model, kind: Kind, args: &[Vec<f64>]) -> Vec<f64> {
     let mut d = model.data();
-    let pose = |x: &articulate_runtime::spatial::Transform<f64>| {
+    let pose = |x: &articulate_model::spatial::Transform<f64>| {
         let mut v: Vec<f64> = (0..9).map(|k| x.rot[(k / 3, k % 3)]).collect();
         v.extend(x.trans.iter());
         v
@@ -301,8 +301,8 @@ fn tree_joint() -> impl Strategy<Value = TreeJoint> {
 /// A random tree built with `ModelBuilder` (branches, not only chains), the
 /// same tiny constants and ill-conditioned masses as the DH rows.
 fn tree(joints: &[TreeJoint]) -> Model {
-    use articulate_runtime::model::{JointKind, ModelBuilder};
-    use articulate_runtime::spatial::Transform;
+    use articulate_model::model::{JointKind, ModelBuilder};
+    use articulate_model::spatial::Transform;
     let mut b = ModelBuilder::new("tree", "base", nalgebra::Vector3::new(0.3, -1.0, -9.81));
     for (i, (parent, kind, axis, xyz, rpy, body)) in joints.iter().enumerate() {
         let parent = (i > 0).then(|| parent % i);

@@ -2,9 +2,9 @@
 //! is checked in `load`.
 
 use articulate_codegen::{Kind, Scalar};
-use articulate_runtime::model::dh::{Convention, DhJoint};
-use articulate_runtime::model::JointKind;
-use articulate_runtime::model::Snapping;
+use articulate_model::model::dh::{Convention, DhJoint};
+use articulate_model::model::JointKind;
+use articulate_model::model::Snapping;
 use nalgebra::Matrix3;
 use proc_macro2::Span;
 use syn::parse::{Parse, ParseStream};

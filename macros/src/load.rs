@@ -4,9 +4,9 @@
 
 use crate::call::{At, Call, Source};
 use articulate_codegen::{Scalar, Spec};
-use articulate_runtime::model::dh::{self, Convention, DhJoint, DhTable};
-use articulate_runtime::model::urdf::UrdfOptions;
-use articulate_runtime::model::{Error, Model, Problem, SNAP_TOLERANCE};
+use articulate_model::model::dh::{self, Convention, DhJoint, DhTable};
+use articulate_model::model::urdf::UrdfOptions;
+use articulate_model::model::{Error, Model, Problem, SNAP_TOLERANCE};
 use nalgebra::Vector3;
 use proc_macro2::Span;
 use quote::quote;

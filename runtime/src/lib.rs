@@ -1,7 +1,12 @@
-//! The runtime of articulate: the robot model, spatial algebra, the generic
-//! (interpreted) kinematics and dynamics engine, and what is built on the
-//! [`Robot`] trait: rotations, manipulability, inverse kinematics, mobile robots
-//! (control-affine systems), QPs and CLF/CBF control.
+//! The runtime of articulate: the [`Robot`] trait, the generic (interpreted)
+//! engine [`GenericRobot`] for any model loaded at run time, and what is built
+//! on the trait: rotations, manipulability, inverse kinematics, controllers,
+//! simulation, trajectories, mobile robots (control-affine systems), QPs and
+//! CLF/CBF control.
+//!
+//! The model, spatial algebra and algorithms come from `articulate-model` and
+//! are re-exported here ([`model`], [`spatial`], [`scalar`], [`algorithms`]),
+//! so that one path (`articulate::runtime::...`) serves everything.
 #![cfg_attr(not(feature = "std"), no_std)]
 #![warn(missing_docs)]
 
@@ -15,27 +20,15 @@ pub mod mobile;
 pub mod qp;
 mod robot;
 pub mod rotation;
-pub mod scalar;
 pub mod sim;
-pub mod spatial;
 pub mod trajectory;
-mod trig;
 
-#[cfg(feature = "std")]
-pub mod algorithms;
-#[cfg(feature = "std")]
-mod data;
 #[cfg(feature = "std")]
 mod generic;
-#[cfg(feature = "std")]
-pub mod model;
 
 #[cfg(feature = "std")]
-pub use data::Data;
+pub use articulate_model::{algorithms, model, Data, Error, Model};
+pub use articulate_model::{nalgebra, scalar, spatial, Real};
 #[cfg(feature = "std")]
 pub use generic::GenericRobot;
-#[cfg(feature = "std")]
-pub use model::{Error, Model};
-pub use nalgebra;
 pub use robot::Robot;
-pub use scalar::Real;

@@ -131,7 +131,7 @@ impl DhJoint {
 /// A DH table: the inline way to describe a serial robot.
 ///
 /// ```
-/// use articulate_runtime::model::dh::{DhJoint, DhTable};
+/// use articulate_model::model::dh::{DhJoint, DhTable};
 /// use nalgebra::Matrix3;
 /// let rod = |m: f64, l: f64| Matrix3::from_diagonal(&[0.0, m * l * l / 12.0, m * l * l / 12.0].into());
 /// let model = DhTable::standard("planar2r")
