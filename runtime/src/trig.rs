@@ -1,9 +1,12 @@
 //! Sines and cosines of many angles at once, branch-free so the compiler
 //! vectorises the loop: the generated code computes every joint's pair in one
 //! call. Cody–Waite reduction by π/2 (three parts of π/2, fdlibm's) and the
-//! Cephes minimax polynomials on [−π/4, π/4]; within 2 ulp of the correctly
-//! rounded values for |x| ≤ 1e5, beyond which (or for NaN and infinities) the
-//! scalar `sin_cos` is used.
+//! Cephes minimax polynomials on [−π/4, π/4]. For |x| ≤ 1e5 the error is below
+//! 2.3 ulp of the correctly rounded value (2.24 seen) plus 5.4e-32 |x|: the π/2
+//! the three parts leave out (8.5e-32) times the quadrant count, which shows
+//! only within about 1e-11 of a zero of sin or cos, at the doubles nearest the
+//! multiples of π/2 (there the relative error reaches 1e5 ulp). Beyond 1e5 (or
+//! for NaN and infinities) the scalar `sin_cos` is used.
 
 // The constants are quoted as published (fdlibm, Cephes), digits beyond f64 included.
 #![allow(clippy::excessive_precision)]
@@ -110,23 +113,149 @@ pub fn sin_cos_f64<const N: usize>(x: [f64; N], scalar: impl Fn(f64) -> (f64, f6
 mod tests {
     use super::*;
 
-    fn ulps(a: f64, b: f64) -> f64 {
-        (a - b).abs() / (f64::EPSILON * b.abs().max(f64::MIN_POSITIVE))
+    /// A double-double `hi + lo`, `|lo| ≤ ulp(hi) / 2`: about 106 bits.
+    #[derive(Clone, Copy, Debug)]
+    struct Dd(f64, f64);
+
+    /// `a + b` with its rounding error, for `|a| ≥ |b|`.
+    fn fast_two_sum(a: f64, b: f64) -> Dd {
+        let s = a + b;
+        Dd(s, b - (s - a))
     }
 
+    fn two_sum(a: f64, b: f64) -> Dd {
+        let s = a + b;
+        let v = s - a;
+        Dd(s, (a - (s - v)) + (b - v))
+    }
+
+    fn two_prod(a: f64, b: f64) -> Dd {
+        let p = a * b;
+        Dd(p, a.mul_add(b, -p))
+    }
+
+    impl Dd {
+        fn add(self, o: Dd) -> Dd {
+            let (s, t) = (two_sum(self.0, o.0), two_sum(self.1, o.1));
+            let s = fast_two_sum(s.0, s.1 + t.0);
+            fast_two_sum(s.0, s.1 + t.1)
+        }
+        fn neg(self) -> Dd {
+            Dd(-self.0, -self.1)
+        }
+        fn mul(self, o: Dd) -> Dd {
+            let p = two_prod(self.0, o.0);
+            fast_two_sum(p.0, p.1 + (self.0 * o.1 + self.1 * o.0))
+        }
+        fn div(self, b: f64) -> Dd {
+            let q = self.0 / b;
+            let p = two_prod(q, b);
+            fast_two_sum(q, ((self.0 - p.0) - p.1 + self.1) / b)
+        }
+    }
+
+    /// π/2 in three `f64` parts, 159 bits (the rest is 5.6e-50).
+    const HALF_PI: [f64; 3] = [core::f64::consts::FRAC_PI_2, 6.123233995736766e-17, -1.4973849048591698e-33];
+
+    /// The Taylor coefficients `(−1)ⁿ / (2n + 1)!` of `sin r / r` and `(−1)ⁿ / (2n)!` of `cos r` in `z = r²`,
+    /// to `n = 14`: the first term left out is below 1e-36 for `|r| ≤ 0.8`.
+    fn taylor() -> ([Dd; 15], [Dd; 15]) {
+        let mut factorial_inverse = [Dd(1.0, 0.0); 31];
+        for n in 1..31 {
+            factorial_inverse[n] = factorial_inverse[n - 1].div(n as f64);
+        }
+        let sign = |n: usize, d: Dd| if n % 2 == 0 { d } else { d.neg() };
+        (
+            core::array::from_fn(|n| sign(n, factorial_inverse[2 * n + 1])),
+            core::array::from_fn(|n| sign(n, factorial_inverse[2 * n])),
+        )
+    }
+
+    /// `(sin x, cos x)` to about 2⁻¹⁰⁰ relative: `x − k π/2` in double-double (the products
+    /// `k · HALF_PI[i]` exact), then the Taylor series in double-double.
+    fn reference(x: f64, (sin, cos): &([Dd; 15], [Dd; 15])) -> (Dd, Dd) {
+        let k = (x * core::f64::consts::FRAC_2_PI).round();
+        let r = HALF_PI.iter().fold(Dd(x, 0.0), |r, &part| r.add(two_prod(k, part).neg()));
+        let z = r.mul(r);
+        let series = |c: &[Dd; 15]| c.iter().rev().skip(1).fold(c[14], |p, &c| p.mul(z).add(c));
+        let (s, c) = (r.mul(series(sin)), series(cos));
+        match (k as i64).rem_euclid(4) {
+            0 => (s, c),
+            1 => (c, s.neg()),
+            2 => (s.neg(), c.neg()),
+            _ => (c.neg(), s),
+        }
+    }
+
+    /// The spacing of the doubles at `|y|` (`y` normal).
+    fn ulp(y: f64) -> f64 {
+        let exponent = (y.to_bits() >> 52) & 0x7ff;
+        assert!(exponent > 52, "{y}");
+        f64::from_bits((exponent - 52) << 52)
+    }
+
+    /// SplitMix64: uniform in `[0, 1)`.
+    fn uniform(state: &mut u64) -> f64 {
+        *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = *state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// What the module docs state: the error is below `ULPS` ulp of the correctly rounded value plus
+    /// `PER_RADIAN · |x|`, the π/2 the three-part split leaves out (8.5e-32) times the quadrant
+    /// count `k ≈ 2|x|/π`, which shows only where the result is within about 1e-11 of 0.
+    const ULPS: f64 = 2.3;
+    const PER_RADIAN: f64 = 5.4e-32;
+
     #[test]
-    fn within_two_ulp_or_1e_16_of_std() {
-        let mut worst: f64 = 0.0;
-        for i in -200_000..=200_000 {
-            let x = i as f64 * 0.000_731 + (i as f64).sin() * 1e-3;
-            let ([s], [c]) = sin_cos_f64([x], f64::sin_cos);
-            for (got, want) in [(s, x.sin()), (c, x.cos())] {
-                // near a zero the absolute error counts
-                let err = if want.abs() < 1e-3 { (got - want).abs() / f64::EPSILON } else { ulps(got, want) };
-                worst = worst.max(err);
+    fn within_the_stated_error_of_the_correctly_rounded_values() {
+        let mut state = 20261212;
+        // 10⁶ seeded points: uniform on [−1e5, 1e5], and log-uniform in |x| on [1e-8, 1e5], either sign
+        let mut xs: Vec<f64> = (0..1_000_000)
+            .map(|i| {
+                let u = uniform(&mut state);
+                let x = if i % 2 == 0 { (2.0 * u - 1.0) * REDUCTION_LIMIT } else { 1e-8 * 1e13f64.powf(u) };
+                if i % 4 == 1 {
+                    -x
+                } else {
+                    x
+                }
+            })
+            .collect();
+        // the hard cases: the doubles nearest every multiple of π/2 up to 1e5 and their neighbours
+        // (sin or cos nearly 0: all but the last bits of x cancel in the reduction), and the limit
+        let step = |x: f64, ulps: i64| f64::from_bits((x.to_bits() as i64 + ulps) as u64);
+        for k in 1..=(REDUCTION_LIMIT / core::f64::consts::FRAC_PI_2) as i64 {
+            let nearest = two_prod(k as f64, HALF_PI[0]).add(two_prod(k as f64, HALF_PI[1])).0;
+            for x in [step(nearest, -1), nearest, step(nearest, 1)] {
+                xs.extend([x, -x]);
             }
         }
-        assert!(worst <= 2.0, "worst error {worst} ulp");
+        for x in [REDUCTION_LIMIT, step(REDUCTION_LIMIT, -1), step(REDUCTION_LIMIT, -2)] {
+            xs.extend([x, -x]);
+        }
+        let series = taylor();
+        // the largest error in ulp where the result is at least 1e-9, and the largest beyond ULPS ulp
+        let (mut worst_ulps, mut worst_beyond) = (0.0f64, 0.0f64);
+        for chunk in xs.chunks(8) {
+            let lanes: [f64; 8] = core::array::from_fn(|i| chunk.get(i).copied().unwrap_or(0.0));
+            let (s, c) = sin_cos_f64(lanes, |_| unreachable!("|x| ≤ 1e5"));
+            for (i, &x) in chunk.iter().enumerate() {
+                let (sin, cos) = reference(x, &series);
+                for (got, exact, what) in [(s[i], sin, "sin"), (c[i], cos, "cos")] {
+                    let (error, ulp) = (((got - exact.0) - exact.1).abs(), ulp(exact.0));
+                    assert!(error <= ULPS * ulp + PER_RADIAN * x.abs(), "{what} {x:e}: {got:e}, exactly {exact:?}");
+                    if exact.0.abs() >= 1e-9 {
+                        worst_ulps = worst_ulps.max(error / ulp);
+                    }
+                    worst_beyond = worst_beyond.max(error - ULPS * ulp);
+                }
+            }
+        }
+        // both parts of the bound are needed
+        assert!(worst_ulps > 2.0 && worst_beyond > 2e-27, "{worst_ulps} ulp, {worst_beyond:e}");
     }
 
     #[test]
