@@ -9,7 +9,7 @@ use articulate::runtime::manipulability::{smallest_singular_value, Block};
 use articulate::runtime::nalgebra::{Rotation3, SVector, Vector3, Vector6};
 use articulate::runtime::sim::{energy, simulate, step, step_kinematic, Integrator};
 use articulate::runtime::spatial::Transform;
-use articulate::runtime::trajectory::JointTrajectory;
+use articulate::runtime::trajectory::{JointTrajectory, Limits};
 use articulate::runtime::{GenericRobot, Robot};
 
 const DT: f64 = 1e-3;
@@ -64,7 +64,7 @@ fn pd_with_gravity_reaches_the_set_point_and_plain_pd_sags_as_predicted() {
     let plain = run(&|s| Pd::new(gains).torque(s, &goal));
     let predicted = pd_equilibrium(&Puma560, &target, gains.kp());
     let sag = (goal.q - predicted).norm();
-    assert!(sag > 0.05, "gravity makes plain PD sag: {sag}");
+    assert!((sag - 0.245).abs() < 1e-3, "gravity makes plain PD sag by 0.245 rad: {sag}");
     assert!((plain.q - predicted).norm() < 1e-6, "plain PD at {:?}, predicted {:?}", plain.q, predicted);
     println!("plain PD steady-state error {sag:.4} rad (predicted and simulated agree to 1e-6)");
 }
@@ -102,7 +102,28 @@ fn computed_torque_error_obeys_its_linear_dynamics() {
     // the engine is slower in the dev profile: a shorter run
     let interpreted = computed_torque_follows_its_error_dynamics(&generic, 300);
     println!("computed torque: largest deviation from the analytic error {generated:e} (generated), {interpreted:e} (engine)");
-    assert!(generated < 1e-9 && interpreted < 1e-9, "{generated:e} {interpreted:e}");
+    assert!(generated < 1e-10 && interpreted < 1e-10, "{generated:e} {interpreted:e}");
+}
+
+#[test]
+fn computed_torque_tracks_a_quintic_that_pd_with_gravity_lags_behind() {
+    // examples/tracking.rs: the same bandwidth (ω = 10 rad/s), both at 1 kHz (the torque held over each step)
+    let (q0, q1) = ([0.0, 0.8, 3.0, 0.0, 0.7, 0.0], [1.2, 0.3, 2.4, 0.8, 1.2, -0.6]);
+    let path = JointTrajectory::quintic_rest_to_rest(q0, q1, &Limits::new([1.0; 6], [3.0; 6]).unwrap()).unwrap();
+    let largest_error = |law: &dyn Fn(f64, &JointState<f64, 6>) -> SVector<f64, 6>| {
+        let mut state = JointState::at_rest(q0);
+        (0..((path.duration() + 1.0) / DT).round() as usize).fold(0.0f64, |worst, k| {
+            let t = k as f64 * DT;
+            let tau = law(t, &state);
+            step(&Puma560, Integrator::Rk4, t, DT, &mut state, |_, _| tau);
+            worst.max((path.sample(t + DT).q - state.q).norm())
+        })
+    };
+    let pd = PdGravity::new(scaled_gains(&Puma560, &q0, 10.0));
+    let ct = ComputedTorque::new(JointGains::from_natural_frequency(10.0, 1.0).unwrap());
+    let lag = largest_error(&|t, s| pd.torque(&Puma560, s, &path.sample(t)));
+    let tracked = largest_error(&|t, s| ct.torque(&Puma560, s, &path.sample(t)));
+    assert!((0.036..0.038).contains(&lag) && (1.8e-4..2e-4).contains(&tracked), "{lag:e} rad, {tracked:e} rad");
 }
 
 /// A circle of radius `r` and period `period` about `centre` in the plane of
@@ -159,7 +180,7 @@ fn track_circle(continuous: bool) -> (f64, f64) {
 fn operational_space_control_tracks_a_circle() {
     let (position, orientation) = track_circle(true);
     println!("OSC circle (r 0.1 m, 2 s period), continuous: after 0.6 s position error ≤ {position:.1e} m, orientation ≤ {orientation:.1e} rad");
-    assert!(position < 1e-6 && orientation < 1e-6, "{position:e} m, {orientation:e} rad");
+    assert!(position < 4e-8 && orientation < 7e-11, "{position:e} m, {orientation:e} rad");
 }
 
 #[test]
@@ -187,7 +208,9 @@ fn impedance_deflects_by_the_compliance_times_the_force() {
     let deflection = -pose_error(&goal.pose, &Puma560.fk(&state.q.into()));
     let expected = force.component_div(&Vector6::from(stiffness));
     println!("impedance deflection {:?} m, K⁻¹F {:?}", deflection.as_slice(), expected.as_slice());
-    assert!((deflection - expected).amax() < 1e-8, "{deflection:?} vs {expected:?}");
+    let error = deflection - expected;
+    let (position, orientation) = (error.fixed_rows::<3>(0).amax(), error.fixed_rows::<3>(3).amax());
+    assert!(position < 2e-10 && orientation < 2.2e-9, "{deflection:?} vs {expected:?}");
 }
 
 /// A Panda posture far from [`PANDA_Q`].
@@ -255,8 +278,8 @@ fn the_null_space_torque_leaves_the_task_trajectory_alone() {
     let joints_moved = (free.q - postured.q).amax();
     let tip_moved = free_tip.iter().zip(&postured_tip).map(|(a, b)| pose_error(a, b).amax()).fold(0.0, f64::max);
     println!("null-space posture torque: joints differ by {joints_moved:.3} rad, the tip by {tip_moved:.1e}");
-    assert!(joints_moved > 0.1, "the posture torque moves the joints: {joints_moved}");
-    assert!(tip_moved < 1e-8, "the posture torque disturbs the tip by {tip_moved:e}");
+    assert!((joints_moved - 0.51).abs() < 0.01, "the posture torque moves the joints: {joints_moved}");
+    assert!(tip_moved < 5.5e-9, "the posture torque disturbs the tip by {tip_moved:e}");
     assert!(pose_error(&goal.pose, free_tip.last().unwrap()).amax() < 1e-5, "the task converged");
 }
 
@@ -301,7 +324,7 @@ fn resolved_rate_pose_error_decays_as_e0_exp_minus_kt() {
         worst = worst.max((pose_error(&goal.pose, &Puma560.fk(&(*q).into())) - e0 * (-k * t).exp()).amax());
     });
     println!("resolved rate on the PUMA: largest deviation from e₀e^(−kt) {worst:.1e}");
-    assert!(worst < 1e-11, "{worst:e}");
+    assert!(worst < 1.5e-12, "{worst:e}");
     // at the wrist singularity the undamped inverse is refused, the damped one is not
     let wrist = SVector::from([0.3, 0.6, -1.0, 0.4, 0.0, 0.2]);
     let task = VelocityTask::tip_pose(&Puma560, &wrist, &goal).unwrap();
@@ -334,7 +357,7 @@ fn velocity_task_priority_meets_both_tasks_when_it_can() {
         "task priority, both tasks met: largest deviation from e₀e^(−kt) {:.1e} m (primary), {:.1e} rad (secondary)",
         worst.0, worst.1
     );
-    assert!(worst.0 < 1e-11 && worst.1 < 1e-11, "{worst:?}");
+    assert!(worst.0 < 1.6e-12 && worst.1 < 1.6e-12, "{worst:?}");
 }
 
 #[test]
@@ -364,9 +387,12 @@ fn velocity_task_priority_keeps_the_primary_and_gets_the_secondary_as_close_as_i
     let (start, end) = (in_null_space(&SVector::from(PANDA_Q)), in_null_space(&last));
     let (from, to) = ((rest - SVector::from(PANDA_Q)).norm(), (rest - last).norm());
     println!("task priority, posture second: primary within {worst:.1e} of e₀e^(−kt); posture error {from:.3} → {to:.3} rad, its null-space part {start:.1e} → {end:.1e}");
-    assert!(worst < 1e-11, "primary deviates by {worst:e}");
+    assert!(worst < 3.9e-12, "primary deviates by {worst:e}");
     assert!(to > 0.3 && to < from, "the posture cannot be met: {to} (from {from})");
-    assert!(end < 1e-4 * start, "the posture error left in the null space: {start:e} → {end:e}");
+    assert!(
+        (start - 0.60).abs() < 5e-3 && end < 1e-4 * start,
+        "the posture error left in the null space: {start:e} → {end:e}"
+    );
 }
 
 /// `steps` steps of a 1 kHz controller: `τ = law(x)` once a step, held over it (RK4).
@@ -420,8 +446,9 @@ fn jacobian_transpose_control_regulates_the_tip_and_its_null_space_torque_moves_
     );
     // from an error of 0.08 rad, 5 cm: down by 10⁻⁴ and more (the Panda's slowest mode decays about as e^{−1.8 t})
     let initial = pose_error(&panda_goal.pose, &Panda.fk(&PANDA_Q)).amax();
-    assert!(puma_error < 1e-6 && error(&damped) < 1e-4 * initial && error(&postured) < 1e-4 * initial);
-    assert!(joints_moved > 0.1, "the posture torque moves the joints: {joints_moved}");
+    assert!((initial - 0.08).abs() < 5e-3, "{initial}");
+    assert!(puma_error < 2.2e-7 && error(&damped) < 1e-4 * initial && error(&postured) < 1e-4 * initial);
+    assert!((joints_moved - 0.48).abs() < 0.01, "the posture torque moves the joints: {joints_moved}");
 }
 
 #[test]
@@ -473,14 +500,14 @@ fn operational_space_damping_keeps_the_torque_bounded_at_the_stretched_singulari
     };
     println!("OSC driven 3 cm past the PUMA's reach; ε = 10⁻³ (default):");
     let (position, orientation, _) = report(&sharp);
-    assert!(sharp.2.is_none() && sharp.1 < 1e-4 && sharp.0 < 1e3, "bounded at the singularity");
+    assert!(sharp.2.is_none() && sharp.1 < 7e-5 && sharp.0 < 1e3, "bounded at the singularity");
     assert!((position - 0.03).abs() < 1e-3 && orientation < 1e-6, "reaches the boundary: {position} {orientation}");
     println!("ε = 10⁻²:");
     let (position, orientation, speed) = report(&blunt);
-    assert!(blunt.2.is_none() && blunt.0 < 100.0, "|τ| up to {}", blunt.0);
-    assert!((0.03..0.036).contains(&position) && orientation < 1e-5 && speed < 1e-2, "stops near the boundary");
+    assert!(blunt.2.is_none() && blunt.0 < 100.0 && (4e-4..4.6e-4).contains(&blunt.1), "|τ| up to {}", blunt.0);
+    assert!((0.033..0.035).contains(&position) && orientation < 1e-5 && speed < 1e-2, "stops 4 mm short");
     println!("undamped: |τ| passes 1e6 N m at step {undamped_diverged:?} (σ_min {undamped_closest:.1e})");
-    assert!(undamped_diverged.is_some(), "without damping the torque blows up");
+    assert!(undamped_diverged.is_some_and(|k| (150..250).contains(&k)), "without damping the torque blows up at 0.2 s");
 }
 
 /// The largest `|E(t) − E(0)|` relative to the initial kinetic energy over
@@ -538,7 +565,7 @@ fn rk4_conserves_the_energy_of_free_motion() {
     let puma_euler = energy_drift(&Puma560, Integrator::SemiImplicitEuler, PUMA_Q, [1.0, -0.8, 0.6, 1.5, -1.2, 2.0]);
     println!("energy drift over 2 s at dt = 1 ms, relative to the kinetic energy: RK4 PUMA {puma:.1e}, Panda {panda:.1e}; semi-implicit Euler PUMA {puma_euler:.1e}");
     assert!(puma < 1e-7 && panda < 3e-5, "RK4 drift {puma:e} {panda:e}");
-    assert!(puma_euler > 1e-2, "semi-implicit Euler drifts: {puma_euler:e}");
+    assert!((0.2..0.26).contains(&puma_euler), "semi-implicit Euler drifts by 23 %: {puma_euler:e}");
 }
 
 #[test]
