@@ -109,7 +109,11 @@ fn the_puma_reaches_round_the_sphere_within_its_limits() {
     // the nominal alone enters the sphere and leaves the joint range; the sphere's
     // barrier alone keeps the tip out but not the joints in
     let (unfiltered, _) = simulate(Enforced::Nothing);
-    assert!(unfiltered[12] < 0.0, "the nominal controller alone misses the sphere: h ≥ {}", unfiltered[12]);
+    assert!(
+        (-0.022..-0.02).contains(&unfiltered[12]),
+        "the nominal controller alone enters the sphere: {}",
+        unfiltered[12]
+    );
     let (sphere_only, _) = simulate(Enforced::Sphere);
     assert!(sphere_only[12] >= 0.0 && sphere_only[..12].iter().any(|&h| h < 0.0), "{sphere_only:?}");
     let (min_h, tip) = simulate(Enforced::Everything);
@@ -121,5 +125,7 @@ fn the_puma_reaches_round_the_sphere_within_its_limits() {
         min_h[12], unfiltered[12], sphere_only[12]
     );
     assert!(min_h.iter().all(|&h| h >= 0.0), "a barrier went negative: {min_h:?}");
-    assert!(error < 1e-2, "the tip ends {error} m from the target");
+    // joint 4's upper and joint 5's lower limit are reached, the sphere kept at a distance
+    assert!(min_h[7] < 1e-4 && min_h[8] < 1e-4 && (0.025..0.027).contains(&min_h[12]), "{min_h:?}");
+    assert!(error < 2.3e-3, "the tip ends {error} m from the target");
 }

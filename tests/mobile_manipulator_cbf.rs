@@ -108,7 +108,7 @@ fn simulate(filtered: bool) -> ([f64; 14], f64, Vector3<f64>) {
 #[test]
 fn the_mobile_puma_reaches_past_the_disc() {
     let (unfiltered, ..) = simulate(false);
-    assert!(unfiltered[0] < 0.0, "the tracking alone misses the disc: h ≥ {}", unfiltered[0]);
+    assert!((-0.352..-0.35).contains(&unfiltered[0]), "the tracking alone crosses the disc: h ≥ {}", unfiltered[0]);
     let (min_h, error, pose) = simulate(true);
     assert!(min_h.iter().all(|&h| h >= 0.0), "a barrier went negative: {min_h:?}");
     eprintln!(
@@ -120,5 +120,6 @@ fn the_mobile_puma_reaches_past_the_disc() {
         &min_h[2..],
         pose.as_slice()
     );
-    assert!(error < 1e-2, "the tip ends {error} m from the target");
+    assert!((0.0085..0.0095).contains(&min_h[0]) && (0.1515..0.1525).contains(&min_h[1]), "{min_h:?}");
+    assert!(error < 6.5e-7, "the tip ends {error} m from the target");
 }

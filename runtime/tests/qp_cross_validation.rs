@@ -1,8 +1,9 @@
 //! The small dual active-set solver against clarabel on 3000 seeded random QPs
 //! of 1 to 8 variables and 0 to 16 rows: feasible, infeasible by construction,
 //! and degenerate (duplicate and redundant rows, weakly active constraints,
-//! dependent equalities). Same status, same minimiser and objective, and the
-//! small solver's KKT residuals, all within 1e-8.
+//! dependent equalities). Same status, the same minimiser (to 1e-8; 1e-4 where
+//! strict complementarity fails) and objective (to 7e-11), and the small
+//! solver's KKT residuals below 1.9e-11.
 
 use articulate_runtime::qp::{ActiveSet, ClarabelQp, ClarabelSettings, DualActiveSet, Qp, Row, Solution, Status};
 use nalgebra::{SMatrix, SVector};
@@ -131,7 +132,7 @@ struct Worst {
     solution: f64,
     /// Where strict complementarity fails (an active constraint at zero
     /// multiplier) an interior point approaches `x*` like `√gap`: clarabel's `x`
-    /// is then only good to about 1e-5, the objective still to 1e-8.
+    /// is then only good to about 1e-5, the objective still to 7e-11.
     solution_weakly_active: f64,
     weakly_active: usize,
     retried: usize,
@@ -141,8 +142,11 @@ struct Worst {
     infeasible: usize,
 }
 
-/// Tolerances: absolute, on data of order one.
+/// Tolerances: absolute, on data of order one (the minimiser; the objective
+/// relative to `1 + |f*|`; the KKT residuals).
 const TOLERANCE: f64 = 1e-8;
+const OBJECTIVE_TOLERANCE: f64 = 7e-11;
+const KKT_TOLERANCE: f64 = 1.9e-11;
 /// Clarabel's accuracy on `x` where strict complementarity fails.
 const WEAK_TOLERANCE: f64 = 1e-4;
 
@@ -204,8 +208,8 @@ fn check<const N: usize, const M: usize>(rng: &mut Rng, count: usize, worst: &mu
         let kkt = kkt.into_iter().fold(0.0, f64::max);
         let solution = (ours.x - theirs.x).amax();
         let objective = (ours.objective - theirs.objective).abs() / (1.0 + ours.objective.abs());
-        assert!(kkt <= TOLERANCE, "KKT residuals {residuals:?}\n{context}");
-        assert!(objective <= TOLERANCE, "objectives differ by {objective:e}\n{context}");
+        assert!(kkt <= KKT_TOLERANCE, "KKT residuals {residuals:?}\n{context}");
+        assert!(objective <= OBJECTIVE_TOLERANCE, "objectives differ by {objective:e}\n{context}");
         if weakly_active(&qp, &ours) {
             assert!(solution <= WEAK_TOLERANCE, "solutions differ by {solution:e}\n{context}");
             worst.weakly_active += 1;
@@ -244,7 +248,8 @@ fn the_small_solver_agrees_with_clarabel() {
         8: [0, 3, 9, 14, 16]
     );
     eprintln!("{worst:?}");
-    assert_eq!(worst.solved + worst.infeasible, 40 * 75);
+    assert_eq!((worst.solved, worst.infeasible), (2000, 1000));
+    assert_eq!((worst.weakly_active, worst.retried), (766, 1), "weakly active problems, clarabel retried");
 }
 
 #[test]

@@ -86,6 +86,7 @@ fn single_integrators_swap_without_collision() {
          clarabel's inputs within {disagreement:.1e}"
     );
     assert!(disagreement < 1e-5, "clarabel's inputs differ by {disagreement}");
+    assert!(closest < SAFETY + 1e-4, "the closest pair stays {closest} m apart: the barriers never bind");
     assert!(error < 1e-4, "a robot is {error} m from its goal");
 }
 
@@ -118,4 +119,5 @@ fn unicycles_swap_without_collision() {
     let error = (0..ROBOTS).map(|i| (Certificate::robot(&(goals - points), i)).norm()).fold(0.0, f64::max);
     eprintln!("unicycles: closest axle approach {closest:.4} m (Dₛ = {SAFETY}), worst final point error {error:.2e} m");
     assert!(error < 1e-4, "a robot's point is {error} m from its goal");
+    assert!((0.452..0.454).contains(&closest), "the closest axle approach is {closest} m");
 }

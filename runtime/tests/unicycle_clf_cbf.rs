@@ -65,6 +65,7 @@ fn the_unicycle_passes_the_obstacle_safely() {
     // Brockett: no smooth time-invariant feedback stabilises the unicycle at a
     // point. This one stops where L_g V = 2 (x cos θ + y sin θ, θ) vanishes,
     // x = θ = 0, beside the goal by the lateral offset the detour left.
-    assert!(x.abs() < 1e-3 && theta.abs() < 1e-3, "not at rest on x = θ = 0: {state}");
-    assert!(lyapunov(&state).lg_v.norm() < 1e-2 && y.abs() < 1.0, "{state}");
+    assert!(x.abs() < 1e-12 && theta.abs() < 1e-12, "not at rest on x = θ = 0: {state}");
+    assert!(lyapunov(&state).lg_v.norm() < 1e-2 && (y + 0.72).abs() < 5e-3, "{state}");
+    assert!((0.30..0.32).contains(&min_h), "the closest approach: h = {min_h}");
 }

@@ -46,6 +46,8 @@ fn the_unicycle_passes_three_discs_safely() {
     let (x, y, theta) = (state.x, state.y, state.z);
     eprintln!("minimum clearances {min_clearance:.4?}; final (x, y, θ) = ({x:.1e}, {y:.4}, {theta:.1e}), V = {v:.4}");
     // as past one disc: at rest where L_g V = 2 (x cos θ + y sin θ, θ) vanishes (Brockett)
-    assert!(state.x.abs() < 1e-3 && state.z.abs() < 1e-3, "not at rest on x = θ = 0: {state}");
-    assert!(state.y.abs() < 1.2, "{state}");
+    assert!(state.x.abs() < 1e-12 && state.z.abs() < 1e-12, "not at rest on x = θ = 0: {state}");
+    assert!((state.y + 1.11).abs() < 0.01, "{state}");
+    let closest = [0.221, 0.312, 0.256];
+    assert!(min_clearance.iter().zip(closest).all(|(h, c)| (h - c).abs() < 1e-3), "{min_clearance:?}");
 }
