@@ -32,6 +32,15 @@ fn same_angles(a: &[f64], b: &[f64], tol: f64) -> bool {
     a.iter().zip(b).all(|(x, y)| wrap_angle(x - y).abs() < tol)
 }
 
+/// No two solutions are the same angles: every pair differs by more than 1e-6 rad in some joint.
+fn assert_distinct<const N: usize>(solutions: &[Solution<N>]) {
+    for (i, a) in solutions.iter().enumerate() {
+        for b in &solutions[i + 1..] {
+            assert!(!same_angles(&a.q, &b.q, 1e-6), "two solutions coincide: {a:?} {b:?}");
+        }
+    }
+}
+
 /// `within_limits` says exactly whether every joint is inside its limits.
 fn assert_limits_flag<const N: usize>(table: &DhTable, s: &Solution<N>) {
     let inside = s.q.iter().zip(&table.joints).all(|(q, j)| {
@@ -55,6 +64,7 @@ fn puma_fk_then_ik_returns_the_original_joints_and_only_exact_solutions() {
         let target = puma_pose(&q);
         let solutions = ik.solve(&target).unwrap();
         assert_eq!(solutions.len(), 8);
+        assert_distinct(&solutions);
         for s in solutions.iter() {
             assert!(pose_error(&target, &puma_pose(&s.q)).norm() < 1e-9, "{q:?} -> {s:?}");
             assert_limits_flag(&table, s);
@@ -154,6 +164,7 @@ fn planar_2r_both_elbows() {
         let p = Planar2R.fk(&q).trans;
         let solutions = ik.solve(&Vector2::new(p.x, p.y)).unwrap();
         assert_eq!(solutions.len(), 2);
+        assert_distinct(&solutions);
         assert!(solutions[0].q[1] >= 0.0 && solutions[1].q[1] <= 0.0, "positive elbow first");
         assert!(solutions.iter().any(|s| same_angles(&s.q, &q, 1e-8)));
         for s in solutions.iter() {
@@ -177,6 +188,8 @@ fn planar_3r_position_and_orientation() {
         let tip = Planar3R.fk(&q);
         let phi = tip.rot[(1, 0)].atan2(tip.rot[(0, 0)]);
         let solutions = ik.solve(&Vector2::new(tip.trans.x, tip.trans.y), phi).unwrap();
+        assert_eq!(solutions.len(), 2);
+        assert_distinct(&solutions);
         assert!(solutions.iter().any(|s| same_angles(&s.q, &q, 1e-8)));
         for s in solutions.iter() {
             let reached = Planar3R.fk(&s.q);
