@@ -5,7 +5,8 @@
 //! (`Xorshift64` seed 42), full poses. Success: position within 1e-6 m and
 //! orientation within 1e-6 rad, checked with our FK for every solver. Before
 //! timing, each configuration solves all 1000 targets and its success rate is
-//! printed; then criterion times one solve, cycling through the targets.
+//! printed and checked against the README's table (`tests/ik.rs` holds ours
+//! too); then criterion times one solve, cycling through the targets.
 //! Configurations, all from the same home pose: ours (Levenberg–Marquardt, the
 //! defaults: up to 50 restarts when the descent from home stops short), our
 //! descent from home alone (`restarts: 0`), k (tolerances 1e-6, its default step
@@ -62,6 +63,7 @@ fn k_pose(x: &articulate::runtime::spatial::Transform<f64>) -> k::nalgebra::Isom
     )
 }
 
+#[allow(clippy::too_many_arguments)]
 fn robot<const N: usize, R: Robot<N, Scalar = f64>>(
     c: &mut Criterion,
     name: &str,
@@ -70,6 +72,7 @@ fn robot<const N: usize, R: Robot<N, Scalar = f64>>(
     home: [f64; N],
     urdf: &Path,
     tip: &str,
+    rates: [f64; 3],
 ) {
     let targets = targets(&robot, &limits);
     let solver = Solver::new(&robot, limits, Options::default()).unwrap();
@@ -100,9 +103,10 @@ fn robot<const N: usize, R: Robot<N, Scalar = f64>>(
     let per = |n: usize| n as f64 / TARGETS as f64;
     eprintln!("{name} ours: {:.1} iterations and {:.2} attempts per target", per(iterations), per(attempts));
     let mut g = c.benchmark_group(format!("ik_{name}"));
-    for (id, mut solve) in configurations {
+    for ((id, mut solve), expected) in configurations.into_iter().zip(rates) {
         let rate = success(&robot, &limits, &targets, &mut solve);
         eprintln!("{name} {id}: {:.1}% of {TARGETS} pose targets within {TOL:e} m / {TOL:e} rad", 100.0 * rate);
+        assert!((rate - expected).abs() < 1e-9, "{name} {id}: {rate}, the README says {expected}");
         let mut i = 0;
         g.bench_function(id, |b| {
             b.iter(|| {
@@ -119,9 +123,9 @@ fn all(c: &mut Criterion) {
     let panda_home = [0.0, -PI / 4.0, 0.0, -3.0 * PI / 4.0, 0.0, PI / 2.0, PI / 4.0];
     let ur5_home = [0.0, -PI / 2.0, PI / 2.0, -PI / 2.0, -PI / 2.0, 0.0];
     let panda_urdf = here.join("benches/data/panda_fixed_fingers.urdf");
-    robot(c, "panda", Panda, Panda::JOINT_LIMITS, panda_home, &panda_urdf, "panda_hand_tcp");
+    robot(c, "panda", Panda, Panda::JOINT_LIMITS, panda_home, &panda_urdf, "panda_hand_tcp", [1.0, 0.816, 0.641]);
     let ur5_urdf = robots::descriptions::dir().join("ur5.urdf");
-    robot(c, "ur5", Ur5, Ur5::JOINT_LIMITS, ur5_home, &ur5_urdf, "tool0");
+    robot(c, "ur5", Ur5, Ur5::JOINT_LIMITS, ur5_home, &ur5_urdf, "tool0", [1.0, 0.8, 0.365]);
 }
 
 criterion_group! {

@@ -20,7 +20,8 @@ const PANDA_HOME: [f64; 7] = [0.0, -PI / 4.0, 0.0, -3.0 * PI / 4.0, 0.0, PI / 2.
 /// UR5 elbow up, wrist down.
 const UR5_HOME: [f64; 6] = [0.0, -PI / 2.0, PI / 2.0, -PI / 2.0, -PI / 2.0, 0.0];
 /// Solves `count` targets (pose, or position only) from `home` with `restarts`,
-/// checks every solution, and returns the success rate.
+/// checks every solution, and returns the success rate and the iterations and
+/// attempts per target.
 fn success_rate<const N: usize, R: Robot<N, Scalar = f64>>(
     robot: &R,
     limits: JointLimits<f64, N>,
@@ -28,14 +29,15 @@ fn success_rate<const N: usize, R: Robot<N, Scalar = f64>>(
     count: usize,
     position_only: bool,
     restarts: usize,
-) -> f64 {
+) -> (f64, f64, f64) {
     let solver = Solver::new(robot, limits, Options { restarts, ..Options::default() }).unwrap();
     let mut targets = Xorshift64::new(42);
-    let mut converged = 0;
+    let (mut converged, mut iterations, mut attempts) = (0, 0, 0);
     for _ in 0..count {
         let x = robot.fk(&limits::random_within(&mut targets, &limits));
         let target = if position_only { Target::Position(x.trans) } else { Target::Pose(x) };
         let s = solver.solve(&target, home).unwrap();
+        (iterations, attempts) = (iterations + s.iterations, attempts + s.attempts);
         if !s.converged() {
             assert_eq!(s.attempts, restarts + 1, "an unconverged solve tries every restart");
         }
@@ -47,23 +49,32 @@ fn success_rate<const N: usize, R: Robot<N, Scalar = f64>>(
             converged += 1;
         }
     }
-    converged as f64 / count as f64
+    let per_target = |n: usize| n as f64 / count as f64;
+    (per_target(converged), per_target(iterations), per_target(attempts))
 }
 
 #[test]
 fn panda_and_ur5_pose_targets_from_home() {
-    // 500 targets each keeps the dev-profile test at seconds; `cargo bench --bench ik` measures 1000
-    let panda = success_rate(&Panda, Panda::JOINT_LIMITS, &PANDA_HOME, 500, false, 50);
-    let ur5 = success_rate(&Ur5, Ur5::JOINT_LIMITS, &UR5_HOME, 500, false, 50);
-    assert!(panda >= 0.995 && ur5 >= 0.995, "success: Panda {panda}, UR5 {ur5}");
+    // the 1000 targets of `cargo bench --bench ik` (the README's table)
+    let panda = success_rate(&Panda, Panda::JOINT_LIMITS, &PANDA_HOME, 1000, false, 50);
+    let ur5 = success_rate(&Ur5, Ur5::JOINT_LIMITS, &UR5_HOME, 1000, false, 50);
+    let close = |(rate, iterations, attempts): (f64, f64, f64), expected: (f64, f64, f64)| {
+        (rate - expected.0).abs() < 1e-9
+            && (iterations - expected.1).abs() < 0.05
+            && (attempts - expected.2).abs() < 0.005
+    };
+    assert!(close(panda, (1.0, 18.4, 1.48)) && close(ur5, (1.0, 18.0, 1.36)), "Panda {panda:?}, UR5 {ur5:?}");
     // the restarts are what reaches them: the descent from home alone stops in local minima
-    let local = success_rate(&Ur5, Ur5::JOINT_LIMITS, &UR5_HOME, 200, false, 0);
-    assert!(local < 0.9, "the local descent alone: {local}");
+    let local = [
+        success_rate(&Panda, Panda::JOINT_LIMITS, &PANDA_HOME, 1000, false, 0).0,
+        success_rate(&Ur5, Ur5::JOINT_LIMITS, &UR5_HOME, 1000, false, 0).0,
+    ];
+    assert!((local[0] - 0.816).abs() < 1e-9 && (local[1] - 0.8).abs() < 1e-9, "the local descent alone: {local:?}");
 }
 
 #[test]
 fn position_only_targets() {
-    let rate = success_rate(&Panda, Panda::JOINT_LIMITS, &PANDA_HOME, 100, true, 50);
+    let (rate, ..) = success_rate(&Panda, Panda::JOINT_LIMITS, &PANDA_HOME, 100, true, 50);
     assert!(rate >= 0.995, "success {rate}");
 }
 
@@ -163,6 +174,7 @@ fn an_unreachable_target_is_reported_not_converged() {
     let local = Options { restarts: 0, ..Options::default() };
     let first = Solver::new(&Panda, Panda::JOINT_LIMITS, local).unwrap().solve(&far, &PANDA_HOME).unwrap();
     assert_eq!((s.attempts, first.attempts), (51, 1));
+    assert!((350..450).contains(&s.iterations) && first.iterations < 10, "{s:?} {first:?}");
     assert!(s.iterations > first.iterations && s.position_error <= first.position_error, "{s:?} {first:?}");
 }
 
