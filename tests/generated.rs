@@ -148,6 +148,20 @@ fn check<const N: usize, R: Robot<N, Scalar = f64>>(robot: &str, r: &R, delta: f
 #[test]
 fn generated_matches_oracle() {
     use models::compiled;
+    // the largest angle snapping changed: none on the planar robots, the f64 nearest π/2 (6.1e-17)
+    // on the PUMA and the Pandas, and the URDFs' 1.57079632679 (4.9e-12) on the UR5 and the iiwa
+    let snapped = [
+        (compiled::planar2r(), 0.0),
+        (compiled::planar3r(), 0.0),
+        (compiled::puma560(), 6.1e-17),
+        (compiled::panda_mdh(), 6.1e-17),
+        (compiled::panda(), 6.1e-17),
+        (compiled::ur5(), 4.9e-12),
+        (compiled::iiwa(), 4.9e-12),
+    ];
+    for (model, largest) in snapped {
+        assert!((model.snapping.largest - largest).abs() <= 0.01 * largest, "{}: {:?}", model.name, model.snapping);
+    }
     check("planar2r", &robots::Planar2R, compiled::planar2r().snapping.largest);
     check("planar3r", &robots::Planar3R, compiled::planar3r().snapping.largest);
     check("puma560", &robots::Puma560, compiled::puma560().snapping.largest);

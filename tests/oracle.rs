@@ -1,7 +1,7 @@
 //! The generic engine against Pinocchio 4.1 (`tests/oracle/`, see its README):
-//! every robot, every sample, every quantity, at 1e-9 (absolute on poses and
-//! Jacobians, relative to max(1, |value|) on dynamics), as written and read
-//! with angles snapped (what the code generator compiles).
+//! every robot, every sample, every quantity, at 1e-12 (absolute on poses and
+//! Jacobians, relative to max(1, |value|) on dynamics; 1.9e-13 seen), as
+//! written and read with angles snapped (what the code generator compiles).
 
 use articulate::runtime::algorithms::*;
 use articulate::runtime::model::SNAP_TOLERANCE;
@@ -10,7 +10,7 @@ use articulate::runtime::Model;
 use nalgebra::{DMatrix, Matrix4};
 use serde_json::Value;
 
-const TOL: f64 = 1e-9;
+const TOL: f64 = 1e-12;
 
 /// For models read with angles snapped (what `robot!` compiles): `TOL` plus
 /// this gain times the largest angle snapping changed (`Snapping::largest`:
