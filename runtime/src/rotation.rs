@@ -385,7 +385,8 @@ mod tests {
         // reproduces R to about 1e-9 only (its pitch comes from asin).
         let r = Rotation3::from_euler_angles(0.7, FRAC_PI_2 - 1e-9, -1.1);
         let (roll, pitch, yaw) = r.euler_angles();
-        assert!(distance(&Rotation3::from_euler_angles(roll, pitch, yaw), &r) > 1e-10);
+        let lost = distance(&Rotation3::from_euler_angles(roll, pitch, yaw), &r);
+        assert!((1e-10..1e-8).contains(&lost), "{lost:e}");
         assert_round_trip(EulerSequence::Zyx, &r);
     }
 
@@ -414,7 +415,9 @@ mod tests {
         let k = Unit::new_normalize(Vector3::new(1.0, 2.0, -0.5));
         for theta in [1e-8, PI - 1e-12, PI] {
             let r = Rotation3::from_axis_angle(&k, theta);
-            assert!(distance(&Rotation3::new(r.scaled_axis()), &r) > 1e-9, "θ = {theta}");
+            // off by 0.6 in R at θ = π
+            let off = distance(&Rotation3::new(r.scaled_axis()), &r);
+            assert!(off > if theta == PI { 0.5 } else { 1e-9 }, "θ = {theta}: {off:e}");
             assert!(distance(&Rotation3::new(log_map(&r)), &r) < 1e-15, "θ = {theta}");
         }
     }
