@@ -10,9 +10,9 @@
 //! Method of `benches/generated.rs`: each call takes the next of 512 random states
 //! (q within the joint limits, q̇, q̈ and τ in [-2, 2]), the same states there and
 //! here. Before timing, every peer's values are checked against the generated
-//! code on all 512 states (poses and Jacobians to 1e-9; dynamics to 1e-9 relative,
-//! after correcting dynibo's fixed g = 9.80665 m/s² to the model's 9.81), so the
-//! timed models are the same model.
+//! code on all 512 states (poses and Jacobians to 2e-10; dynamics to 1e-9 relative,
+//! forward dynamics to 1e-8, after correcting dynibo's fixed g = 9.80665 m/s² to
+//! the model's 9.81), so the timed models are the same model.
 
 use articulate::robots::{self, models};
 use articulate::runtime::algorithms::*;
@@ -25,7 +25,10 @@ use common::{bench, states, States, STATES};
 
 /// dynibo's gravity, fixed in its source (`GRAVITY`, along −z of the root link).
 const DYNIBO_G: f64 = 9.80665;
+/// Dynamics (relative) and kinematics (absolute: 2.1e-11 seen, the UR5's and
+/// the iiwa's snapped 4.9e-12 rad times their size).
 const TOL: f64 = 1e-9;
+const TOL_KINEMATICS: f64 = 2e-10;
 /// Forward dynamics against the generated code: the generated code is compiled
 /// with angles snapped (`SNAP_TOLERANCE`: the URDF's 1.57079632679 read as
 /// π/2, 4.9e-12 rad away), the peers read the file as it is; forward dynamics
@@ -40,9 +43,10 @@ use std::path::{Path, PathBuf};
 struct Worst(Vec<(&'static str, f64)>);
 
 impl Worst {
-    /// Records `|a − b|` (relative to `1 + |b|` when `relative`), panics above `TOL`.
+    /// Records `|a − b|` (relative to `1 + |b|` when `relative`), panics above `TOL`
+    /// (`TOL_KINEMATICS` when absolute).
     fn check(&mut self, what: &'static str, robot: &str, k: usize, a: f64, b: f64, relative: bool) {
-        self.check_to(TOL, what, robot, k, a, b, relative)
+        self.check_to(if relative { TOL } else { TOL_KINEMATICS }, what, robot, k, a, b, relative)
     }
 
     #[allow(clippy::too_many_arguments)]
