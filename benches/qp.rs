@@ -2,8 +2,9 @@
 //! a few states: the small dual active-set solver, cold and warm, against
 //! clarabel with its data updated in place. `cargo bench --bench qp`.
 //!
-//! Before timing, checks that both give the same input to 1e-9 and prints the
-//! allocations each makes per solve (a counting global allocator).
+//! Before timing, checks that both give the same input to 1.2e-11 and prints the
+//! allocations each makes per solve (a counting global allocator), checking
+//! the README's counts.
 
 use articulate::runtime::cbf::{Barrier, ClfCbfQp, Lyapunov};
 use articulate::runtime::qp::{ActiveSet, ClarabelQp, ClarabelSettings, DualActiveSet, Qp, Status};
@@ -104,7 +105,10 @@ fn qp(c: &mut Criterion) {
             reference.iterations,
             default.iterations,
         );
-        assert!(difference <= 1e-9, "{name}: the solvers differ by {difference:e}");
+        assert!(difference <= 1.2e-11, "{name}: the solvers differ by {difference:e}");
+        assert!((1..=3).contains(&cold.iterations), "{name}: {} iterations", cold.iterations);
+        let counts = (small_allocations, clarabel_allocations, rebuild_allocations);
+        assert!(counts.0 == 0 && (1..=2).contains(&counts.1) && counts.2 == 128, "{name}: allocations {counts:?}");
         group.bench_function(format!("{name}/small_cold"), |b| {
             b.iter(|| small.solve(black_box(&problem), ActiveSet::EMPTY).x)
         });
