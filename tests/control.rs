@@ -59,7 +59,7 @@ fn pd_with_gravity_reaches_the_set_point_and_plain_pd_sags_as_predicted() {
     };
 
     let compensated = run(&|s| PdGravity::new(gains).torque(&Puma560, s, &goal));
-    assert!((compensated.q - goal.q).norm() < 1e-6, "PD + gravity: {:?}", compensated.q - goal.q);
+    assert!((compensated.q - goal.q).norm() < 8e-9, "PD + gravity: {:?}", compensated.q - goal.q);
 
     let plain = run(&|s| Pd::new(gains).torque(s, &goal));
     let predicted = pd_equilibrium(&Puma560, &target, gains.kp());
@@ -255,7 +255,7 @@ fn the_null_space_torque_causes_no_tip_acceleration() {
             let unprojected = (tip_acceleration(&s, &(without + tau0)) - tip_acceleration(&s, &without)).amax();
             assert!(unprojected > 1.0, "{name} at state {k}: τ₀ alone accelerates the tip by {unprojected:e}");
             largest_projection = largest_projection.max((with - without).norm() / tau0.norm());
-            assert!(change < 1e-9, "{name} at state {k}: the null-space torque accelerates the tip by {change:e}");
+            assert!(change < 3e-10, "{name} at state {k}: the null-space torque accelerates the tip by {change:e}");
         }
     }
     assert!(largest_projection > 0.1, "N τ₀ is not zero: {largest_projection}");
