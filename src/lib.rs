@@ -1,8 +1,10 @@
-//! articulate: kinematics, dynamics and controllers for a robot, in Rust.
-//!
-//! Today: the robot model (URDF, DH tables) and the generic engine
-//! ([`runtime::algorithms`]), checked against Pinocchio; the bundled robots
-//! ([`robots`]).
+//! articulate: a robot-model compiler for Rust. [`robot!`] compiles a URDF or
+//! DH description into straight-line code (FK, Jacobian, dynamics) for that
+//! robot; [`runtime`] holds the robot model and the generic engine
+//! ([`runtime::algorithms`], checked against Pinocchio) and what is written
+//! once over the [`runtime::Robot`] trait for both: rotations, manipulability,
+//! closed-form and numerical IK, controllers, simulation and trajectories,
+//! mobile robots, QPs and CLF/CBF control; [`robots`] the bundled robots.
 //!
 //! ```
 //! use articulate::runtime::algorithms::{crba, forward_kinematics, rnea};
