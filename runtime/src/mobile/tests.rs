@@ -99,7 +99,7 @@ fn primitives_reach_any_pose() {
         let plan = rotate_drive_rotate(&start, &goal, 0.8, 1.5).unwrap();
         assert!(plan.segments.len() <= 3);
         let end = *plan.simulate(&Unicycle, &start, 0.01).unwrap().last().unwrap();
-        assert!(same_pose(&end, &goal, 1e-9), "{end} vs {goal}");
+        assert!(same_pose(&end, &goal, 1e-12), "{end} vs {goal}");
     }
     assert!(rotate_drive_rotate(&start, &start, 0.0, 1.0).is_err());
 }
@@ -134,7 +134,7 @@ fn sinusoidal_steering_reaches_the_goal() {
 }
 
 /// A parallel park ends `offset` sideways, same heading and position along
-/// it, within 1e-6 m and 1e-6 rad, the steering never beyond its limit.
+/// it, within 2e-11 m and 1e-12 rad, the steering never beyond its limit.
 #[test]
 fn parallel_park_moves_sideways_within_the_steering_limit() {
     let car = Bicycle::new(2.7, 0.55).unwrap();
@@ -145,8 +145,8 @@ fn parallel_park_moves_sideways_within_the_steering_limit() {
         let states = park.simulate(&car, &start, 1e-3).unwrap();
         let end = states[states.len() - 1];
         let left = Vector2::new(-heading.sin(), heading.cos());
-        assert!((end.xy() - start.xy() - left * offset).norm() < 1e-6, "{offset}: {end}");
-        assert!((end[2] - heading).abs() < 1e-6 && end[3].abs() < 1e-12);
+        assert!((end.xy() - start.xy() - left * offset).norm() < 2e-11, "{offset}: {end}");
+        assert!((end[2] - heading).abs() < 1e-12 && end[3].abs() < 1e-12);
         assert!(states.iter().all(|x| x[3].abs() <= car.max_steering() + 1e-12));
         assert!(states.iter().any(|x| x[3].abs() > car.max_steering() - 1e-9), "uses the full lock");
     }
