@@ -164,7 +164,7 @@ mod tests {
         for n in 1..31 {
             factorial_inverse[n] = factorial_inverse[n - 1].div(n as f64);
         }
-        let sign = |n: usize, d: Dd| if n % 2 == 0 { d } else { d.neg() };
+        let sign = |n: usize, d: Dd| if n.is_multiple_of(2) { d } else { d.neg() };
         (
             core::array::from_fn(|n| sign(n, factorial_inverse[2 * n + 1])),
             core::array::from_fn(|n| sign(n, factorial_inverse[2 * n])),
