@@ -116,7 +116,7 @@ fn computed_torque_tracks_a_quintic_that_pd_with_gravity_lags_behind() {
         (0..((path.duration() + 1.0) / DT).round() as usize).fold(0.0f64, |worst, k| {
             let t = k as f64 * DT;
             let tau = law(t, &state);
-            step(&Puma560, Integrator::Rk4, t, DT, &mut state, |_, _| tau);
+            step(&Puma560, Integrator::Rk4, t, DT, &mut state, |_, _| tau).unwrap();
             worst.max((path.sample(t + DT).q - state.q).norm())
         })
     };

@@ -146,8 +146,8 @@ pub struct Options<T> {
     pub stall_window: usize,
     /// Further initial guesses tried, one after another, while the descent from
     /// the caller's guess has not converged (50); 0: the local descent alone. A
-    /// target out of reach pays for all of them (the Panda, a pose 1.5 m out:
-    /// 776 iterations, 0.43 ms): lower it where targets may be unreachable.
+    /// target out of reach pays for all of them (the Panda, a position 3 m from
+    /// its base: 51 attempts, 408 iterations): lower it where targets may be unreachable.
     pub restarts: usize,
     /// The seed of the guesses' generator (1), mixed with the target's numbers, so
     /// that different targets try different guesses while `solve` stays a pure

@@ -120,14 +120,14 @@ fn chained_form_is_a_change_of_coordinates() {
     }
 }
 
-/// Sinusoidal steering reaches the goal within 1e-6 (RK4, 2000 steps a phase).
+/// Sinusoidal steering reaches the goal within 1e-11 (RK4, 2000 steps a phase; seen 1.9e-12).
 #[test]
 fn sinusoidal_steering_reaches_the_goal() {
     let start = Vector3::new(0.0, 0.0, 0.0);
     for goal in poses().step_by(4) {
         let plan = SinusoidalSteering::new(&start, &goal, 2.0, 6.0).unwrap();
         let end = *plan.simulate(2000).unwrap().last().unwrap();
-        assert!(same_pose(&end, &goal, 1e-6), "{end} vs {goal}");
+        assert!(same_pose(&end, &goal, 1e-11), "{end} vs {goal}");
         assert!(same_pose(&plan.pose(plan.duration()), &goal, 1e-12));
     }
     assert!(SinusoidalSteering::new(&start, &start, 1.0, -1.0).is_err());
