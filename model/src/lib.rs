@@ -16,6 +16,7 @@
 #![cfg_attr(not(feature = "std"), no_std)]
 #![warn(missing_docs)]
 
+pub mod random;
 pub mod scalar;
 pub mod spatial;
 mod trig;

@@ -194,15 +194,6 @@ mod tests {
         f64::from_bits((exponent - 52) << 52)
     }
 
-    /// SplitMix64: uniform in `[0, 1)`.
-    fn uniform(state: &mut u64) -> f64 {
-        *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = *state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-
     /// What the module docs state: the error is below `ULPS` ulp of the correctly rounded value plus
     /// `PER_RADIAN · |x|`, the π/2 the three-part split leaves out (8.5e-32) times the quadrant
     /// count `k ≈ 2|x|/π`, which shows only where the result is within about 1e-11 of 0.
@@ -211,11 +202,11 @@ mod tests {
 
     #[test]
     fn within_the_stated_error_of_the_correctly_rounded_values() {
-        let mut state = 20261212;
+        let mut rng = crate::random::Xorshift64::new(20261212);
         // 10⁶ seeded points: uniform on [−1e5, 1e5], and log-uniform in |x| on [1e-8, 1e5], either sign
         let mut xs: Vec<f64> = (0..1_000_000)
             .map(|i| {
-                let u = uniform(&mut state);
+                let u = rng.uniform();
                 let x = if i % 2 == 0 { (2.0 * u - 1.0) * REDUCTION_LIMIT } else { 1e-8 * 1e13f64.powf(u) };
                 if i % 4 == 1 {
                     -x

@@ -1,30 +1,24 @@
 //! The small dual active-set solver against clarabel on 3000 seeded random QPs
 //! of 1 to 8 variables and 0 to 16 rows: feasible, infeasible by construction,
 //! and degenerate (duplicate and redundant rows, weakly active constraints,
-//! dependent equalities). Same status, the same minimiser (to 1e-8; 1e-4 where
-//! strict complementarity fails) and objective (to 7e-11), and the small
-//! solver's KKT residuals below 1.9e-11.
+//! dependent equalities). Same status, the same minimiser (to 3e-9; 1e-4 where
+//! strict complementarity fails) and objective (to 1.8e-11), and the small
+//! solver's KKT residuals below 3e-12 (seen: 3.0e-10, 2.1e-5, 1.8e-12, 2.9e-13).
 
+use articulate_runtime::ik::random::Xorshift64;
 use articulate_runtime::qp::{ActiveSet, ClarabelQp, ClarabelSettings, DualActiveSet, Qp, Row, Solution, Status};
 use nalgebra::{SMatrix, SVector};
 
-/// SplitMix64: a seeded generator, enough for test data.
-struct Rng(u64);
+/// The project's seeded generator, with the draws the problems need.
+struct Rng(Xorshift64);
 
 impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
     /// Uniform in `[lo, hi)`.
     fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * (self.next() >> 11) as f64 / (1u64 << 53) as f64
+        self.0.range(lo, hi)
     }
     fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
+        (self.0.next_u64() % n as u64) as usize
     }
     fn chance(&mut self, p: f64) -> bool {
         self.uniform(0.0, 1.0) < p
@@ -132,7 +126,7 @@ struct Worst {
     solution: f64,
     /// Where strict complementarity fails (an active constraint at zero
     /// multiplier) an interior point approaches `x*` like `√gap`: clarabel's `x`
-    /// is then only good to about 1e-5, the objective still to 7e-11.
+    /// is then only good to about 1e-5, the objective still to 1.8e-11.
     solution_weakly_active: f64,
     weakly_active: usize,
     retried: usize,
@@ -144,9 +138,9 @@ struct Worst {
 
 /// Tolerances: absolute, on data of order one (the minimiser; the objective
 /// relative to `1 + |f*|`; the KKT residuals).
-const TOLERANCE: f64 = 1e-8;
-const OBJECTIVE_TOLERANCE: f64 = 7e-11;
-const KKT_TOLERANCE: f64 = 1.9e-11;
+const TOLERANCE: f64 = 3e-9;
+const OBJECTIVE_TOLERANCE: f64 = 1.8e-11;
+const KKT_TOLERANCE: f64 = 3e-12;
 /// Clarabel's accuracy on `x` where strict complementarity fails.
 const WEAK_TOLERANCE: f64 = 1e-4;
 
@@ -235,7 +229,7 @@ macro_rules! sizes {
 
 #[test]
 fn the_small_solver_agrees_with_clarabel() {
-    let mut rng = Rng(20261212);
+    let mut rng = Rng(Xorshift64::new(20261212));
     let mut worst = Worst::default();
     sizes!(rng, worst, 75,
         1: [0, 1, 2, 4, 16],
@@ -249,7 +243,7 @@ fn the_small_solver_agrees_with_clarabel() {
     );
     eprintln!("{worst:?}");
     assert_eq!((worst.solved, worst.infeasible), (2000, 1000));
-    assert_eq!((worst.weakly_active, worst.retried), (766, 1), "weakly active problems, clarabel retried");
+    assert_eq!((worst.weakly_active, worst.retried), (784, 3), "weakly active problems, clarabel retried");
 }
 
 #[test]

@@ -16,7 +16,10 @@ pub mod closed_form;
 mod error;
 pub mod limits;
 pub mod numerical;
-pub mod random;
+/// The seeded generator of restarts and test targets (from `articulate-model`).
+pub mod random {
+    pub use articulate_model::random::Xorshift64;
+}
 pub mod redundancy;
 pub mod task;
 
