@@ -7,8 +7,9 @@ use std::process::{Command, Output};
 
 const TOL: f64 = 1e-9;
 
+/// A path from the repository root.
 fn root(path: &str) -> String {
-    format!("{}/{path}", env!("CARGO_MANIFEST_DIR"))
+    format!("{}/../{path}", env!("CARGO_MANIFEST_DIR"))
 }
 
 const PANDA_OPTIONS: [&str; 6] =
@@ -349,7 +350,7 @@ fn errors_exit_with_code_2_and_say_why() {
 #[test]
 fn expand_prints_the_generated_code_and_its_operation_counts() {
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_articulate"))
-        .args(["expand", &format!("{}/robots/descriptions/planar2r.toml", env!("CARGO_MANIFEST_DIR")), "--name", "Arm"])
+        .args(["expand", &root("robots/descriptions/planar2r.toml"), "--name", "Arm"])
         .output()
         .unwrap();
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
@@ -362,7 +363,7 @@ fn expand_prints_the_generated_code_and_its_operation_counts() {
     let f32_code = std::process::Command::new(env!("CARGO_BIN_EXE_articulate"))
         .args([
             "expand",
-            &format!("{}/robots/descriptions/planar2r.toml", env!("CARGO_MANIFEST_DIR")),
+            &root("robots/descriptions/planar2r.toml"),
             "--scalar",
             "f32",
             "--functions",
@@ -378,7 +379,7 @@ fn expand_prints_the_generated_code_and_its_operation_counts() {
     let bad = std::process::Command::new(env!("CARGO_BIN_EXE_articulate"))
         .args([
             "expand",
-            &format!("{}/robots/descriptions/planar2r.toml", env!("CARGO_MANIFEST_DIR")),
+            &root("robots/descriptions/planar2r.toml"),
             "--functions",
             "fly",
         ])

@@ -6,15 +6,10 @@
 //! clap's usage errors, and the model's (a file that does not load, a state
 //! of the wrong size, an unknown frame).
 
-#[path = "articulate/args.rs"]
 mod args;
-#[path = "articulate/eval.rs"]
 mod eval;
-#[path = "articulate/expand.rs"]
 mod expand;
-#[path = "articulate/format.rs"]
 mod format;
-#[path = "articulate/inspect.rs"]
 mod inspect;
 
 use args::{Cli, Command};

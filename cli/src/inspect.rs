@@ -3,8 +3,8 @@
 use crate::args::ModelArgs;
 use crate::format::{list, num};
 use crate::Output;
-use articulate::runtime::model::{Joint, JointKind};
-use articulate::runtime::Model;
+use articulate_runtime::model::{Joint, JointKind};
+use articulate_runtime::Model;
 use std::fmt::Write;
 
 pub fn run(args: &ModelArgs) -> Result<Output, String> {

@@ -1,8 +1,8 @@
 //! The command line, declared with clap.
 
-use articulate::runtime::model::urdf::UrdfOptions;
-use articulate::runtime::model::{Snapping, SNAP_TOLERANCE};
-use articulate::runtime::Model;
+use articulate_runtime::model::urdf::UrdfOptions;
+use articulate_runtime::model::{Snapping, SNAP_TOLERANCE};
+use articulate_runtime::Model;
 use articulate_codegen::{Kind, Scalar};
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
@@ -12,7 +12,7 @@ use std::path::PathBuf;
 /// FILE is a URDF (any extension but .toml) or a DH table (.toml).
 /// Each command has its own help: `articulate eval --help`.
 #[derive(Debug, Parser)]
-#[command(version, verbatim_doc_comment)]
+#[command(name = "articulate", version, verbatim_doc_comment)]
 #[command(after_help = "\
 Options take their value as the next argument or after `=` (--q=0,0,0).
 Errors print `error: <message>` on stderr and exit with code 2.")]

@@ -3,8 +3,8 @@
 use crate::args::EvalArgs;
 use crate::format::{json_object, table};
 use crate::Output;
-use articulate::runtime::algorithms::{crba, forward_kinematics, frame_jacobian, gravity, rnea};
-use articulate::runtime::Model;
+use articulate_runtime::algorithms::{crba, forward_kinematics, frame_jacobian, gravity, rnea};
+use articulate_runtime::Model;
 use serde_json::Value;
 use std::fmt::Write;
 
@@ -32,7 +32,7 @@ pub fn run(args: &EvalArgs) -> Result<Output, String> {
     if model.dof() > MAX_DOF {
         return Err(format!(
             "the robot has {} degrees of freedom: `eval` prints n × n matrices for at most {MAX_DOF} \
-             (the engine, `articulate::runtime::algorithms`, takes any model)",
+             (the engine, `articulate_runtime::algorithms`, takes any model)",
             model.dof()
         ));
     }
@@ -72,7 +72,7 @@ fn compute(model: &Model, args: &EvalArgs) -> Result<Results, String> {
         })?,
     };
     let n = model.dof();
-    let e = |e: articulate::runtime::Error| e.to_string();
+    let e = |e: articulate_runtime::Error| e.to_string();
     let mut data = model.data();
     let pose = forward_kinematics(model, &mut data, &q).map_err(e)?[frame].to_homogeneous();
     let pose = (0..4).map(|r| (0..4).map(|c| pose[(r, c)]).collect()).collect();
