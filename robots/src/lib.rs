@@ -1,5 +1,6 @@
 //! Ready robots: the bundled descriptions (`descriptions/`, with their licence
-//! notes) and their models for the generic engine.
+//! notes), compiled by `robot!` (feature `compiled`) and as models for the
+//! generic engine (feature `models`); both are default features.
 //!
 //! ```
 //! let panda = articulate_robots::models::panda();
@@ -12,6 +13,7 @@
 #![deny(missing_docs)]
 
 /// The bundled robots compiled by `robot!`: straight-line code for each.
+#[cfg(feature = "compiled")]
 pub mod generated {
     use articulate_macros::robot;
 
@@ -31,6 +33,7 @@ pub mod generated {
     );
 }
 
+#[cfg(feature = "compiled")]
 pub use generated::*;
 
 /// The description files, embedded.
@@ -58,6 +61,7 @@ pub mod descriptions {
 
 /// The bundled robots as [`Model`](articulate_runtime::Model)s, as the reference values (Pinocchio) see them:
 /// every angle as written.
+#[cfg(feature = "models")]
 pub mod models {
     use super::descriptions::*;
     use articulate_runtime::model::{dh, urdf, urdf::UrdfOptions};

@@ -19,7 +19,7 @@
 //! assert!((x - Vector3::new(1.0, 1.0, core::f64::consts::FRAC_PI_2)).norm() < 1e-3);
 //! ```
 
-#[cfg(feature = "std")]
+#[cfg(feature = "lie")]
 pub mod lie;
 
 use nalgebra::{RealField, SMatrix, SVector};

@@ -31,20 +31,24 @@
 //! The model has frames `link0` (the base, DH frame `{0}`), `link1`..`link<n>`
 //! and, with a tool, the tip frame.
 
-use super::{Error, JointKind, Limits, Model, ModelBuilder, Problem, Snapping};
+use super::{JointKind, Limits, Model, ModelBuilder, Problem, Snapping};
 use crate::spatial::Transform;
 use nalgebra::{Matrix3, Vector3};
-use serde::Deserialize;
-use std::path::Path;
+
+#[cfg(feature = "toml")]
+mod toml_format;
+#[cfg(feature = "toml")]
+pub use toml_format::{load_file, load_str, parse_toml, read_file};
 
 /// Which DH convention a table follows.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "toml", derive(serde::Deserialize))]
 pub enum Convention {
     /// Distal: `A_i = Rz(θ_i) Tz(d_i) Tx(a_i) Rx(α_i)`.
-    #[serde(rename = "standard_dh")]
+    #[cfg_attr(feature = "toml", serde(rename = "standard_dh"))]
     Standard,
     /// Proximal (Craig): `A_i = Rx(α_{i-1}) Tx(a_{i-1}) Rz(θ_i) Tz(d_i)`.
-    #[serde(rename = "modified_dh")]
+    #[cfg_attr(feature = "toml", serde(rename = "modified_dh"))]
     Modified,
 }
 
@@ -288,127 +292,4 @@ impl DhTable {
         }
         b.build()
     }
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct TomlTable {
-    name: String,
-    convention: Convention,
-    gravity: [f64; 3],
-    tip_frame: String,
-    tool: Option<TomlTool>,
-    /// No `[[joint]]` at all is the zero-DoF error, not a missing key.
-    #[serde(default)]
-    joint: Vec<TomlJoint>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct TomlTool {
-    xyz: [f64; 3],
-    rpy: [f64; 3],
-}
-
-#[derive(Deserialize, Clone, Copy)]
-#[serde(rename_all = "lowercase")]
-enum TomlJointType {
-    Revolute,
-    Prismatic,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct TomlJoint {
-    name: String,
-    #[serde(rename = "type")]
-    kind: TomlJointType,
-    a: f64,
-    alpha: f64,
-    d: f64,
-    theta_offset: f64,
-    qlim: [f64; 2],
-    mass: f64,
-    com: [f64; 3],
-    inertia: TomlInertia,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct TomlInertia {
-    ixx: f64,
-    iyy: f64,
-    izz: f64,
-    ixy: f64,
-    ixz: f64,
-    iyz: f64,
-}
-
-/// The table in a TOML text.
-pub fn parse_toml(text: &str) -> Result<DhTable, Problem> {
-    let t: TomlTable =
-        toml::from_str(text).map_err(|e| Problem::Parse(format!("invalid DH table: {}", e.to_string().trim_end())))?;
-    let n = t.joint.len();
-    if n == 0 {
-        return Err(Problem::NoDof);
-    }
-    let last = format!("link{n}");
-    let tool = match t.tool {
-        Some(tool) => {
-            if (0..=n).any(|i| t.tip_frame == format!("link{i}")) {
-                return Err(Problem::Dh(format!(
-                    "tip_frame `{}` names a DH frame, but a tool is given: name the tool frame",
-                    t.tip_frame
-                )));
-            }
-            Some(Tool { name: t.tip_frame, xyz: tool.xyz, rpy: tool.rpy })
-        }
-        None if t.tip_frame == last => None,
-        None => {
-            return Err(Problem::Dh(format!(
-                "tip_frame `{}` must be `{last}` (DH frame {{{n}}}) when there is no tool",
-                t.tip_frame
-            )))
-        }
-    };
-    let joints = t
-        .joint
-        .into_iter()
-        .map(|j| {
-            let i = &j.inertia;
-            DhJoint {
-                name: Some(j.name),
-                kind: match j.kind {
-                    TomlJointType::Revolute => JointKind::Revolute,
-                    TomlJointType::Prismatic => JointKind::Prismatic,
-                },
-                a: j.a,
-                alpha: j.alpha,
-                d: j.d,
-                theta_offset: j.theta_offset,
-                qlim: Some(j.qlim),
-                mass: j.mass,
-                com: j.com,
-                inertia: Matrix3::new(i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz),
-            }
-        })
-        .collect();
-    Ok(DhTable { name: t.name, convention: t.convention, gravity: t.gravity, joints, tool, snap: 0.0 })
-}
-
-/// Reads the table of a DH TOML file.
-pub fn read_file(path: &Path) -> Result<DhTable, Error> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| Error::new(Problem::Io { path: path.display().to_string(), message: e.to_string() }))?;
-    parse_toml(&text).map_err(|e| Error::from(e).in_file(path))
-}
-
-/// Reads a DH TOML file into a model.
-pub fn load_file(path: &Path) -> Result<Model, Error> {
-    read_file(path)?.build().map_err(|e| Error::from(e).in_file(path))
-}
-
-/// Reads a DH TOML text into a model.
-pub fn load_str(text: &str) -> Result<Model, Error> {
-    Ok(parse_toml(text)?.build()?)
 }

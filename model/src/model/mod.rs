@@ -11,6 +11,7 @@ mod check;
 pub mod dh;
 mod error;
 mod snap;
+#[cfg(feature = "urdf")]
 pub mod urdf;
 
 pub use check::INERTIA_TOLERANCE;
@@ -178,11 +179,13 @@ impl Model {
     }
 
     /// Reads a URDF file (whole tree, or the chain chosen by `options`).
+    #[cfg(feature = "urdf")]
     pub fn from_urdf_file(path: impl AsRef<std::path::Path>, options: &urdf::UrdfOptions) -> Result<Model, Error> {
         urdf::load_file(path.as_ref(), options)
     }
 
     /// Reads a DH table from a TOML file (format: `dh` module docs).
+    #[cfg(feature = "toml")]
     pub fn from_dh_file(path: impl AsRef<std::path::Path>) -> Result<Model, Error> {
         dh::load_file(path.as_ref())
     }
@@ -190,6 +193,7 @@ impl Model {
     /// Reads a URDF or a DH TOML file, by extension. For a DH table, `tip`
     /// chooses the tip among its frames (`link3`) and `snap` applies; `root`
     /// and `lock` are URDF options.
+    #[cfg(all(feature = "urdf", feature = "toml"))]
     pub fn from_file(path: impl AsRef<std::path::Path>, options: &urdf::UrdfOptions) -> Result<Model, Error> {
         let path = path.as_ref();
         match path.extension().and_then(|e| e.to_str()) {

@@ -20,10 +20,10 @@
 mod arm;
 mod barrier;
 mod clf_cbf;
-#[cfg(feature = "std")]
+#[cfg(feature = "lie")]
 mod disc;
 mod filter;
-#[cfg(feature = "std")]
+#[cfg(feature = "lie")]
 mod lie;
 mod min_norm;
 mod sontag;
@@ -32,10 +32,10 @@ mod team;
 pub use arm::{ArmAcceleration, SecondOrderBarrier, SingularMassMatrix};
 pub use barrier::{Barrier, Lyapunov, SafeInput, TooManyBarriers};
 pub use clf_cbf::ClfCbfQp;
-#[cfg(feature = "std")]
+#[cfg(feature = "lie")]
 pub use disc::DiscAhead;
 pub use filter::{filter_one, SafetyFilter};
-#[cfg(feature = "std")]
+#[cfg(feature = "lie")]
 pub use lie::{LieDerivatives, NotFinite, StateFunction};
 pub use min_norm::min_norm;
 pub use sontag::sontag;

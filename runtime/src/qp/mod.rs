@@ -22,7 +22,7 @@
 //! ```
 
 mod active_set;
-#[cfg(feature = "std")]
+#[cfg(feature = "clarabel")]
 mod clarabel;
 mod dual;
 mod factor;
@@ -30,13 +30,13 @@ mod problem;
 mod solution;
 
 /// Clarabel's settings, for [`ClarabelQp::new`].
-#[cfg(feature = "std")]
+#[cfg(feature = "clarabel")]
 pub use ::clarabel::solver::DefaultSettings as ClarabelSettings;
 /// Clarabel's error when it rejects its settings.
-#[cfg(feature = "std")]
+#[cfg(feature = "clarabel")]
 pub use ::clarabel::solver::SolverError as ClarabelError;
 pub use active_set::ActiveSet;
-#[cfg(feature = "std")]
+#[cfg(feature = "clarabel")]
 pub use clarabel::ClarabelQp;
 pub use dual::DualActiveSet;
 pub use problem::{Qp, Row, RowOutOfRange};
