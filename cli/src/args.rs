@@ -1,9 +1,9 @@
 //! The command line, declared with clap.
 
+use articulate_codegen::{Kind, Scalar};
 use articulate_runtime::model::urdf::UrdfOptions;
 use articulate_runtime::model::{Snapping, SNAP_TOLERANCE};
 use articulate_runtime::Model;
-use articulate_codegen::{Kind, Scalar};
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 

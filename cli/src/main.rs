@@ -1,6 +1,7 @@
 //! The `articulate` command line: look at a robot model (`inspect`),
 //! evaluate its kinematics and dynamics at one state (`eval`), and print the
 //! code `robot!` generates for it (`expand`).
+//! `cargo install --path cli`; the guide: `docs/model.md#command-line`.
 //!
 //! Every failure prints `error: <message>` on stderr and exits with code 2:
 //! clap's usage errors, and the model's (a file that does not load, a state

@@ -361,14 +361,7 @@ fn expand_prints_the_generated_code_and_its_operation_counts() {
     assert!(code.contains("// mass_matrix"), "{code}");
     assert!(code.contains("sin_cos_all(["), "{code}");
     let f32_code = std::process::Command::new(env!("CARGO_BIN_EXE_articulate"))
-        .args([
-            "expand",
-            &root("robots/descriptions/planar2r.toml"),
-            "--scalar",
-            "f32",
-            "--functions",
-            "gravity",
-        ])
+        .args(["expand", &root("robots/descriptions/planar2r.toml"), "--scalar", "f32", "--functions", "gravity"])
         .output()
         .unwrap();
     let code = String::from_utf8(f32_code.stdout).unwrap();
@@ -377,12 +370,7 @@ fn expand_prints_the_generated_code_and_its_operation_counts() {
         "{code}"
     );
     let bad = std::process::Command::new(env!("CARGO_BIN_EXE_articulate"))
-        .args([
-            "expand",
-            &root("robots/descriptions/planar2r.toml"),
-            "--functions",
-            "fly",
-        ])
+        .args(["expand", &root("robots/descriptions/planar2r.toml"), "--functions", "fly"])
         .output()
         .unwrap();
     assert_eq!(bad.status.code(), Some(2));

@@ -2,9 +2,9 @@
 //! generator and the command line without overflowing a stack: the walks are
 //! iterative and O(n). What cannot be done is an error, never an abort.
 
+use articulate_codegen::{Spec, MAX_DOF};
 use articulate_runtime::algorithms::{aba, forward_kinematics};
 use articulate_runtime::model::urdf::{load_str, UrdfOptions};
-use articulate_codegen::{Spec, MAX_DOF};
 use std::process::Command;
 
 const LINKS: usize = 20_000;

@@ -1,4 +1,5 @@
 //! The compiler behind `robot!`: from a [`Model`] to straight-line Rust.
+//! Its options, what it folds and what it costs: `docs/compiler.md` of the repository.
 //!
 //! Its stages, each testable on its own:
 //! 1. the model (loaded and validated by the runtime, the same types the

@@ -1,4 +1,5 @@
 //! `robot!`: compiles a robot description into straight-line Rust at compile time.
+//! The guide: `docs/compiler.md` of the repository.
 //!
 //! ```ignore
 //! articulate::robot!(Panda, urdf = "robots/panda.urdf", root = "panda_link0", tip = "panda_hand_tcp",

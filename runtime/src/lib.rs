@@ -7,6 +7,11 @@
 //! The model, spatial algebra and algorithms come from `articulate-model` and
 //! are re-exported here ([`model`], [`spatial`], [`scalar`], [`algorithms`]),
 //! so that one path (`articulate::runtime::...`) serves everything.
+//!
+//! Features (all default here; opt-in through the `articulate` facade):
+//! `std`; `urdf` and `toml` (loaders); `clarabel` (the clarabel QP backend);
+//! `lie` (exact Lie derivatives by dual numbers). Guides in `docs/` of the
+//! repository: `manipulators.md`, `mobile.md`, `safe-control.md`.
 #![cfg_attr(not(feature = "std"), no_std)]
 #![warn(missing_docs)]
 
