@@ -31,7 +31,7 @@ fn joint_spec() -> impl Strategy<Value = JointSpec> {
         0usize..12,
         0u8..3,
         coords(1.0).prop_filter("non-zero axis", |a| a.iter().map(|x| x * x).sum::<f64>() > 0.01),
-        prop::option::of(0usize..3),
+        prop::option::of(0usize..6),
         coords(0.5),
         coords(3.2),
         (0.1..5.0, coords(0.3)),
@@ -56,8 +56,10 @@ fn build(specs: &[JointSpec]) -> Model {
     let mut b = ModelBuilder::new("random", "base", Vector3::new(0.3, -1.0, -9.81));
     for (i, s) in specs.iter().enumerate() {
         let parent = if i == 0 { None } else { Some(s.parent % (i + 1)).and_then(|p| p.checked_sub(1)) };
+        // a coordinate axis, exactly (k < 3) or tilted by 1e-10 (CAD exports write 1e-13)
         let axis = match s.aligned {
-            Some(k) => Vector3::ith(k, if s.axis[k] < 0.0 { -1.0 } else { 1.0 }),
+            Some(k) if k < 3 => Vector3::ith(k, if s.axis[k] < 0.0 { -1.0 } else { 1.0 }),
+            Some(k) => Vector3::ith(k - 3, if s.axis[k - 3] < 0.0 { -1.0 } else { 1.0 }) + Vector3::from(s.axis) * 1e-10,
             None => Vector3::from(s.axis),
         };
         let kind = [JointKind::Revolute, JointKind::Continuous, JointKind::Prismatic][s.kind as usize];
@@ -105,6 +107,21 @@ proptest! {
         let minv = mass_matrix_inverse(&model, &mut data, &q).unwrap();
         let n = model.dof();
         prop_assert!(rel_err(&(minv * &m), &DMatrix::identity(n, n)) < 1e-8);
+    }
+
+    /// `M` by CRBA against its columns by RNEA, `Mₖ = τ(q, 0, eₖ) − g(q)`, to
+    /// rounding: CRBA's short cut for coordinate axes must not take a tilted one.
+    #[test]
+    fn crba_equals_the_rnea_columns((model, q, _qd, _qdd) in model_and_state()) {
+        let mut data = model.data();
+        let m = crba(&model, &mut data, &q).unwrap().clone();
+        let g = gravity(&model, &mut data, &q).unwrap().clone();
+        let n = model.dof();
+        let columns = DMatrix::from_fn(n, n, |r, k| {
+            let e: Vec<f64> = (0..n).map(|i| if i == k { 1.0 } else { 0.0 }).collect();
+            rnea(&model, &mut model.data(), &q, &vec![0.0; n], &e).unwrap()[r] - g[r]
+        });
+        prop_assert!(rel_err(&m, &columns) < 1e-13, "CRBA off RNEA by {:e}", rel_err(&m, &columns));
     }
 
     #[test]
