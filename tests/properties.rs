@@ -59,7 +59,9 @@ fn build(specs: &[JointSpec]) -> Model {
         // a coordinate axis, exactly (k < 3) or tilted by 1e-10 (CAD exports write 1e-13)
         let axis = match s.aligned {
             Some(k) if k < 3 => Vector3::ith(k, if s.axis[k] < 0.0 { -1.0 } else { 1.0 }),
-            Some(k) => Vector3::ith(k - 3, if s.axis[k - 3] < 0.0 { -1.0 } else { 1.0 }) + Vector3::from(s.axis) * 1e-10,
+            Some(k) => {
+                Vector3::ith(k - 3, if s.axis[k - 3] < 0.0 { -1.0 } else { 1.0 }) + Vector3::from(s.axis) * 1e-10
+            }
             None => Vector3::from(s.axis),
         };
         let kind = [JointKind::Revolute, JointKind::Continuous, JointKind::Prismatic][s.kind as usize];

@@ -9,7 +9,7 @@ use std::path::PathBuf;
 
 /// Kinematics and dynamics of a robot model
 ///
-/// FILE is a URDF (any extension but .toml) or a DH table (.toml).
+/// FILE is a URDF (any extension but .toml), or a DH or PoE table (.toml).
 /// Each command has its own help: `articulate eval --help`.
 #[derive(Debug, Parser)]
 #[command(name = "articulate", version, verbatim_doc_comment)]
@@ -48,13 +48,23 @@ pub enum Command {
     /// table of each function's operation counts.
     #[command(verbatim_doc_comment)]
     Expand(ExpandArgs),
+    /// Print the model as a product of exponentials (a PoE table)
+    ///
+    /// Prints the model at its home pose (q = 0) as a PoE table in TOML: the
+    /// tip's home pose M and each joint's screw axis (w, v) in the space frame,
+    /// with the links' masses, centres of mass and inertias in the space
+    /// frame; `robot!(NAME, poe = FILE)` and every command read it back. The
+    /// joints must form one chain to the tip (for a URDF tree, choose it with
+    /// --tip).
+    #[command(verbatim_doc_comment)]
+    Poe(ModelArgs),
 }
 
 /// Which model to load: the file and how to read it.
 #[derive(Debug, Args)]
 #[command(next_help_heading = "Model options")]
 pub struct ModelArgs {
-    /// The robot: a URDF (any extension but .toml) or a DH table (.toml)
+    /// The robot: a URDF (any extension but .toml), or a DH or PoE table (.toml)
     #[arg(value_name = "FILE", help_heading = None)]
     pub file: PathBuf,
     /// The base link (default: the URDF's root link); URDF files only

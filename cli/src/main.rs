@@ -1,6 +1,7 @@
 //! The `articulate` command line: look at a robot model (`inspect`),
 //! evaluate its kinematics and dynamics at one state (`eval`), and print the
-//! code `robot!` generates for it (`expand`).
+//! code `robot!` generates for it (`expand`), or write it as a product of
+//! exponentials (`poe`).
 //! `cargo install --path cli`; the guide: `docs/model.md#command-line`.
 //!
 //! Every failure prints `error: <message>` on stderr and exits with code 2:
@@ -30,6 +31,14 @@ fn run(command: Option<Command>) -> Result<Output, String> {
         Some(Command::Inspect(a)) => inspect::run(&a),
         Some(Command::Eval(a)) => eval::run(&a),
         Some(Command::Expand(a)) => expand::run(&a),
+        Some(Command::Poe(a)) => {
+            let model = a.load(0.0)?;
+            let table = articulate_runtime::model::poe::PoeTable::from_model(&model).map_err(|e| e.to_string())?;
+            Ok(Output {
+                stdout: table.to_toml(),
+                notes: model.warnings.iter().map(|w| format!("warning: {w}")).collect(),
+            })
+        }
     }
 }
 

@@ -376,3 +376,28 @@ fn expand_prints_the_generated_code_and_its_operation_counts() {
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("unknown function `fly`"));
 }
+
+/// `articulate poe` writes any chain as a PoE table that every command reads
+/// back: `eval` on it gives the URDF's pose and Jacobian.
+#[test]
+fn poe_writes_a_table_the_commands_read_back() {
+    let urdf = root("robots/descriptions/ur5.urdf");
+    let table = ok(&["poe", &urdf, "--tip", "tool0"]);
+    assert!(table.contains("frame = \"space\"") && table.contains("screw = [0.0, 0.0, 1.0, 0.0, 0.0, 0.0]"), "{table}");
+    let dir = std::env::temp_dir().join(format!("articulate-poe-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("ur5_poe.toml");
+    std::fs::write(&file, &table).unwrap();
+    let q = "--q=0.3,-1.2,0.8,0.1,-0.7,2.0";
+    let json = |args: &[&str]| -> Value { serde_json::from_str(&ok(args)).unwrap() };
+    let (a, b) =
+        (json(&["eval", &urdf, "--tip", "tool0", q, "--json"]), json(&["eval", file.to_str().unwrap(), q, "--json"]));
+    for key in ["pose", "jacobian", "mass_matrix", "rnea", "gravity"] {
+        for (x, y) in flat(&a[key]).iter().zip(flat(&b[key])) {
+            assert!((x - y).abs() < 1e-12 * x.abs().max(1.0), "{key}: {x} vs {y}");
+        }
+    }
+    let err = fails(&["poe", &root("robots/descriptions/panda.urdf")]);
+    assert!(err.contains("is not on the chain from the base to the tip"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -15,6 +15,8 @@ use syn::{braced, bracketed, Ident, LitStr, Token};
 pub enum Source {
     Urdf(LitStr),
     DhFile(LitStr),
+    /// A product-of-exponentials table in TOML.
+    PoeFile(LitStr),
     /// The rows, each with its `{ ... }`, and the whole `[ ... ]`.
     DhInline {
         convention: Convention,
@@ -55,7 +57,7 @@ pub struct Call {
     pub runtime: Option<syn::Path>,
 }
 
-const OPTIONS: &str = "urdf, dh, root, tip, lock, gravity, tool, scalar, functions, snap, runtime";
+const OPTIONS: &str = "urdf, dh, poe, root, tip, lock, gravity, tool, scalar, functions, snap, runtime";
 
 const STARTS_WITH_NAME: &str =
     "robot! starts with the name of the type to generate, then the options: `robot!(Panda, urdf = \"panda.urdf\")`";
@@ -304,10 +306,11 @@ fn set<T>(slot: &mut Option<T>, value: T, key: &Ident) -> syn::Result<()> {
     Ok(())
 }
 
-/// Sets the description: `urdf` or `dh`, once.
+/// Sets the description: `urdf`, `dh` or `poe`, once.
 fn set_source(slot: &mut Option<At<Source>>, value: At<Source>, key: &Ident) -> syn::Result<()> {
     let first = match slot.as_ref().map(|s| &s.value) {
         Some(Source::Urdf(_)) => "urdf",
+        Some(Source::PoeFile(_)) => "poe",
         Some(_) => "dh",
         None => return set(slot, value, key),
     };
@@ -352,6 +355,7 @@ impl Parse for Call {
                     set_source(&mut call.source, At { value: Source::DhFile(input.parse()?), span }, &key)?
                 }
                 "dh" => set_source(&mut call.source, At { value: dh_inline(input)?, span }, &key)?,
+                "poe" => set_source(&mut call.source, At { value: Source::PoeFile(string(input, &key)?), span }, &key)?,
                 "root" => set(&mut call.root, string(input, &key)?, &key)?,
                 "tip" => set(&mut call.tip, string(input, &key)?, &key)?,
                 "lock" => set(&mut call.lock, lock(input)?, &key)?,

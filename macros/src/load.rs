@@ -5,6 +5,7 @@
 use crate::call::{At, Call, Source};
 use articulate_codegen::{Scalar, Spec};
 use articulate_model::model::dh::{self, Convention, DhJoint, DhTable};
+use articulate_model::model::poe;
 use articulate_model::model::urdf::UrdfOptions;
 use articulate_model::model::{Error, Model, Problem, SNAP_TOLERANCE};
 use nalgebra::Vector3;
@@ -136,13 +137,14 @@ pub fn model(call: &Call) -> syn::Result<(Model, Spec)> {
     let Some(source) = &call.source else {
         return Err(error(
             call.name.span(),
-            "robot! needs a description: `urdf = \"file.urdf\"`, `dh = \"file.toml\"` or `dh = standard [ ... ]`",
+            "robot! needs a description: `urdf = \"file.urdf\"`, `dh = \"file.toml\"`, `dh = standard [ ... ]` or `poe = \"file.toml\"`",
         ));
     };
     let mut spec = Spec::new(&call.name.to_string());
     let mut model = match &source.value {
         Source::Urdf(path) => urdf(call, path, &mut spec)?,
         Source::DhFile(path) => dh_file(call, path, &mut spec)?,
+        Source::PoeFile(path) => poe_file(call, path, &mut spec)?,
         Source::DhInline { convention, rows, span } => {
             urdf_only(call)?;
             dh_inline(call, *convention, rows, *span)?
@@ -161,7 +163,7 @@ pub fn model(call: &Call) -> syn::Result<(Model, Spec)> {
 fn description_span(call: &Call, source: &At<Source>, j: Option<usize>) -> Span {
     match (&source.value, j) {
         (_, None) if call.gravity.is_some() => span_of(&call.gravity).unwrap_or(source.span),
-        (Source::Urdf(path) | Source::DhFile(path), _) => path.span(),
+        (Source::Urdf(path) | Source::DhFile(path) | Source::PoeFile(path), _) => path.span(),
         (Source::DhInline { rows, span, .. }, j) => j.and_then(|j| rows.get(j)).map_or(*span, |r| r.span),
     }
 }
@@ -218,6 +220,18 @@ fn dh_file(call: &Call, path: &LitStr, spec: &mut Spec) -> syn::Result<Model> {
     reject(span_of(&call.tool), "the DH file sets `tool`: change it there")?;
     let file = resolve(path);
     let model = dh::read_file(&file)
+        .and_then(|table| table.snap(snap(call)).build().map_err(|e| Error::from(e).in_file(&file)))
+        .map_err(|e| file_error(e, path, path.span(), false))?;
+    spec.tracked.push(file);
+    Ok(model)
+}
+
+fn poe_file(call: &Call, path: &LitStr, spec: &mut Spec) -> syn::Result<Model> {
+    urdf_only(call)?;
+    reject(span_of(&call.gravity), "the PoE file sets `gravity`: change it there")?;
+    reject(span_of(&call.tool), "the PoE file sets its tip (`M`): change it there")?;
+    let file = resolve(path);
+    let model = poe::read_file(&file)
         .and_then(|table| table.snap(snap(call)).build().map_err(|e| Error::from(e).in_file(&file)))
         .map_err(|e| file_error(e, path, path.span(), false))?;
     spec.tracked.push(file);

@@ -25,6 +25,8 @@ pub mod mobile;
 pub mod qp;
 mod robot;
 pub mod rotation;
+#[cfg(feature = "std")]
+pub mod screw;
 pub mod sim;
 pub mod trajectory;
 

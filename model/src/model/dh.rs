@@ -36,7 +36,7 @@ use crate::spatial::Transform;
 use nalgebra::{Matrix3, Vector3};
 
 #[cfg(feature = "toml")]
-mod toml_format;
+pub(crate) mod toml_format;
 #[cfg(feature = "toml")]
 pub use toml_format::{load_file, load_str, parse_toml, read_file};
 

@@ -114,6 +114,8 @@ pub enum Problem {
     NoDof,
     /// A DH table entry is wrong.
     Dh(String),
+    /// A product-of-exponentials table entry is wrong.
+    Poe(String),
     /// Conflicting or unknown options.
     Option(String),
     /// A joint, body or frame added to a [`ModelBuilder`](super::ModelBuilder)
@@ -184,7 +186,7 @@ impl fmt::Display for Problem {
                 "joint `{joint}` is of type `{kind}`, which is not supported (revolute, continuous, prismatic and fixed are)"
             ),
             Problem::NoDof => write!(f, "the robot has no moving joint (zero degrees of freedom)"),
-            Problem::Dh(m) => write!(f, "{m}"),
+            Problem::Dh(m) | Problem::Poe(m) => write!(f, "{m}"),
             Problem::Option(m) => write!(f, "{m}"),
             Problem::Dimension { what, expected, got } => write!(f, "{what} has {got} entries, the robot needs {expected}"),
             Problem::BadIndex { what, index, joints } => {
@@ -222,6 +224,12 @@ impl Error {
         self.file = Some(path.display().to_string());
         self
     }
+}
+
+/// The text of the file at `path` (a problem naming it when it cannot be read).
+pub(crate) fn read_text(path: &std::path::Path) -> Result<String, Error> {
+    std::fs::read_to_string(path)
+        .map_err(|e| Error::new(Problem::Io { path: path.display().to_string(), message: e.to_string() }))
 }
 
 impl From<Problem> for Error {

@@ -10,11 +10,37 @@
 mod check;
 pub mod dh;
 mod error;
+pub mod poe;
 mod snap;
 #[cfg(feature = "urdf")]
 pub mod urdf;
 
 pub use check::INERTIA_TOLERANCE;
+pub(crate) use error::read_text;
+
+/// A description read from TOML text (a DH or a PoE table): parsed, then built.
+#[cfg(feature = "toml")]
+pub(crate) trait TomlDescription: Sized {
+    /// The table in the text.
+    fn parse(text: &str) -> Result<Self, Problem>;
+    /// Its model.
+    fn model(&self) -> Result<Model, Problem>;
+
+    /// The table of the file at `path`.
+    fn read_file(path: &std::path::Path) -> Result<Self, Error> {
+        Self::parse(&read_text(path)?).map_err(|e| Error::from(e).in_file(path))
+    }
+
+    /// The model of the file at `path`.
+    fn load_file(path: &std::path::Path) -> Result<Model, Error> {
+        Self::read_file(path)?.model().map_err(|e| Error::from(e).in_file(path))
+    }
+
+    /// The model of the text.
+    fn load_str(text: &str) -> Result<Model, Error> {
+        Ok(Self::parse(text)?.model()?)
+    }
+}
 pub use error::{Error, Problem, Warning};
 pub use snap::{Snapping, MAX_SNAP_TOLERANCE, SNAP_TOLERANCE};
 
@@ -190,9 +216,15 @@ impl Model {
         dh::load_file(path.as_ref())
     }
 
-    /// Reads a URDF or a DH TOML file, by extension. For a DH table, `tip`
-    /// chooses the tip among its frames (`link3`) and `snap` applies; `root`
-    /// and `lock` are URDF options.
+    /// Reads a product-of-exponentials table from a TOML file (format: `poe` module docs).
+    #[cfg(feature = "toml")]
+    pub fn from_poe_file(path: impl AsRef<std::path::Path>) -> Result<Model, Error> {
+        poe::load_file(path.as_ref())
+    }
+
+    /// Reads a URDF, or a TOML file (a DH table, or a PoE table: one with an
+    /// `M`), by extension. For a table, `tip` chooses the tip among its frames
+    /// (`link3`) and `snap` applies; `root` and `lock` are URDF options.
     #[cfg(all(feature = "urdf", feature = "toml"))]
     pub fn from_file(path: impl AsRef<std::path::Path>, options: &urdf::UrdfOptions) -> Result<Model, Error> {
         let path = path.as_ref();
@@ -203,8 +235,12 @@ impl Model {
                         Error::new(Problem::Option("root and lock apply to URDF files only".into())).in_file(path)
                     );
                 }
-                let mut model =
-                    dh::read_file(path)?.snap(options.snap).build().map_err(|e| Error::from(e).in_file(path))?;
+                let built = if std::fs::read_to_string(path).is_ok_and(|text| poe::is_poe(&text)) {
+                    poe::read_file(path)?.snap(options.snap).build()
+                } else {
+                    dh::read_file(path)?.snap(options.snap).build()
+                };
+                let mut model = built.map_err(|e| Error::from(e).in_file(path))?;
                 if let Some(tip) = &options.tip {
                     model.tip = model.frame_id(tip).ok_or_else(|| {
                         Error::from(Problem::UnknownFrame { role: "tip", name: tip.clone() }).in_file(path)

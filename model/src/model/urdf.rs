@@ -61,8 +61,7 @@ impl UrdfOptions {
 
 /// Reads a URDF file into a model.
 pub fn load_file(path: &Path, options: &UrdfOptions) -> Result<Model, Error> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| Error::new(Problem::Io { path: path.display().to_string(), message: e.to_string() }))?;
+    let text = super::read_text(path)?;
     load_str(&text, options).map_err(|e| e.in_file(path))
 }
 

@@ -1,7 +1,7 @@
 //! DH tables in TOML (the format: the [`dh`](super) module docs), read with the `toml` crate.
 
 use super::{Convention, DhJoint, DhTable, Tool};
-use crate::model::{Error, JointKind, Model, Problem};
+use crate::model::{Error, JointKind, Model, Problem, TomlDescription};
 use nalgebra::Matrix3;
 use serde::Deserialize;
 use std::path::Path;
@@ -49,15 +49,23 @@ struct TomlJoint {
     inertia: TomlInertia,
 }
 
+/// An inertia tensor's six entries (`inertia = { ixx = .., ... }`), shared by the TOML formats.
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-struct TomlInertia {
+pub(crate) struct TomlInertia {
     ixx: f64,
     iyy: f64,
     izz: f64,
     ixy: f64,
     ixz: f64,
     iyz: f64,
+}
+
+impl TomlInertia {
+    /// The symmetric tensor.
+    pub(crate) fn matrix(&self) -> Matrix3<f64> {
+        Matrix3::new(self.ixx, self.ixy, self.ixz, self.ixy, self.iyy, self.iyz, self.ixz, self.iyz, self.izz)
+    }
 }
 
 /// The table in a TOML text.
@@ -90,41 +98,45 @@ pub fn parse_toml(text: &str) -> Result<DhTable, Problem> {
     let joints = t
         .joint
         .into_iter()
-        .map(|j| {
-            let i = &j.inertia;
-            DhJoint {
-                name: Some(j.name),
-                kind: match j.kind {
-                    TomlJointType::Revolute => JointKind::Revolute,
-                    TomlJointType::Prismatic => JointKind::Prismatic,
-                },
-                a: j.a,
-                alpha: j.alpha,
-                d: j.d,
-                theta_offset: j.theta_offset,
-                qlim: Some(j.qlim),
-                mass: j.mass,
-                com: j.com,
-                inertia: Matrix3::new(i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz),
-            }
+        .map(|j| DhJoint {
+            name: Some(j.name),
+            kind: match j.kind {
+                TomlJointType::Revolute => JointKind::Revolute,
+                TomlJointType::Prismatic => JointKind::Prismatic,
+            },
+            a: j.a,
+            alpha: j.alpha,
+            d: j.d,
+            theta_offset: j.theta_offset,
+            qlim: Some(j.qlim),
+            mass: j.mass,
+            com: j.com,
+            inertia: j.inertia.matrix(),
         })
         .collect();
     Ok(DhTable { name: t.name, convention: t.convention, gravity: t.gravity, joints, tool, snap: 0.0 })
 }
 
+impl TomlDescription for DhTable {
+    fn parse(text: &str) -> Result<Self, Problem> {
+        parse_toml(text)
+    }
+    fn model(&self) -> Result<Model, Problem> {
+        self.build()
+    }
+}
+
 /// Reads the table of a DH TOML file.
 pub fn read_file(path: &Path) -> Result<DhTable, Error> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| Error::new(Problem::Io { path: path.display().to_string(), message: e.to_string() }))?;
-    parse_toml(&text).map_err(|e| Error::from(e).in_file(path))
+    DhTable::read_file(path)
 }
 
 /// Reads a DH TOML file into a model.
 pub fn load_file(path: &Path) -> Result<Model, Error> {
-    read_file(path)?.build().map_err(|e| Error::from(e).in_file(path))
+    DhTable::load_file(path)
 }
 
 /// Reads a DH TOML text into a model.
 pub fn load_str(text: &str) -> Result<Model, Error> {
-    Ok(parse_toml(text)?.build()?)
+    DhTable::load_str(text)
 }
