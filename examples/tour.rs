@@ -252,6 +252,44 @@ fn controllability() -> Result<(), Box<dyn std::error::Error>> {
     Ok(())
 }
 
+/// The UR5 as a product of exponentials (its home pose and screw axes, what
+/// `articulate poe` prints), read back as a PoE table, against the URDF model.
+fn product_of_exponentials() -> Result<(), Box<dyn std::error::Error>> {
+    use articulate::runtime::model::poe::PoeTable;
+    use articulate::runtime::screw::Poe;
+    let ur5 = models::ur5();
+    let table = PoeTable::from_model(&ur5)?;
+    let chain = Poe::<6>::from_table(&table)?;
+    println!("── the UR5 as a product of exponentials, T(q) = e^[S1]q1 ⋯ e^[S6]q6 M:");
+    let m = chain.home.trans;
+    println!("   M: tip at ({:.5}, {:.5}, {:.5}) m at home", m.x, m.y, m.z);
+    for (j, s) in table.joints.iter().zip(&chain.screws) {
+        let r = |x: f64| if x.abs() < 1e-9 { 0.0 } else { x };
+        println!(
+            "   S {:20} ω = ({:>5.2}, {:>5.2}, {:>5.2}), v = ({:>8.5}, {:>8.5}, {:>8.5})",
+            j.name,
+            r(s[0]),
+            r(s[1]),
+            r(s[2]),
+            r(s[3]),
+            r(s[4]),
+            r(s[5])
+        );
+    }
+    let q = [0.3, -1.2, 0.8, 0.1, -0.7, 2.0];
+    let mut data = ur5.data();
+    let (poe, engine) = (chain.fk(&q), forward_kinematics(&ur5, &mut data, &q)?[ur5.tip]);
+    let back = articulate::runtime::model::poe::load_str(&table.to_toml())?;
+    let error = (poe.trans - engine.trans).amax().max((poe.rot - engine.rot).amax());
+    println!(
+        "   at q = {q:?}: PoE FK against the engine on the URDF {error:.1e}; the table read back: {} DoF, tip `{}`",
+        back.dof(),
+        back.tip_frame().name
+    );
+    println!("   PoE FK {:.2} µs a call (six exponentials)", timed(|| chain.fk(black_box(&q))));
+    Ok(())
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("articulate tour: the bundled robots through the generic engine\n");
     for (name, model) in models::all() {
@@ -266,6 +304,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("\nFor measurements: `cargo bench --bench generated` (see the README's speed table).\n");
 
     println!("What the runtime does with them (pictures in target/plots/)\n");
+    product_of_exponentials()?;
     inverse_kinematics()?;
     task_priority()?;
     println!("── manipulability ellipses of the planar 2R:");
