@@ -8,11 +8,11 @@
 //! [`crate::affine::lie`]), but Brockett's condition fails: the image of
 //! `(x, u) ↦ G(x) u` near the origin misses the sideways velocities, so **no
 //! continuous time-invariant state feedback stabilises a pose**. Hence the
-//! steering here is open-loop ([`steering`]: piecewise-constant primitives,
-//! sinusoids, a parallel park), and tracking works on a moving reference
+//! steering is open-loop ([`steering`]: piecewise-constant primitives,
+//! sinusoids, a parallel park), tracking works on a moving reference
 //! ([`flatness`]: the flat output, feedback on a trajectory whose speed does not
-//! vanish, or a look-ahead point); pose stabilisation would need time-varying
-//! or discontinuous feedback.
+//! vanish, or a look-ahead point), and pose stabilisation is discontinuous or
+//! time-varying ([`stabilise`]).
 //!
 //! Poses are `(x, y, θ)` in the world frame, `θ` the heading from the x axis
 //! (counter-clockwise); `v` is the forward speed (negative when reversing),
@@ -22,6 +22,7 @@ mod bicycle;
 mod diff_drive;
 pub mod flatness;
 mod manipulator;
+pub mod stabilise;
 #[cfg(feature = "std")]
 pub mod steering;
 mod unicycle;
@@ -32,7 +33,7 @@ pub use manipulator::MobileManipulator;
 pub use unicycle::Unicycle;
 
 use core::fmt;
-use nalgebra::{RealField, SMatrix, SVector};
+use nalgebra::{RealField, SMatrix, SVector, Vector3};
 
 /// Pfaffian velocity constraints `A(x) ẋ = 0` with `NC` rows (no side slip).
 pub trait Nonholonomic<const NX: usize, const NC: usize> {
@@ -110,6 +111,26 @@ fn finite<T: RealField + Copy, const N: usize>(name: &'static str, x: &SVector<T
         Some(value) => Err(Error::Parameter { name, value, expected: "finite in every coordinate" }),
         None => Ok(()),
     }
+}
+
+/// The angle `a` wrapped to `(−π, π]`.
+fn wrap<T: RealField + Copy>(a: T) -> T {
+    let (pi, two_pi) = (T::pi(), T::two_pi());
+    let w = a - two_pi * ((a + pi) / two_pi).floor();
+    if w <= -pi {
+        w + two_pi
+    } else if w > pi {
+        w - two_pi
+    } else {
+        w
+    }
+}
+
+/// Chained-form coordinates of a unicycle pose: `z = (θ, x cos θ + y sin θ, x sin θ − y cos θ)`,
+/// in which `ż₁ = w₁`, `ż₂ = w₂`, `ż₃ = z₂ w₁` with `ω = w₁`, `v = w₂ + z₃ w₁`.
+fn chained<T: RealField + Copy>(pose: &Vector3<T>) -> Vector3<T> {
+    let (s, c) = pose[2].sin_cos();
+    Vector3::new(pose[2], pose[0] * c + pose[1] * s, pose[0] * s - pose[1] * c)
 }
 
 fn to_f64<T: RealField + Copy>(x: T) -> f64 {

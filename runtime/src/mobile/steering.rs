@@ -6,7 +6,7 @@
 //! time), sinusoids in chained form (smooth and time-varying), and the
 //! parallel park, a sequence of arcs.
 
-use super::{positive, Bicycle, Error, Unicycle};
+use super::{positive, wrap, Bicycle, Error, Unicycle};
 use crate::affine::{rk4_step, ControlAffine};
 use core::f64::consts::PI;
 use nalgebra::{SVector, Vector2, Vector3};
@@ -87,16 +87,6 @@ impl Manoeuvre {
     }
 }
 
-/// The angle `a` wrapped to `(−π, π]`.
-fn wrap(a: f64) -> f64 {
-    let w = (a + PI).rem_euclid(2.0 * PI) - PI;
-    if w == -PI {
-        PI
-    } else {
-        w
-    }
-}
-
 /// Rotate on the spot towards the goal, drive straight to it, rotate to the
 /// goal heading (each turn the shorter way), at `max_speed` and `max_turn_rate`.
 ///
@@ -139,8 +129,7 @@ pub fn rotate_drive_rotate(
 /// Chained-form coordinates of a unicycle pose: `z = (θ, x cos θ + y sin θ, x sin θ − y cos θ)`,
 /// in which `ż₁ = w₁`, `ż₂ = w₂`, `ż₃ = z₂ w₁` with `ω = w₁`, `v = w₂ + z₃ w₁`.
 pub fn to_chained(pose: &Vector3<f64>) -> Vector3<f64> {
-    let (s, c) = pose[2].sin_cos();
-    Vector3::new(pose[2], pose[0] * c + pose[1] * s, pose[0] * s - pose[1] * c)
+    super::chained(pose)
 }
 
 /// The pose of chained coordinates `z` (inverse of [`to_chained`]).
