@@ -393,6 +393,56 @@ mod tests {
         assert!((value - Vector4::new(0.9f64.cos(), 0.9f64.sin(), 0.0, 0.0)).norm() < 1e-15);
     }
 
+    /// The net motion of [`Manoeuvre::lie_bracket`](crate::mobile::steering::Manoeuvre::lie_bracket)
+    /// from `x` for `ε` = 0.1, 0.05, 0.025 (RK4, steps of 1e-4): the errors of `Δx / ε²`
+    /// against `[g₁, g₂]` alone and with the third-order term `ε/2 ([g₁,[g₁,g₂]] + [g₂,[g₁,g₂]])`.
+    fn commutator_errors<S, const NX: usize>(system: &S, x: &SVector<f64, NX>) -> [(f64, f64); 3]
+    where
+        S: ControlAffine<NX, 2>,
+    {
+        let bracket = lie(g(0), g(1));
+        let value = bracket.evaluate(system, x).unwrap();
+        let third =
+            lie(g(0), bracket.clone()).evaluate(system, x).unwrap() + lie(g(1), bracket).evaluate(system, x).unwrap();
+        [0.1, 0.05, 0.025].map(|eps| {
+            let plan = crate::mobile::steering::Manoeuvre::lie_bracket(eps).unwrap();
+            let end = *plan.simulate(system, x, 1e-4).unwrap().last().unwrap();
+            let ratio = (end - x) / (eps * eps);
+            ((ratio - value).norm(), (ratio - value - third * (eps / 2.0)).norm())
+        })
+    }
+
+    #[test]
+    fn the_bracket_is_the_net_motion_of_the_commutator_manoeuvre() {
+        let car = Bicycle::new(2.5, 0.6).unwrap();
+        let mut worst = [0.0f64; 4]; // first-order error / ε, its halving ratios, second-order error / ε²
+        let mut check = |errors: [(f64, f64); 3]| {
+            for (k, eps) in [0.1, 0.05, 0.025].into_iter().enumerate() {
+                worst[0] = worst[0].max(errors[k].0 / eps);
+                worst[3] = worst[3].max(errors[k].1 / (eps * eps));
+            }
+            for k in 0..2 {
+                worst[1] = worst[1].max((errors[k + 1].0 / errors[k].0 - 0.5).abs());
+                worst[2] = worst[2].max((errors[k + 1].1 / errors[k].1 - 0.25).abs());
+            }
+        };
+        for x in states::<3>(10) {
+            check(commutator_errors(&Unicycle, &x));
+        }
+        for mut x in states::<4>(10) {
+            x[3] *= 0.2;
+            check(commutator_errors(&car, &x));
+        }
+        eprintln!(
+            "first-order error / ε ≤ {:.4}, halving ratios within {:.4} of ½; with the ε³ term: ratios \
+             within {:.4} of ¼, error / ε² ≤ {:.4}",
+            worst[0], worst[1], worst[2], worst[3]
+        );
+        // seen: 0.49999 (the unicycle's ½ ‖[g₂,[g₁,g₂]]‖ = ½), 0.021, 0.0104, 0.307
+        assert!(worst[0] < 0.55 && worst[1] < 0.05, "{worst:?}");
+        assert!(worst[2] < 0.03 && worst[3] < 3.1, "{worst:?}");
+    }
+
     #[test]
     fn bad_requests_are_errors() {
         let x = Vector3::new(0.0, 0.0, 0.0);

@@ -46,6 +46,26 @@ impl Manoeuvre {
         }
     }
 
+    /// The Lie bracket as a manoeuvre: the inputs `(1, 0)`, `(0, 1)`, `(−1, 0)`,
+    /// `(0, −1)` for `ε` each, flowing along `g₁, g₂, −g₁, −g₂`. The net motion is
+    /// `ε² [g₁, g₂](x₀) + O(ε³)`, the bracket with [`crate::affine::lie`]'s sign
+    /// (for the unicycle, `(sin θ, −cos θ, 0)`: sideways to the right). `Err`
+    /// unless `ε` is finite and positive.
+    ///
+    /// ```
+    /// use articulate_runtime::mobile::{steering::Manoeuvre, Unicycle};
+    /// use nalgebra::Vector3;
+    /// let end = *Manoeuvre::lie_bracket(0.01)?.simulate(&Unicycle, &Vector3::zeros(), 1e-3)?.last().unwrap();
+    /// assert!((end / 1e-4 - Vector3::new(0.0, -1.0, 0.0)).norm() < 0.01); // ε² [g₁, g₂] = ε² (0, −1, 0)
+    /// # Ok::<(), articulate_runtime::mobile::Error>(())
+    /// ```
+    pub fn lie_bracket(epsilon: f64) -> Result<Self, Error> {
+        positive("epsilon", epsilon)?;
+        let inputs = [(1.0, 0.0), (0.0, 1.0), (-1.0, 0.0), (0.0, -1.0)];
+        let segments = inputs.map(|(a, b)| Segment { input: Vector2::new(a, b), duration: epsilon });
+        Ok(Manoeuvre { segments: segments.to_vec() })
+    }
+
     /// The total duration.
     pub fn duration(&self) -> f64 {
         self.segments.iter().map(|s| s.duration).sum()
