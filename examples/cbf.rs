@@ -1,7 +1,8 @@
 //! Safe control by quadratic programs, drawn: a unicycle driven to the origin
-//! by the CLF-CBF QP past three discs (its path, the barriers `hᵢ(t)` and the
-//! CLF `V(t)`), and eight robots swapping places across a circle under
-//! pairwise barrier certificates.
+//! past three discs by the CLF-CBF QP, which stalls beside the goal (Brockett),
+//! and by the polar stabiliser under the CBF safety filter, which reaches it
+//! (their paths; the CLF-CBF QP's barriers `hᵢ(t)` and CLF `V(t)`), and eight
+//! robots swapping places across a circle under pairwise barrier certificates.
 //!
 //! ```sh
 //! cargo run --example cbf            # writes target/plots/cbf_unicycle.svg, cbf_margins.svg, cbf_swap.svg
@@ -11,7 +12,10 @@
 mod plots;
 
 use articulate::runtime::affine::rk4_step;
-use articulate::runtime::cbf::{BarrierCertificate, ClfCbfQp, DiscAhead, LieDerivatives, StateFunction};
+use articulate::runtime::cbf::{
+    Barrier, BarrierCertificate, ClfCbfQp, DiscAhead, LieDerivatives, SafetyFilter, StateFunction,
+};
+use articulate::runtime::mobile::stabilise::{saturate, Polar, PolarGains, Stabiliser};
 use articulate::runtime::mobile::Unicycle;
 use nalgebra::{Matrix2, RealField, Rotation2, SVector, Vector2, Vector3};
 use plotters::prelude::*;
@@ -31,7 +35,11 @@ const DT: f64 = 0.01;
 const COLORS: [RGBColor; 8] = [RED, BLUE, GREEN, MAGENTA, CYAN, BLACK, RGBColor(255, 140, 0), RGBColor(128, 0, 128)];
 
 pub fn main() -> Result<()> {
-    let dir = plots::output_dir()?;
+    run(&plots::output_dir()?)
+}
+
+/// Writes the three SVGs into `dir`.
+pub fn run(dir: &Path) -> Result<()> {
     let discs = [(-3.0, 0.1, 0.4), (-1.8, -0.25, 0.35), (-0.9, -0.55, 0.25)].map(|(x, y, radius)| DiscAhead {
         centre: Vector2::new(x, y),
         radius,
@@ -48,8 +56,22 @@ pub fn main() -> Result<()> {
         end.y,
         end.z
     );
+    let stabilised = stabilised_past(&discs)?;
+    let end = stabilised[stabilised.len() - 1];
+    let smallest = (0..3).map(|i| stabilised.iter().map(|x| discs[i].clearance(x)).fold(f64::INFINITY, f64::min));
+    println!(
+        "polar stabiliser under the CBF filter: smallest clearances {:.4?} m², end ({:.1e}, {:.1e}, {:.1e})",
+        smallest.collect::<Vec<_>>(),
+        end.x,
+        end.y,
+        end.z
+    );
     let file = dir.join("cbf_unicycle.svg");
-    draw_unicycle(&file, &path, &discs)?;
+    draw_unicycle(
+        &file,
+        &[("CLF-CBF QP", &path, BLUE), ("polar stabiliser + CBF filter", &stabilised, RGBColor(0, 150, 0))],
+        &discs,
+    )?;
     println!("wrote {}", file.display());
     let file = dir.join("cbf_margins.svg");
     draw_margins(&file, &path, &margins)?;
@@ -64,23 +86,45 @@ pub fn main() -> Result<()> {
     Ok(())
 }
 
-/// The CLF-CBF QP's closed loop from `(−4, 0, 0)` for 10 s.
-fn unicycle_past(discs: &[DiscAhead; 3]) -> Result<Vec<Vector3<f64>>> {
-    let bounds = (Vector2::new(-1.0, -3.0), Vector2::new(1.0, 3.0));
-    let mut controller =
-        ClfCbfQp::<f64, 2, 3, 4>::new(Matrix2::new(1.0, 0.0, 0.0, 0.5), 10.0, 1.0, bounds, Vector2::zeros());
+/// `steps` RK4 steps of `DT` from `(−4, 0, 0)`, the input held over each step
+/// `control(x, barriers)` of the state and the three discs' barriers (`α(h) = 2h`).
+fn past(
+    discs: &[DiscAhead; 3],
+    steps: usize,
+    mut control: impl FnMut(&Vector3<f64>, &[Barrier<f64, 2>]) -> Result<Vector2<f64>>,
+) -> Result<Vec<Vector3<f64>>> {
     let mut path = vec![Vector3::new(-4.0, 0.0, 0.0)];
-    for _ in 0..1000 {
+    for _ in 0..steps {
         let x = path[path.len() - 1];
-        let clf = LieDerivatives::of(&Unicycle, &Squared, &x)?.lyapunov();
         let mut barriers = Vec::new();
         for disc in discs {
             barriers.push(LieDerivatives::of(&Unicycle, disc, &x)?.barrier(2.0));
         }
-        let u = controller.control(&clf, &barriers)?.u;
+        let u = control(&x, &barriers)?;
         path.push(rk4_step(&Unicycle, 0.0, &x, DT, |_, _| u));
     }
     Ok(path)
+}
+
+/// The CLF-CBF QP's closed loop for 10 s.
+fn unicycle_past(discs: &[DiscAhead; 3]) -> Result<Vec<Vector3<f64>>> {
+    let bounds = (Vector2::new(-1.0, -3.0), Vector2::new(1.0, 3.0));
+    let mut controller =
+        ClfCbfQp::<f64, 2, 3, 4>::new(Matrix2::new(1.0, 0.0, 0.0, 0.5), 10.0, 1.0, bounds, Vector2::zeros());
+    past(discs, 1000, |x, barriers| {
+        let clf = LieDerivatives::of(&Unicycle, &Squared, x)?.lyapunov();
+        Ok(controller.control(&clf, barriers)?.u)
+    })
+}
+
+/// The polar stabiliser (goal the origin), scaled into `|v| ≤ 1`, `|ω| ≤ 3`, under
+/// the CBF safety filter with cheap turns (`H = diag(1, 0.01)`), for 30 s.
+fn stabilised_past(discs: &[DiscAhead; 3]) -> Result<Vec<Vector3<f64>>> {
+    let limits = Vector2::new(1.0, 3.0);
+    let weight = Matrix2::new(1.0, 0.0, 0.0, 0.01);
+    let mut filter = SafetyFilter::<f64, 2, 3>::new(weight, -limits, limits, Vector2::zeros());
+    let law = Polar::new(Vector3::zeros(), PolarGains::default())?;
+    past(discs, 3000, |x, barriers| Ok(filter.filter(&saturate(&law.twist(0.0, x), &limits), barriers)?.u))
 }
 
 /// Eight single integrators from a circle of radius 1.5 m to the opposite
@@ -121,19 +165,25 @@ fn circle(centre: Vector2<f64>, radius: f64) -> Vec<(f64, f64)> {
         .collect()
 }
 
-fn draw_unicycle(file: &Path, path: &[Vector3<f64>], discs: &[DiscAhead; 3]) -> Result<()> {
+/// The axle's paths, each with its end marked.
+fn draw_unicycle(file: &Path, paths: &[(&str, &Vec<Vector3<f64>>, RGBColor)], discs: &[DiscAhead; 3]) -> Result<()> {
     let root = SVGBackend::new(file, (900, 500)).into_drawing_area();
     root.fill(&WHITE)?;
-    let points = path.iter().map(|x| (x.x, x.y)).chain([(-4.0, 0.8), (0.3, -1.4)]);
+    let points = paths.iter().flat_map(|(_, p, _)| p.iter().map(|x| (x.x, x.y))).chain([(-4.0, 0.8), (0.3, -1.4)]);
     let ranges = plots::equal_axes(points, 860.0 / 420.0);
-    let mut chart = plots::plane_chart(&root, "CLF-CBF QP: unicycle from (−4, 0, 0) past three discs", ranges)?;
+    let caption = "unicycle from (−4, 0, 0) to the origin past three discs";
+    let mut chart = plots::plane_chart(&root, caption, ranges)?;
     for disc in discs {
         chart.draw_series(std::iter::once(Polygon::new(circle(disc.centre, disc.radius), RED.mix(0.3))))?;
     }
-    chart
-        .draw_series(LineSeries::new(path.iter().map(|x| (x.x, x.y)), BLUE.stroke_width(2)))?
-        .label("axle")
-        .legend(plots::legend_line(BLUE));
+    for &(label, path, color) in paths {
+        chart
+            .draw_series(LineSeries::new(path.iter().map(|x| (x.x, x.y)), color.stroke_width(2)))?
+            .label(label)
+            .legend(plots::legend_line(color));
+        let end = path[path.len() - 1];
+        chart.draw_series(std::iter::once(Circle::new((end.x, end.y), 4, color.filled())))?;
+    }
     plots::draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
     root.present()?;
     Ok(())
