@@ -4,7 +4,8 @@
 //! stabilises a pose of these vehicles (see [`crate::mobile`]), so steering
 //! is open-loop: piecewise-constant motion primitives (discontinuous in
 //! time), sinusoids in chained form (smooth and time-varying), and the
-//! parallel park, a sequence of arcs.
+//! parallel park, a sequence of arcs; [`Manoeuvre::lie_bracket`] moves along a
+//! bracket. Closed-loop stabilisation of a pose is in [`super::stabilise`].
 
 use super::{positive, wrap, Bicycle, Error, Unicycle};
 use crate::affine::{rk4_step, ControlAffine};
