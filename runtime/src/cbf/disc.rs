@@ -8,7 +8,8 @@
 //! A barrier on the axle `(x, y)` alone has `L_g h = (·, 0)`: it can brake,
 //! never steer, and the unicycle stops in front of the obstacle. Through `p`
 //! the turn rate enters `L_g hₚ`. `hₚ ≥ 0` implies `‖(x, y) − o‖ ≥ r`, the
-//! axle being `l` behind `p`.
+//! axle being `l` behind `p`. With `l = 0` it is the barrier on the axle
+//! (`runtime/tests/unicycle_clf_cbf.rs` runs both).
 
 use super::StateFunction;
 use nalgebra::{convert, RealField, SVector, Vector2, Vector3};
