@@ -59,7 +59,7 @@ pub trait Stabiliser {
 }
 
 /// The twist scaled by the largest factor in `(0, 1]` that keeps `|v| ≤ limits₀`,
-/// `|ω| ≤ limits₁`: the direction of `(v, ω)` is kept, so for a time-invariant law
+/// `|ω| ≤ limits₁` (both positive): the direction of `(v, ω)` is kept, so for a time-invariant law
 /// the paths are too (only time runs slower) and `V̇` keeps its sign.
 pub fn saturate<T: RealField + Copy>(twist: &Vector2<T>, limits: &Vector2<T>) -> Vector2<T> {
     let excess = (twist[0].abs() / limits[0]).max(twist[1].abs() / limits[1]);
