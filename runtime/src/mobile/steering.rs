@@ -4,9 +4,10 @@
 //! stabilises a pose of these vehicles (see [`crate::mobile`]), so steering
 //! is open-loop: piecewise-constant motion primitives (discontinuous in
 //! time), sinusoids in chained form (smooth and time-varying), and the
-//! parallel park, a sequence of arcs.
+//! parallel park, a sequence of arcs; [`Manoeuvre::lie_bracket`] moves along a
+//! bracket. Closed-loop stabilisation of a pose is in [`super::stabilise`].
 
-use super::{positive, Bicycle, Error, Unicycle};
+use super::{positive, wrap, Bicycle, Error, Unicycle};
 use crate::affine::{rk4_step, ControlAffine};
 use core::f64::consts::PI;
 use nalgebra::{SVector, Vector2, Vector3};
@@ -44,6 +45,26 @@ impl Manoeuvre {
         if duration > 0.0 {
             self.segments.push(Segment { input, duration });
         }
+    }
+
+    /// The Lie bracket as a manoeuvre: the inputs `(1, 0)`, `(0, 1)`, `(−1, 0)`,
+    /// `(0, −1)` for `ε` each, flowing along `g₁, g₂, −g₁, −g₂`. The net motion is
+    /// `ε² [g₁, g₂](x₀) + O(ε³)`, the bracket with [`crate::affine::lie`]'s sign
+    /// (for the unicycle, `(sin θ, −cos θ, 0)`: sideways to the right). `Err`
+    /// unless `ε` is finite and positive.
+    ///
+    /// ```
+    /// use articulate_runtime::mobile::{steering::Manoeuvre, Unicycle};
+    /// use nalgebra::Vector3;
+    /// let end = *Manoeuvre::lie_bracket(0.01)?.simulate(&Unicycle, &Vector3::zeros(), 1e-3)?.last().unwrap();
+    /// assert!((end / 1e-4 - Vector3::new(0.0, -1.0, 0.0)).norm() < 0.01); // ε² [g₁, g₂] = ε² (0, −1, 0)
+    /// # Ok::<(), articulate_runtime::mobile::Error>(())
+    /// ```
+    pub fn lie_bracket(epsilon: f64) -> Result<Self, Error> {
+        positive("epsilon", epsilon)?;
+        let inputs = [(1.0, 0.0), (0.0, 1.0), (-1.0, 0.0), (0.0, -1.0)];
+        let segments = inputs.map(|(a, b)| Segment { input: Vector2::new(a, b), duration: epsilon });
+        Ok(Manoeuvre { segments: segments.to_vec() })
     }
 
     /// The total duration.
@@ -84,16 +105,6 @@ impl Manoeuvre {
             }
         }
         Ok(states)
-    }
-}
-
-/// The angle `a` wrapped to `(−π, π]`.
-fn wrap(a: f64) -> f64 {
-    let w = (a + PI).rem_euclid(2.0 * PI) - PI;
-    if w == -PI {
-        PI
-    } else {
-        w
     }
 }
 
@@ -139,8 +150,7 @@ pub fn rotate_drive_rotate(
 /// Chained-form coordinates of a unicycle pose: `z = (θ, x cos θ + y sin θ, x sin θ − y cos θ)`,
 /// in which `ż₁ = w₁`, `ż₂ = w₂`, `ż₃ = z₂ w₁` with `ω = w₁`, `v = w₂ + z₃ w₁`.
 pub fn to_chained(pose: &Vector3<f64>) -> Vector3<f64> {
-    let (s, c) = pose[2].sin_cos();
-    Vector3::new(pose[2], pose[0] * c + pose[1] * s, pose[0] * s - pose[1] * c)
+    super::chained(pose)
 }
 
 /// The pose of chained coordinates `z` (inverse of [`to_chained`]).
