@@ -4,7 +4,8 @@
 //! state with the generic engine, and times each algorithm (fastest of 20 batch means;
 //! for real measurements run `cargo bench`); then the same robots compiled by
 //! `robot!`, checked against the engine and timed beside it; then what the
-//! runtime does with them: inverse kinematics, control, mobile robots, CLF/CBF safe control, with the
+//! runtime does with them: inverse kinematics, control, mobile robots (steering and
+//! closed-loop pose stabilisation), CLF/CBF safe control, with the
 //! pictures of the examples it runs (into `target/plots/`).
 
 // The examples that draw, run from here too (each brings its own copy of
@@ -18,6 +19,8 @@ mod flatness;
 mod ik_convergence;
 #[path = "manipulability_ellipses.rs"]
 mod manipulability_ellipses;
+#[path = "stabilise.rs"]
+mod stabilise;
 #[path = "steering.rs"]
 mod steering;
 #[path = "tracking.rs"]
@@ -316,6 +319,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     controllability()?;
     println!("── steering a unicycle and parking a car:");
     steering::main()?;
+    println!("── closed-loop pose stabilisation past Brockett (polar and time-varying feedback):");
+    stabilise::main()?;
     println!("── flatness-based tracking of a unicycle:");
     flatness::main()?;
     println!(
