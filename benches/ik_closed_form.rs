@@ -1,11 +1,12 @@
-//! Closed-form IK of the PUMA 560, all eight solutions per call, and its
-//! manipulability: `cargo bench --bench ik_closed_form`.
+//! Closed-form IK of the PUMA 560 and of the UR5, all solutions per call (8 for
+//! the PUMA, up to 8 for the UR5), and the PUMA's manipulability:
+//! `cargo bench --bench ik_closed_form`.
 //!
 //! Each call takes the next of 512 targets: the tip poses of random joint
 //! positions within the limits.
 
-use articulate::robots::{descriptions, Puma560};
-use articulate::runtime::ik::closed_form::SphericalWristIk;
+use articulate::robots::{descriptions, models, Puma560, Ur5};
+use articulate::runtime::ik::closed_form::{SphericalWristIk, UrIk};
 use articulate::runtime::manipulability::{smallest_singular_value, Block};
 use articulate::runtime::model::dh::parse_toml;
 use articulate::runtime::Robot;
@@ -41,6 +42,18 @@ fn closed_form_ik(c: &mut Criterion) {
         b.iter(|| {
             k = (k + 1) % TARGETS;
             black_box(smallest_singular_value(&Puma560, black_box(&qs[k]), Block::Full))
+        })
+    });
+    g.finish();
+
+    let ik = UrIk::from_model(&models::compiled::ur5()).unwrap();
+    let targets: Vec<_> =
+        (0..TARGETS).map(|_| Ur5.fk(&Ur5::JOINT_LIMITS.map(|[l, u]| rng.random_range(l..u))).to_isometry()).collect();
+    let mut g = c.benchmark_group("ur5");
+    g.bench_function("closed_form_ik_all_solutions", |b| {
+        b.iter(|| {
+            k = (k + 1) % TARGETS;
+            black_box(ik.solve(black_box(&targets[k])).unwrap().len())
         })
     });
     g.finish();

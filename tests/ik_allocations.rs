@@ -59,4 +59,10 @@ fn closed_form_ik_does_not_allocate() {
     let mut found = 0;
     assert_eq!(allocations(|| found = ik.solve(&target).unwrap().len()), 0, "closed-form IK allocated");
     assert_eq!(found, 8);
+    let q = [0.3, -1.2, 1.3, -1.8, -1.2, 0.4];
+    let ur = articulate::runtime::ik::closed_form::UrIk::from_model(&articulate::robots::models::ur5()).unwrap();
+    let target = Ur5::fk(&q).to_isometry();
+    let mut closest = None;
+    assert_eq!(allocations(|| closest = ur.solve(&target).unwrap().closest_to(&q).copied()), 0, "UR IK allocated");
+    assert!(closest.is_some_and(|s| s.q.iter().zip(&q).all(|(a, b)| (a - b).abs() < 1e-9)), "{closest:?}");
 }

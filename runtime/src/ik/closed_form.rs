@@ -1,12 +1,14 @@
 //! Closed-form inverse kinematics from a standard DH table
 //! (`A_i = Rz(q_i + θ_offset,i) Tz(d_i) Tx(a_i) Rx(α_i)`): the planar 2R (both
-//! elbows), the planar 3R with the tip's orientation, and the 6R arm with a
-//! spherical wrist (PUMA type), every solution.
+//! elbows), the planar 3R with the tip's orientation, the 6R arm with a
+//! spherical wrist (PUMA type), and the 6R arm with three parallel axes and an
+//! offset wrist (UR type, read from any [`Model`](crate::Model)), every solution.
 //!
-//! Each solver is built from the DH parameters ([`DhRow`]s, or a
+//! Each DH solver is built from the DH parameters ([`DhRow`]s, or a
 //! [`DhTable`](crate::model::dh::DhTable) through `from_dh`), which are checked
 //! for the structure it needs: an `Err` names the row and the parameter that does
-//! not fit (a NaN or an infinity fits nothing). A target out of reach is an `Err`
+//! not fit (a NaN or an infinity fits nothing); [`UrIk`] reads the joint axes of a
+//! model and names the axes that do not fit. A target out of reach is an `Err`
 //! naming the distance that fails, a non-finite target an `Err` too: never a NaN.
 //!
 //! Joint angles are wrapped into `(−π, π]`; when that value lies outside the
@@ -15,6 +17,10 @@
 //! joints are inside their limits (filter on it to keep the feasible ones), and
 //! [`Solution::singular`] whether it lies on a singularity (within
 //! [`SINGULARITY_TOLERANCE`]), where branches coincide or a joint is free.
+
+mod ur;
+
+pub use ur::{UrGeometry, UrIk, UrJoint};
 
 use crate::rotation::{wrap_angle, EulerSequence};
 use core::f64::consts::PI;
@@ -29,7 +35,8 @@ use nalgebra::{ComplexField, RealField};
 pub const REACH_TOLERANCE: f64 = 1e-12;
 
 /// A solution is flagged [`Solution::singular`] when the sine of the elbow angle, the
-/// wrist's `sin θ5`, or the shoulder's discriminant `√(r² − (d2 + d3)²)` (m) is below this.
+/// wrist's `sin θ5`, or the shoulder's discriminant (m: `√(r² − (d2 + d3)²)` of the PUMA
+/// type, `√(r² − d4²)` of the UR type) is below this.
 /// (At an exact singularity, rounding leaves the square roots `√(1 − c²)` at about 2e-8.)
 pub const SINGULARITY_TOLERANCE: f64 = 1e-7;
 
@@ -61,15 +68,24 @@ impl DhRow {
     pub fn new(a: f64, alpha: f64, d: f64) -> Self {
         DhRow { a, alpha, d, theta_offset: 0.0, limits: None }
     }
+}
 
+/// `q` (in `(−π, π]`), or `q ± 2π` if that lies within `limits` and `q` does not; and whether the
+/// value returned is within them.
+fn fit_limits(q: f64, limits: Option<[f64; 2]>) -> (f64, bool) {
+    let Some([lower, upper]) = limits else { return (q, true) };
+    [q, q - 2.0 * PI, q + 2.0 * PI].into_iter().find(|q| (lower..=upper).contains(q)).map_or((q, false), |q| (q, true))
+}
+
+/// A joint's map from the solver's angle `θ` to its position `q` within its limits.
+trait FitAngle {
     /// `q` in `(−π, π]`, or shifted by `±2π` into the limits if that fits; and whether it is within them.
+    fn fit(&self, theta: f64) -> (f64, bool);
+}
+
+impl FitAngle for DhRow {
     fn fit(&self, theta: f64) -> (f64, bool) {
-        let q = wrap_angle(theta - self.theta_offset);
-        let Some([lower, upper]) = self.limits else { return (q, true) };
-        [q, q - 2.0 * PI, q + 2.0 * PI]
-            .into_iter()
-            .find(|q| (lower..=upper).contains(q))
-            .map_or((q, false), |q| (q, true))
+        fit_limits(wrap_angle(theta - self.theta_offset), self.limits)
     }
 }
 
@@ -105,6 +121,14 @@ pub enum IkError {
         /// The table's number of joints.
         joints: usize,
     },
+    /// A model's kinematic structure does not fit the solver.
+    Structure {
+        /// What does not match, in words ending with what `found` is (e.g. "joints 2, 3 and
+        /// 4 are not parallel: the sine of their largest angle is").
+        problem: &'static str,
+        /// The value: an angle's sine or cosine, a distance (m), a count, a joint's number.
+        found: f64,
+    },
 }
 
 impl core::fmt::Display for IkError {
@@ -117,6 +141,12 @@ impl core::fmt::Display for IkError {
             }
             IkError::Shape { required, joints } => {
                 write!(f, "DH table with {joints} joints does not fit the solver: {required}")
+            }
+            IkError::Structure { problem, found } if found.fract() == 0.0 => {
+                write!(f, "the model does not fit the solver: {problem} {found}")
+            }
+            IkError::Structure { problem, found } => {
+                write!(f, "the model does not fit the solver: {problem} {found:.3e}")
             }
         }
     }
@@ -149,16 +179,35 @@ impl<const N: usize> Solutions<N> {
         Solutions { items: [Solution { q: [0.0; N], within_limits: false, singular: false }; 8], len: 0 }
     }
 
-    /// Adds the solution of the DH angles `theta`.
-    fn push(&mut self, rows: &[DhRow; N], theta: [f64; N], singular: bool) {
+    /// Adds the solution of the solver's angles `theta`, mapped by `joints`.
+    fn push(&mut self, joints: &[impl FitAngle; N], theta: [f64; N], singular: bool) {
         let mut within_limits = true;
         let q = core::array::from_fn(|i| {
-            let (q, fits) = rows[i].fit(theta[i]);
+            let (q, fits) = joints[i].fit(theta[i]);
             within_limits &= fits;
             q
         });
         self.items[self.len] = Solution { q, within_limits, singular };
         self.len += 1;
+    }
+
+    /// The solution within the limits nearest `q` modulo whole turns: least
+    /// `Σ wrap(sᵢ − qᵢ)²`, `wrap` into `(−π, π]` (so `q` may be any representative of
+    /// the joint angles, `q + wrap(s − q)` is the solution's nearest one); `None` if
+    /// no solution is within the limits.
+    ///
+    /// ```
+    /// use articulate_runtime::ik::closed_form::{DhRow, Planar2RIk};
+    /// use nalgebra::Vector2;
+    /// let ik = Planar2RIk::new([DhRow::new(1.0, 0.0, 0.0), DhRow::new(0.8, 0.0, 0.0)])?;
+    /// let solutions = ik.solve(&Vector2::new(1.2, 0.6))?;
+    /// let elbow_down = solutions.closest_to(&[0.9, -1.0]).unwrap();
+    /// assert!(elbow_down.q[1] < 0.0);
+    /// # Ok::<(), articulate_runtime::ik::closed_form::IkError>(())
+    /// ```
+    pub fn closest_to(&self, q: &[f64; N]) -> Option<&Solution<N>> {
+        let distance = |s: &Solution<N>| s.q.iter().zip(q).map(|(s, q)| wrap_angle(s - q).powi(2)).sum::<f64>();
+        self.iter().filter(|s| s.within_limits).min_by(|a, b| distance(a).total_cmp(&distance(b)))
     }
 }
 
@@ -174,22 +223,21 @@ fn angle_between(a: [f64; 2], b: [f64; 2]) -> f64 {
     (b[0] * a[1] - b[1] * a[0]).atan2(b[0] * a[0] + b[1] * a[1])
 }
 
-/// The two elbows of a planar two-link chain reaching `(x, y)`:
+/// The two elbows of a planar two-link chain of signed lengths (DH `a`) reaching `(x, y)`:
 /// `c₂ = (x² + y² − l₁² − l₂²) / 2 l₁ l₂`, `θ₂ = ±atan2(√(1 − c₂²), c₂)`,
 /// `θ₁ = atan2(y, x) − atan2(l₂ sin θ₂, l₁ + l₂ cos θ₂)`; positive elbow first.
 /// The returned flag: the elbows coincide (`|sin θ₂|` below [`SINGULARITY_TOLERANCE`]).
-/// At `(x, y) = 0` with `l₁ = l₂`, `θ₁` is free and set to 0.
+/// At `(x, y) = 0` with `|l₁| = |l₂|`, `θ₁` is free and set to 0.
 fn two_link(l1: f64, l2: f64, x: f64, y: f64) -> Result<([[f64; 2]; 2], bool), IkError> {
     let r2 = x * x + y * y;
     let c2 = (r2 - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
     if c2 > 1.0 + REACH_TOLERANCE {
-        return Err(IkError::Unreachable { reason: "farther than the two links stretched", by: r2.sqrt() - (l1 + l2) });
+        let by = r2.sqrt() - (l1.abs() + l2.abs());
+        return Err(IkError::Unreachable { reason: "farther than the two links stretched", by });
     }
     if c2 < -1.0 - REACH_TOLERANCE {
-        return Err(IkError::Unreachable {
-            reason: "nearer than the two links folded",
-            by: (l1 - l2).abs() - r2.sqrt(),
-        });
+        let by = (l1.abs() - l2.abs()).abs() - r2.sqrt();
+        return Err(IkError::Unreachable { reason: "nearer than the two links folded", by });
     }
     let c2 = c2.clamp(-1.0, 1.0);
     let s2 = (1.0 - c2 * c2).sqrt();
