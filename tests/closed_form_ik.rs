@@ -2,7 +2,7 @@
 //! returns the original joints among its solutions, and every solution
 //! reproduces the target pose.
 
-use articulate::robots::{descriptions, models, Planar2R, Planar3R, Puma560, Ur5};
+use articulate::robots::{descriptions, models, Planar2R, Planar3R, Puma560, Puma560Notes, Ur5};
 use articulate::runtime::ik::closed_form::{
     IkError, Planar2RIk, Planar3RIk, Solution, Solutions, SphericalWristIk, UrIk,
 };
@@ -115,6 +115,16 @@ fn puma_fk_then_ik_returns_the_original_joints_and_only_exact_solutions() {
     let table = table(descriptions::PUMA560_TOML);
     let ik = SphericalWristIk::from_dh(&table).unwrap();
     let seen = round_trip(&qlim(&table), 500, puma_pose, |target| ik.solve(target));
+    assert_eq!(seen.all_eight, 500);
+}
+
+#[test]
+fn puma_of_the_notes_solves_all_eight_too() {
+    // a3 < 0, α3 = +π/2, α4 = −π/2, α5 = +π/2: the mirrored elbow and wrist frames
+    let table = table(descriptions::PUMA560_NOTES_TOML);
+    let ik = SphericalWristIk::from_dh(&table).unwrap();
+    let fk = |q: &[f64; 6]| Puma560Notes.fk(q).to_isometry();
+    let seen = round_trip(&qlim(&table), 500, fk, |target| ik.solve(target));
     assert_eq!(seen.all_eight, 500);
 }
 

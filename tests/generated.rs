@@ -84,6 +84,7 @@ fn generated_equals_engine() {
     same_as_engine("planar2r", &robots::Planar2R, models::planar2r(), compiled::planar2r());
     same_as_engine("planar3r", &robots::Planar3R, models::planar3r(), compiled::planar3r());
     same_as_engine("puma560", &robots::Puma560, models::puma560(), compiled::puma560());
+    same_as_engine("puma560_notes", &robots::Puma560Notes, models::puma560_notes(), compiled::puma560_notes());
     same_as_engine("panda_mdh", &robots::PandaMdh, models::panda_mdh(), compiled::panda_mdh());
     same_as_engine("ur5", &robots::Ur5, models::ur5(), compiled::ur5());
     same_as_engine("iiwa", &robots::Iiwa, models::iiwa(), compiled::iiwa());

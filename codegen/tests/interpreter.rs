@@ -43,6 +43,7 @@ fn bundled(snap: f64) -> Vec<(&'static str, Model)> {
         ("ur5", urdf("ur5.urdf", UrdfOptions::tip("tool0"))),
         ("iiwa", urdf("iiwa.urdf", UrdfOptions::tip("lbr_iiwa_link_7"))),
         ("puma560", dh("puma560.toml")),
+        ("puma560_notes", dh("puma560_notes.toml")),
         ("planar2r", dh("planar2r.toml")),
         ("planar3r", dh("planar3r.toml")),
         ("panda_mdh", dh("panda_mdh.toml")),
@@ -161,7 +162,7 @@ fn bundled_robots_equal_the_engine_as_compiled_and_as_written() {
 /// sin/cos of each function in `Kind::ALL` order. Losing a simplification
 /// fails here; a change that saves operations updates it (and the README).
 #[rustfmt::skip]
-const COUNTS: [(&str, [[usize; 5]; 11]); 7] = [
+const COUNTS: [(&str, [[usize; 5]; 11]); 8] = [
     ("panda", [
         [92, 50, 2, 0, 7], [98, 64, 16, 0, 7], [102, 69, 12, 0, 6], [236, 139, 3, 0, 7],
         [196, 220, 6, 0, 6], [529, 430, 1, 0, 6], [120, 82, 1, 0, 6], [1907, 1823, 11, 0, 7],
@@ -180,6 +181,11 @@ const COUNTS: [(&str, [[usize; 5]; 11]); 7] = [
     ("puma560", [
         [61, 30, 6, 0, 6], [61, 32, 14, 0, 6], [57, 34, 9, 0, 5], [164, 95, 0, 0, 6],
         [85, 97, 6, 0, 4], [327, 245, 0, 0, 5], [76, 45, 2, 0, 5], [1271, 1195, 8, 0, 6],
+        [520, 394, 0, 6, 5], [121, 75, 0, 0, 5], [23, 13, 0, 0, 4],
+    ]),
+    ("puma560_notes", [
+        [61, 30, 3, 0, 6], [61, 32, 10, 0, 6], [57, 32, 7, 0, 5], [164, 95, 0, 0, 6],
+        [85, 97, 4, 0, 4], [327, 246, 1, 0, 5], [76, 45, 1, 0, 5], [1271, 1194, 5, 0, 6],
         [520, 394, 0, 6, 5], [121, 75, 0, 0, 5], [23, 13, 0, 0, 4],
     ]),
     ("planar2r", [

@@ -20,6 +20,7 @@ pub mod generated {
     robot!(Planar2R, dh = "descriptions/planar2r.toml", runtime = ::articulate_runtime);
     robot!(Planar3R, dh = "descriptions/planar3r.toml", runtime = ::articulate_runtime);
     robot!(Puma560, dh = "descriptions/puma560.toml", runtime = ::articulate_runtime);
+    robot!(Puma560Notes, dh = "descriptions/puma560_notes.toml", runtime = ::articulate_runtime);
     robot!(PandaMdh, dh = "descriptions/panda_mdh.toml", runtime = ::articulate_runtime);
     robot!(Ur5, urdf = "descriptions/ur5.urdf", tip = "tool0", runtime = ::articulate_runtime);
     robot!(Iiwa, urdf = "descriptions/iiwa.urdf", tip = "lbr_iiwa_link_7", runtime = ::articulate_runtime);
@@ -46,6 +47,8 @@ pub mod descriptions {
     pub const IIWA_URDF: &str = include_str!("../descriptions/iiwa.urdf");
     /// `puma560.toml`: PUMA 560, standard DH table.
     pub const PUMA560_TOML: &str = include_str!("../descriptions/puma560.toml");
+    /// `puma560_notes.toml`: PUMA 560, the course notes' standard DH table.
+    pub const PUMA560_NOTES_TOML: &str = include_str!("../descriptions/puma560_notes.toml");
     /// `planar2r.toml`: planar 2R arm, standard DH table.
     pub const PLANAR2R_TOML: &str = include_str!("../descriptions/planar2r.toml");
     /// `planar3r.toml`: planar 3R arm, standard DH table.
@@ -119,6 +122,9 @@ pub mod models {
         iiwa(snap) => urdf(IIWA_URDF, UrdfOptions::tip("lbr_iiwa_link_7"), snap);
         /// PUMA 560 in standard DH (Corke's parameters), 6 DoF, tip `link6`.
         puma560(snap) => dh(PUMA560_TOML, snap);
+        /// PUMA 560 in the course notes' standard DH table (Corke's arm, other joint
+        /// conventions for joints 3–5, d3 = 0.1502), 6 DoF, tip `link6`.
+        puma560_notes(snap) => dh(PUMA560_NOTES_TOML, snap);
         /// Planar 2R arm (standard DH), gravity along −y.
         planar2r(snap) => dh(PLANAR2R_TOML, snap);
         /// Planar 3R arm (standard DH), gravity along −y.
@@ -134,6 +140,7 @@ pub mod models {
             ("ur5", ur5()),
             ("iiwa", iiwa()),
             ("puma560", puma560()),
+            ("puma560_notes", puma560_notes()),
             ("planar2r", planar2r()),
             ("planar3r", planar3r()),
             ("panda_mdh", panda_mdh()),
