@@ -287,7 +287,9 @@ fn ur5_fk_then_ik_returns_the_original_joints_and_only_exact_solutions() {
         round_trip(&Ur5::JOINT_LIMITS, 1000, ur5_pose, |target| ik.solve(target));
     // the flipped wrist moves joint 4's point by 2 d5 and the other shoulder moves it too: near a
     // stretched or folded elbow some branches are out of reach (see the next test)
-    assert!(all_eight > 700, "{all_eight} of 1000 poses with 8 solutions");
+    assert!((740..=800).contains(&all_eight), "{all_eight} of 1000 poses with 8 solutions");
+    // the guide's figures (9.0e-16 m, 2.4e-15 rad), within a small factor
+    assert!(position < 1e-14 && orientation < 1e-14, "{position:e} m, {orientation:e} rad");
     eprintln!(
         "UR5, 1000 poses ({all_eight} with 8 solutions): largest FK error {position:.1e} m, {orientation:.1e} rad"
     );
@@ -445,7 +447,8 @@ fn ur_solver_construction_names_what_does_not_fit() {
     ur5.joints[3].parent = Some(1);
     assert!(message(&ur5).ends_with("a joint is not moved by the one before it: joint 4"));
     // the UR10 with one DH row changed
-    let cases: [(usize, &dyn Fn(&mut DhJoint), &str); 8] = [
+    type Edit = dyn Fn(&mut DhJoint);
+    let cases: [(usize, &Edit, &str); 8] = [
         (0, &|j| j.alpha = 1.2, "joints 1 and 2 are not perpendicular: the cosine of their angle is 3.624e-1"),
         (2, &|j| j.alpha = 0.1, "joints 2, 3 and 4 are not parallel: the sine of their largest angle is 9.983e-2"),
         (3, &|j| j.alpha = 1.0, "joints 4 and 5 are not perpendicular"),

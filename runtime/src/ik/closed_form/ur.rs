@@ -7,7 +7,7 @@ use crate::rotation::wrap_angle;
 use core::f64::consts::PI;
 use nalgebra::Isometry3;
 
-// f64's sqrt, hypot and atan2 without std (libm)
+// f64's sqrt and atan2 without std (libm)
 #[cfg(not(feature = "std"))]
 use nalgebra::{ComplexField, RealField};
 
@@ -171,7 +171,7 @@ impl UrIk {
             let along_z1 = |v: &nalgebra::Vector3<f64>| v.x * s1 - v.y * c1;
             // cos θ₅ and sin θ₅ (cos θ₆, sin θ₆) for θ₅ ≥ 0
             let (c5, a, b) = (along_z1(&z6), along_z1(&x6), -along_z1(&y6));
-            let s5 = a.hypot(b);
+            let s5 = (a * a + b * b).sqrt();
             let (c6, s6) = match s5 > 0.0 {
                 true => (a / s5, b / s5),
                 false => (1.0, 0.0),
