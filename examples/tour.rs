@@ -25,6 +25,8 @@ mod stabilise;
 mod steering;
 #[path = "tracking.rs"]
 mod tracking;
+#[path = "ur_ik.rs"]
+mod ur_ik;
 
 use articulate::robots::{self, models};
 use articulate::runtime::affine::lie::{lie_algebra_rank, Generators};
@@ -314,6 +316,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     manipulability_ellipses::main()?;
     println!("── IK convergence:");
     ik_convergence::main()?;
+    println!("── closed-form IK of the UR5 (every solution, its FK error, time per solve):");
+    ur_ik::run()?;
     println!("── PD + gravity against computed torque on the PUMA 560:");
     tracking::main()?;
     controllability()?;
