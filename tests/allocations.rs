@@ -60,6 +60,11 @@ fn the_engine_does_not_allocate() {
     for (name, call) in calls {
         assert_eq!(allocations(|| call(&mut data)), 0, "{name} allocated");
     }
+    let mut data = articulate::runtime::Data::with_christoffel(&model);
+    let symbols = || {
+        let _ = christoffel(&model, &mut data, &q).unwrap();
+    };
+    assert_eq!(allocations(symbols), 0, "christoffel allocated");
     // the counter does count: making a new Data allocates
     assert!(allocations(|| drop(model.data())) > 0);
 }

@@ -4,7 +4,7 @@
 use articulate::runtime::algorithms::*;
 use articulate::runtime::model::{JointKind, Limits, ModelBuilder};
 use articulate::runtime::spatial::Transform;
-use articulate::runtime::Model;
+use articulate::runtime::{Data, Model};
 use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, Vector3};
 use proptest::prelude::*;
 
@@ -170,6 +170,30 @@ proptest! {
         let m_dot = (mp - mm) / (2.0 * h);
         let c = coriolis_matrix(&model, &mut data, &q, &qd).unwrap().clone();
         prop_assert!(rel_err(&(&c + c.transpose()), &m_dot) < 1e-6, "Ṁ {m_dot} C + Cᵀ {}", &c + c.transpose());
+    }
+
+    #[test]
+    fn christoffel_symbols_are_the_coriolis_matrix_and_the_mass_matrix_derivative((model, q, qd, _qdd) in model_and_state()) {
+        let n = model.dof();
+        let mut data = Data::with_christoffel(&model);
+        let gamma = christoffel(&model, &mut data, &q).unwrap().to_vec();
+        let c = coriolis_matrix(&model, &mut data, &q, &qd).unwrap().clone();
+        let from_symbols = gamma.iter().zip(&qd).fold(DMatrix::zeros(n, n), |s, (g, v)| s + g * *v);
+        prop_assert!(rel_err(&from_symbols, &c) < 1e-13, "Σ q̇_k Γ_k {from_symbols} C {c}");
+        // c_ijk = ½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i), the derivatives by central
+        // differences, whose rounding error is ~ε |M| / h: measured against |M| too
+        let h = 1e-6;
+        let scale = crba(&model, &mut data, &q).unwrap().amax().max(1.0);
+        let dm: Vec<DMatrix<f64>> = (0..n).map(|k| {
+            let e: Vec<f64> = (0..n).map(|i| if i == k { 1.0 } else { 0.0 }).collect();
+            (crba(&model, &mut data, &shifted(&q, &e, h)).unwrap().clone()
+                - crba(&model, &mut data, &shifted(&q, &e, -h)).unwrap()) / (2.0 * h)
+        }).collect();
+        for k in 0..n {
+            let expected = DMatrix::from_fn(n, n, |i, j| 0.5 * (dm[k][(i, j)] + dm[j][(i, k)] - dm[i][(j, k)]));
+            let error = (&gamma[k] - &expected).amax() / scale.max(expected.amax());
+            prop_assert!(error < 5e-9, "Γ_{k} {} vs {expected}: {error:e} of |M| = {scale}", gamma[k]);
+        }
     }
 
     #[test]

@@ -114,9 +114,10 @@ pub struct ExpandArgs {
     /// The scalar of the generated code
     #[arg(long, value_name = "f32|f64", value_parser = scalar, default_value = "f64")]
     pub scalar: Scalar,
-    /// The functions to generate (default: all): fk, frame_poses,
-    /// jacobian, jacobian_dot_times_qd, mass_matrix, rnea, gravity,
-    /// coriolis, forward_dynamics, kinetic_energy, potential_energy
+    /// The functions to generate (default: all but christoffel): fk,
+    /// frame_poses, jacobian, jacobian_dot_times_qd, mass_matrix, rnea,
+    /// gravity, coriolis, forward_dynamics, kinetic_energy, potential_energy,
+    /// christoffel
     #[arg(long, value_name = "F1,F2,...", value_parser = function, value_delimiter = ',', verbatim_doc_comment)]
     pub functions: Option<Vec<Kind>>,
     /// The angle-snapping tolerance: angles within TOL rad of a multiple of π/2

@@ -197,6 +197,12 @@ impl Target {
             Shape::Scalar => outs[0].clone(),
             Shape::Vector(n) => quote!(#krate::nalgebra::SVector::<#t, #n>::from_column_slice(&[#(#outs),*])),
             Shape::Matrix(r, c) => quote!(#krate::nalgebra::SMatrix::<#t, #r, #c>::from_column_slice(&[#(#outs),*])),
+            Shape::Matrices(_, r, c) => {
+                let matrices = outs
+                    .chunks(r * c)
+                    .map(|m| quote!(#krate::nalgebra::SMatrix::<#t, #r, #c>::from_column_slice(&[#(#m),*])));
+                quote!([#(#matrices),*])
+            }
             Shape::Pose | Shape::Poses(_) => {
                 let poses: Vec<TokenStream> = outs
                     .chunks(12)
@@ -227,6 +233,7 @@ impl Target {
             Shape::Scalar => t,
             Shape::Vector(n) => quote!(#krate::nalgebra::SVector<#t, #n>),
             Shape::Matrix(r, c) => quote!(#krate::nalgebra::SMatrix<#t, #r, #c>),
+            Shape::Matrices(k, r, c) => quote!([#krate::nalgebra::SMatrix<#t, #r, #c>; #k]),
             Shape::Pose => quote!(#krate::spatial::Transform<#t>),
             Shape::Poses(_) => quote!(()),
         }

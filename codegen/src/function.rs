@@ -33,11 +33,14 @@ pub enum Kind {
     KineticEnergy,
     /// `potential_energy` (gravity's), J.
     PotentialEnergy,
+    /// `christoffel`: the Christoffel symbols `Γ_k = [c_ijk]_ij`, `n³` outputs
+    /// (not in the default set).
+    Christoffel,
 }
 
 impl Kind {
-    /// Every kind (the default: all functions generated).
-    pub const ALL: [Kind; 11] = [
+    /// What `robot!` generates by default, and what the `Robot` trait needs.
+    pub const DEFAULT: [Kind; 11] = [
         Kind::Fk,
         Kind::FramePoses,
         Kind::Jacobian,
@@ -50,6 +53,17 @@ impl Kind {
         Kind::KineticEnergy,
         Kind::PotentialEnergy,
     ];
+
+    /// Every kind: the default ones, then those generated only when asked for.
+    pub const ALL: [Kind; 12] = {
+        let mut all = [Kind::Christoffel; 12];
+        let mut i = 0;
+        while i < Kind::DEFAULT.len() {
+            all[i] = Kind::DEFAULT[i];
+            i += 1;
+        }
+        all
+    };
 
     /// The generated function's name (and the `functions = [...]` option's).
     pub fn name(self) -> &'static str {
@@ -65,6 +79,7 @@ impl Kind {
             Kind::ForwardDynamics => "forward_dynamics",
             Kind::KineticEnergy => "kinetic_energy",
             Kind::PotentialEnergy => "potential_energy",
+            Kind::Christoffel => "christoffel",
         }
     }
 
@@ -76,9 +91,13 @@ impl Kind {
     /// The joint-space arguments, in order.
     pub fn args(self) -> &'static [&'static str] {
         match self {
-            Kind::Fk | Kind::FramePoses | Kind::Jacobian | Kind::MassMatrix | Kind::Gravity | Kind::PotentialEnergy => {
-                &["q"]
-            }
+            Kind::Fk
+            | Kind::FramePoses
+            | Kind::Jacobian
+            | Kind::MassMatrix
+            | Kind::Gravity
+            | Kind::PotentialEnergy
+            | Kind::Christoffel => &["q"],
             Kind::JacobianDotTimesQd | Kind::Coriolis | Kind::KineticEnergy => &["q", "qd"],
             Kind::Rnea => &["q", "qd", "qdd"],
             Kind::ForwardDynamics => &["q", "qd", "tau"],
@@ -103,6 +122,9 @@ impl Kind {
             }
             Kind::KineticEnergy => "Kinetic energy `½ q̇ᵀ M(q) q̇`.",
             Kind::PotentialEnergy => "Potential energy `−Σᵢ mᵢ gᵀ cᵢ(q)`.",
+            Kind::Christoffel => {
+                "Christoffel symbols of the first kind, `Γ_k = [c_ijk]_ij` with `c_ijk = ½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i)` and `C(q, q̇) = Σ_k q̇_k Γ_k`."
+            }
         }
     }
 }
@@ -120,6 +142,8 @@ pub enum Shape {
     Pose,
     /// Poses, each laid out as [`Shape::Pose`].
     Poses(usize),
+    /// `k` matrices of `r × c`, one after the other, each column-major: `(k, r, c)`.
+    Matrices(usize, usize, usize),
 }
 
 /// One algorithm on one model, as an expression graph.
@@ -153,7 +177,7 @@ pub fn trace(model: &Model, kind: Kind) -> Result<Function, Error> {
     let (graph, result) = record(|| {
         let args: Vec<Vec<Expr>> =
             (0..kind.args().len()).map(|a| (0..n).map(|i| Expr::input(a, i)).collect()).collect();
-        let mut data = Data::<Expr>::new(model);
+        let mut data = if kind == Kind::Christoffel { Data::with_christoffel(model) } else { Data::new(model) };
         evaluate(model, kind, &mut data, &args)
     });
     let (outputs, shape) = result?;
@@ -214,6 +238,10 @@ fn evaluate(model: &Model, kind: Kind, data: &mut Data<Expr>, args: &[Vec<Expr>]
         Kind::PotentialEnergy => {
             out.push(alg::potential_energy(model, data, &args[0])?);
             Shape::Scalar
+        }
+        Kind::Christoffel => {
+            alg::christoffel(model, data, &args[0])?.iter().for_each(|g| out.extend(g.iter().copied()));
+            Shape::Matrices(n, n, n)
         }
     };
     Ok((out, shape))

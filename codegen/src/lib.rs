@@ -35,8 +35,8 @@ pub struct Spec {
     pub name: String,
     /// The scalar the generated code computes in (`f64` by default).
     pub scalar: Scalar,
-    /// The functions to emit (all by default); the `Robot` trait is
-    /// implemented when all are.
+    /// The functions to emit ([`Kind::DEFAULT`] by default); the `Robot` trait
+    /// is implemented when the default ones are all among them.
     pub functions: Vec<Kind>,
     /// The path of the runtime crate in the generated code.
     pub krate: TokenStream,
@@ -45,12 +45,12 @@ pub struct Spec {
 }
 
 impl Spec {
-    /// The type `name`: every function, in `f64`, for `::articulate::runtime`.
+    /// The type `name`: the default functions, in `f64`, for `::articulate::runtime`.
     pub fn new(name: &str) -> Self {
         Spec {
             name: name.into(),
             scalar: Scalar::F64,
-            functions: Kind::ALL.to_vec(),
+            functions: Kind::DEFAULT.to_vec(),
             krate: quote!(::articulate::runtime),
             tracked: vec![],
         }
@@ -142,7 +142,7 @@ pub fn expand_functions(model: &Model, spec: &Spec, functions: &[Function]) -> T
             const _: &[u8] = include_bytes!(#p);
         )
     });
-    let all = Kind::ALL.iter().all(|k| spec.functions.contains(k));
+    let all = Kind::DEFAULT.iter().all(|k| spec.functions.contains(k));
     let robot_impl = all.then(|| robot_impl(&name, n, model.frames.len(), &t, krate));
     let doc = format!(
         " The robot `{}` ({} DoF, tip frame `{}`), compiled by `robot!`: every function is straight-line code for this model alone.",

@@ -18,6 +18,7 @@ use articulate_model::algorithms as alg;
 use articulate_model::model::dh::{DhJoint, DhTable};
 use articulate_model::model::urdf::{load_str, UrdfOptions};
 use articulate_model::model::{dh, Model, Snapping, SNAP_TOLERANCE};
+use articulate_model::Data;
 use nalgebra::{DVector, Matrix3};
 use proptest::prelude::*;
 
@@ -76,6 +77,11 @@ fn engine(model: &Model, kind: Kind, args: &[Vec<f64>]) -> Vec<f64> {
         }
         Kind::KineticEnergy => vec![alg::kinetic_energy(model, &mut d, &args[0], &args[1]).unwrap()],
         Kind::PotentialEnergy => vec![alg::potential_energy(model, &mut d, &args[0]).unwrap()],
+        Kind::Christoffel => alg::christoffel(model, &mut Data::with_christoffel(model), &args[0])
+            .unwrap()
+            .iter()
+            .flat_map(|g| g.as_slice().to_vec())
+            .collect(),
     }
 }
 
@@ -103,7 +109,7 @@ fn natural_scale(model: &Model, kind: Kind, state: &[Vec<f64>]) -> f64 {
     match kind {
         Kind::Fk | Kind::FramePoses | Kind::Jacobian => reach,
         Kind::JacobianDotTimesQd => reach * qd * qd,
-        Kind::MassMatrix => m,
+        Kind::MassMatrix | Kind::Christoffel => m,
         Kind::Coriolis => m * qd,
         Kind::Rnea => m * (qdd + qd * qd) + weight,
         Kind::Gravity | Kind::PotentialEnergy => weight,
@@ -158,7 +164,7 @@ fn bundled_robots_equal_the_engine_as_compiled_and_as_written() {
 }
 
 /// `articulate expand`'s table for the bundled robots: mul, add, neg, div,
-/// sin/cos of each function in `Kind::ALL` order. Losing a simplification
+/// sin/cos of each function in `Kind::DEFAULT` order. Losing a simplification
 /// fails here; a change that saves operations updates it (and the README).
 #[rustfmt::skip]
 const COUNTS: [(&str, [[usize; 5]; 11]); 7] = [
@@ -323,8 +329,39 @@ proptest! {
     #[test]
     fn random_trees(joints in prop::collection::vec(tree_joint(), 1..=8), seed in 0.0..10.0f64) {
         let model = tree(&joints);
-        let fs = traced(&model);
+        let mut fs = traced(&model);
+        fs.extend(christoffel_only(&model));
         compare("tree", &fs, &model, &state(model.dof(), seed), TOL);
+    }
+}
+
+/// The Christoffel symbols' operation counts (mul, add, neg, div, sin/cos), a
+/// function outside the default set (so outside [`COUNTS`]): for the Panda's
+/// 343 symbols fewer than the Coriolis matrix's 49 entries.
+const CHRISTOFFEL_COUNTS: [(&str, [usize; 5]); 7] = [
+    ("panda", [1476, 1419, 41, 0, 7]),
+    ("ur5", [735, 739, 37, 0, 6]),
+    ("iiwa", [1413, 1351, 43, 0, 7]),
+    ("puma560", [785, 750, 25, 0, 6]),
+    ("planar2r", [12, 10, 2, 0, 2]),
+    ("planar3r", [30, 30, 5, 0, 3]),
+    ("panda_mdh", [1476, 1419, 41, 0, 7]),
+];
+
+fn christoffel_only(model: &Model) -> Vec<Function> {
+    functions(model, &Spec { functions: vec![Kind::Christoffel], ..Spec::new("R") }).unwrap()
+}
+
+#[test]
+fn christoffel_symbols_of_the_bundled_robots() {
+    for ((name, model), (expected_name, expected)) in bundled(SNAP_TOLERANCE).into_iter().zip(CHRISTOFFEL_COUNTS) {
+        assert_eq!(name, expected_name);
+        let fs = christoffel_only(&model);
+        for seed in 0..5 {
+            compare(name, &fs, &model, &state(model.dof(), seed as f64), TOL);
+        }
+        let c = fs[0].counts();
+        assert_eq!([c.mul, c.add, c.neg, c.div, c.sin_cos], expected, "{name}: the Christoffel symbols' counts");
     }
 }
 

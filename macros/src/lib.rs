@@ -14,7 +14,8 @@
 //! crate being built, `ARTICULATE_MANIFEST_DIR` replaces it when set: the
 //! compile-fail tests use it, trybuild building elsewhere). Options:
 //! `root`, `tip`, `lock` (URDF); `gravity`; `tool = { xyz: [..], rpy: [..], name: "flange" }`
-//! (inline DH); `scalar = f32 | f64`; `functions = [fk, jacobian, ...]`;
+//! (inline DH); `scalar = f32 | f64`; `functions = [fk, jacobian, ...]` (default: all
+//! but `christoffel`);
 //! `snap = 1e-9` (the angle-snapping tolerance, at most 1e-6: angles closer than it
 //! to a multiple of π/2 are read as exact; lengths and inertias never move); `runtime = path` (the
 //! runtime crate's path in the generated code, default `::articulate::runtime`).

@@ -39,6 +39,8 @@ pub struct Data<T: Real> {
     pub(crate) world_axis_dot: Vec<Motion<T>>,
     pub(crate) world_inertia: Vec<Matrix6<T>>,
     pub(crate) world_coriolis: Vec<Matrix6<T>>,
+    /// Half the composite inertia of each subtree, in the base frame (Christoffel symbols).
+    pub(crate) world_composite: Vec<Inertia<T>>,
     /// Joint torques (RNEA, gravity).
     pub tau: DVector<T>,
     /// Joint accelerations (ABA, `M⁻¹` solves).
@@ -55,6 +57,11 @@ pub struct Data<T: Real> {
     pub coriolis: DMatrix<T>,
     /// The Jacobian of the last frame asked for: rows linear, then angular.
     pub jacobian: Matrix6xX<T>,
+    /// `∂M/∂q_k` for each joint `k` (empty unless made by [`Data::with_christoffel`]).
+    pub mass_matrix_derivative: Vec<DMatrix<T>>,
+    /// The Christoffel symbols `Γ_k = [c_ijk]_ij` for each joint `k` (empty
+    /// unless made by [`Data::with_christoffel`]).
+    pub christoffel: Vec<DMatrix<T>>,
 }
 
 impl<T: Real> Data<T> {
@@ -79,6 +86,7 @@ impl<T: Real> Data<T> {
             world_axis_dot: vec![Motion::zero(); n],
             world_inertia: vec![Matrix6::zeros(); n],
             world_coriolis: vec![Matrix6::zeros(); n],
+            world_composite: vec![Inertia::zero(); n],
             tau: DVector::zeros(n),
             qdd: DVector::zeros(n),
             mass_matrix: DMatrix::zeros(n, n),
@@ -87,6 +95,19 @@ impl<T: Real> Data<T> {
             minv: DMatrix::zeros(n, n),
             coriolis: DMatrix::zeros(n, n),
             jacobian: Matrix6xX::zeros(n),
+            mass_matrix_derivative: vec![],
+            christoffel: vec![],
+        }
+    }
+
+    /// The scratch for `model` with room for the Christoffel symbols as well:
+    /// `2 n³` more entries (2 MB at 64 joints in `f64`), which [`Data::new`] leaves out.
+    pub fn with_christoffel(model: &Model) -> Self {
+        let n = model.dof();
+        Data {
+            mass_matrix_derivative: vec![DMatrix::zeros(n, n); n],
+            christoffel: vec![DMatrix::zeros(n, n); n],
+            ..Data::new(model)
         }
     }
 }

@@ -338,6 +338,27 @@ impl<T: Real> Inertia<T> {
         Inertia { mass: self.mass, first_moment, rot }
     }
 
+    /// The rate of change of this inertia when its body moves with velocity
+    /// `v = [ω; u]` (both in this frame): `İ = v ×* I − I v×`, again of the
+    /// inertia's form, with `ṁ = 0`, `ḣ = ω × h + m u`, `Ī̇ = [ω]× Ī − Ī [ω]× + 2 (h·u) 1 − (h uᵀ + u hᵀ)`.
+    pub fn rate(&self, v: &Motion<T>) -> Inertia<T> {
+        let (w, u, h) = (&v.ang, &v.lin, &self.first_moment);
+        let a = skew(w) * self.rot;
+        let hu = h.dot(u);
+        let mut rot = Matrix3::zeros();
+        for i in 0..3 {
+            for j in i..3 {
+                let mut e = a[(i, j)] + a[(j, i)] - (h[i] * u[j] + u[i] * h[j]);
+                if i == j {
+                    e += hu + hu;
+                }
+                rot[(i, j)] = e;
+                rot[(j, i)] = e;
+            }
+        }
+        Inertia { mass: T::zero(), first_moment: w.cross(h) + u * self.mass, rot }
+    }
+
     /// The 6×6 matrix `[[Ī, [h]×], [[h]×ᵀ, m 1]]`.
     pub fn to_matrix(&self) -> Matrix6<T> {
         let hx = skew(&self.first_moment);
@@ -388,6 +409,25 @@ mod tests {
 
     fn sample_transform() -> Transform<f64> {
         Transform::from_xyz_rpy([0.3, -0.2, 0.5], [0.4, -1.1, 2.0])
+    }
+
+    #[test]
+    fn the_rate_of_an_inertia_is_v_cross_star_i_minus_i_v_cross() {
+        let inertia = Inertia::from_com(
+            2.5,
+            Vector3::new(0.1, -0.3, 0.2),
+            Matrix3::new(0.4, 0.05, -0.02, 0.05, 0.3, 0.01, -0.02, 0.01, 0.2),
+        );
+        let v = Motion { ang: Vector3::new(0.3, -0.7, 1.1), lin: Vector3::new(-0.4, 0.2, 0.9) };
+        let (w, u) = (skew(&v.ang), skew(&v.lin));
+        let mut cross = Matrix6::zeros();
+        cross.fixed_view_mut::<3, 3>(0, 0).copy_from(&w);
+        cross.fixed_view_mut::<3, 3>(3, 0).copy_from(&u);
+        cross.fixed_view_mut::<3, 3>(3, 3).copy_from(&w);
+        let i = inertia.to_matrix();
+        // v ×* = −(v ×)ᵀ
+        let expected = -cross.transpose() * i - i * cross;
+        assert!((inertia.rate(&v).to_matrix() - expected).amax() < 1e-15);
     }
 
     #[test]

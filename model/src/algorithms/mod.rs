@@ -5,6 +5,7 @@
 //! of it. A state of the wrong size is an `Err`; nothing allocates.
 
 mod aba;
+mod christoffel;
 mod coriolis;
 mod crba;
 mod energy;
@@ -15,6 +16,7 @@ mod rnea;
 
 pub use aba::aba;
 pub(crate) use aba::singular_everywhere;
+pub use christoffel::christoffel;
 pub use coriolis::coriolis_matrix;
 pub use crba::crba;
 pub use energy::{kinetic_energy, potential_energy};

@@ -135,6 +135,8 @@ pub enum Problem {
     },
     /// Scratch [`Data`](crate::Data) sized for another model.
     DataMismatch,
+    /// Scratch [`Data`](crate::Data) without the room for the Christoffel symbols.
+    NoChristoffelScratch,
     /// The mass matrix is singular at the state: a pivot vanished.
     SingularMassMatrix {
         /// The joint whose pivot vanished (its subtree moves no inertia about its axis).
@@ -194,6 +196,10 @@ impl fmt::Display for Problem {
                 write!(f, "frame index {index} is out of range: the model has {frames} frames")
             }
             Problem::DataMismatch => write!(f, "the scratch `Data` was made for another model (make it with `Data::new(&model)`)"),
+            Problem::NoChristoffelScratch => write!(
+                f,
+                "the Christoffel symbols need n³ scratch entries, which `Data::new` leaves out (make it with `Data::with_christoffel(&model)`)"
+            ),
             Problem::SingularMassMatrix { joint, pivot } => write!(
                 f,
                 "the mass matrix is singular at this state: the pivot of joint `{joint}` is {pivot:e} (nothing it moves has inertia about its axis)"
