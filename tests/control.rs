@@ -217,6 +217,23 @@ fn impedance_deflects_by_the_compliance_times_the_force() {
 /// A Panda posture far from [`PANDA_Q`].
 const REST: [f64; 7] = [0.8, 0.3, -0.5, -1.5, 0.6, 1.2, -0.4];
 
+/// 20 moving Panda states about [`PANDA_Q`].
+fn panda_states() -> impl Iterator<Item = JointState<f64, 7>> {
+    (0..20).map(|k| {
+        let x = k as f64;
+        JointState::new(
+            core::array::from_fn(|i| PANDA_Q[i] + 0.3 * (x + i as f64).sin()),
+            core::array::from_fn(|i| 0.5 * (2.0 * x - i as f64).cos()),
+        )
+    })
+}
+
+/// A set point 6 cm from the Panda's tip at [`PANDA_Q`], its orientation held.
+fn panda_goal() -> TaskReference<f64> {
+    let home = Panda.fk(&PANDA_Q);
+    TaskReference::set_point(Transform::new(home.rot, home.trans + Vector3::new(0.05, -0.03, 0.02)))
+}
+
 /// A joint-space posture torque `τ₀ = K (q_rest − q) − D q̇`: it would move the whole arm.
 fn posture(s: &JointState<f64, 7>) -> SVector<f64, 7> {
     (SVector::from(REST) - s.q) * 40.0 - s.qd * 5.0
@@ -225,10 +242,7 @@ fn posture(s: &JointState<f64, 7>) -> SVector<f64, 7> {
 #[test]
 fn the_null_space_torque_causes_no_tip_acceleration() {
     let gains = TaskGains::from_natural_frequency(15.0, 1.0).unwrap();
-    let goal = TaskReference::set_point(Transform::new(
-        Panda.fk(&PANDA_Q).rot,
-        Panda.fk(&PANDA_Q).trans + Vector3::new(0.05, -0.03, 0.02),
-    ));
+    let goal = panda_goal();
     let transpose = JacobianTranspose::new(gains, Damping::default());
     let pseudoinverse = JacobianPseudoinverse::new(gains, Damping::default());
     let operational = OperationalSpace::new(gains, Damping::default());
@@ -237,12 +251,7 @@ fn the_null_space_torque_causes_no_tip_acceleration() {
         Panda.jacobian(&s.q.into()) * qdd + Panda.jacobian_dot_times_qd(&s.q.into(), &s.qd.into())
     };
     let mut largest_projection = 0.0f64;
-    for k in 0..20 {
-        let x = k as f64;
-        let s = JointState::new(
-            core::array::from_fn(|i| PANDA_Q[i] + 0.3 * (x + i as f64).sin()),
-            core::array::from_fn(|i| 0.5 * (2.0 * x - i as f64).cos()),
-        );
+    for (k, s) in panda_states().enumerate() {
         let tau0 = posture(&s) * 3.0;
         type Law<'a> = &'a dyn Fn(&SVector<f64, 7>) -> SVector<f64, 7>;
         let laws: [(&str, Law); 3] = [
@@ -265,8 +274,7 @@ fn the_null_space_torque_causes_no_tip_acceleration() {
 #[test]
 fn the_null_space_torque_leaves_the_task_trajectory_alone() {
     let control = JacobianPseudoinverse::new(TaskGains::from_natural_frequency(15.0, 1.0).unwrap(), Damping::default());
-    let home = Panda.fk(&PANDA_Q);
-    let goal = TaskReference::set_point(Transform::new(home.rot, home.trans + Vector3::new(0.05, -0.03, 0.02)));
+    let goal = panda_goal();
     let run = |null: &dyn Fn(&JointState<f64, 7>) -> SVector<f64, 7>| {
         let mut state = JointState::at_rest(PANDA_Q);
         let mut tip = Vec::new();
@@ -368,10 +376,9 @@ fn velocity_task_priority_keeps_the_primary_and_gets_the_secondary_as_close_as_i
     // degree of freedom is left for the posture, which settles where P₁ e₂ = 0
     let (k1, k2) = (5.0, 4.0);
     let control = TaskPriority::new(k1, k2, 1e-6).unwrap();
-    let home = Panda.fk(&PANDA_Q);
-    let goal = TaskReference::set_point(Transform::new(home.rot, home.trans + Vector3::new(0.05, -0.03, 0.02)));
+    let goal = panda_goal();
     let rest = SVector::from(REST);
-    let e0 = pose_error(&goal.pose, &home);
+    let e0 = pose_error(&goal.pose, &Panda.fk(&PANDA_Q));
     let tasks = |q: &SVector<f64, 7>| {
         (VelocityTask::tip_pose(&Panda, q, &goal).unwrap(), VelocityTask::posture(q, &rest, &SVector::zeros()))
     };
@@ -650,4 +657,89 @@ fn a_step_past_max_stable_dt_diverges_into_an_err() {
     let (result, state) = run(0.9 * bound);
     assert_eq!(result, Ok(()));
     assert!((state.q - goal.q).amax() < 1e-3, "{:?}", state.q - goal.q);
+}
+
+/// The task force with the kinematic projector `I − J⁺ J` against the
+/// dynamically consistent one (`OperationalSpace`), the same law but for the
+/// projector: without a null-space torque the same torque, tracking the task;
+/// the posture torque accelerates the tip through `I − J⁺ J` (at 20 Panda
+/// states) and, in closed loop, pushes it off its path to a steady offset
+/// `K_p e = −J M⁻¹ (I − J⁺ J) τ₀`, while through `N` it changes nothing.
+#[test]
+fn the_kinematic_projector_lets_the_posture_torque_accelerate_the_tip() {
+    let gains = TaskGains::from_natural_frequency(15.0, 1.0).unwrap();
+    let goal = panda_goal();
+    let kinematic = PseudoinverseTaskForce::new(gains, Damping::default());
+    let consistent = OperationalSpace::new(gains, Damping::default());
+    let q_ddot = |s: &JointState<f64, 7>, tau: &SVector<f64, 7>| {
+        Panda.forward_dynamics(&s.q.into(), &s.qd.into(), &(*tau).into())
+    };
+    let (mut leak, mut held) = ((f64::INFINITY, 0.0f64), 0.0f64);
+    for s in panda_states() {
+        let tau0 = posture(&s) * 3.0;
+        let without = kinematic.torque(&Panda, &s, &goal, &SVector::zeros()).unwrap();
+        assert_eq!(without, consistent.torque(&Panda, &s, &goal, &SVector::zeros()).unwrap(), "τ₀ = 0: one law");
+        let tip_change =
+            |with: SVector<f64, 7>| (Panda.jacobian(&s.q.into()) * (q_ddot(&s, &with) - q_ddot(&s, &without))).amax();
+        let a = tip_change(kinematic.torque(&Panda, &s, &goal, &tau0).unwrap());
+        leak = (leak.0.min(a), leak.1.max(a));
+        held = held.max(tip_change(consistent.torque(&Panda, &s, &goal, &tau0).unwrap()));
+    }
+    println!(
+        "the posture torque accelerates the tip by {:.2e} to {:.2e} m/s² through I − J⁺J, by {held:.1e} through N",
+        leak.0, leak.1
+    );
+    assert!(leak.0 > 0.15 && leak.1 < 5e4, "through I − J⁺J: {leak:?}");
+    assert!(held < 3e-10, "through N: {held:e}");
+
+    // 2 s in closed loop (RK4, the torque at each stage), the posture torque against none
+    type Law<'a> = &'a dyn Fn(&JointState<f64, 7>, &SVector<f64, 7>) -> SVector<f64, 7>;
+    let run = |law: Law, postured: bool| {
+        let (mut state, mut tip) = (JointState::at_rest(PANDA_Q), Vec::new());
+        let null = |s: &JointState<f64, 7>| if postured { posture(s) } else { SVector::zeros() };
+        simulate(
+            &Panda,
+            Integrator::Rk4,
+            (0.0, DT, 2000),
+            &mut state,
+            |_, s| law(s, &null(s)),
+            |_, s| tip.push(Panda.fk(&s.q.into())),
+        )
+        .unwrap();
+        (state, tip)
+    };
+    let kinematic_law: Law = &|s, n| kinematic.torque(&Panda, s, &goal, n).unwrap();
+    let consistent_law: Law = &|s, n| consistent.torque(&Panda, s, &goal, n).unwrap();
+    let (_, free) = run(consistent_law, false);
+    let (_, free_kinematic) = run(kinematic_law, false);
+    let error = |tip: &[Transform<f64>]| pose_error(&goal.pose, tip.last().unwrap());
+    let off_path =
+        |tip: &[Transform<f64>]| free.iter().zip(tip).map(|(a, b)| pose_error(a, b).amax()).fold(0.0, f64::max);
+    let (end, pushed) = run(kinematic_law, true);
+    let (_, steered) = run(consistent_law, true);
+    // at rest, J q̈ = K_p e + J M⁻¹ (I − J⁺J) τ₀ = 0
+    let j = Panda.jacobian(&end.q.into());
+    let pinv = damped_pseudo_inverse(&j, 0.0).unwrap();
+    let push = j * Panda
+        .mass_matrix(&end.q.into())
+        .cholesky()
+        .unwrap()
+        .solve(&(null_space_projector(&j, &pinv) * posture(&end)));
+    let offset = (gains.kp().component_mul(&error(&pushed)) + push).amax() / push.amax();
+    println!(
+        "closed loop, posture torque: through I − J⁺J the tip leaves its path by {:.3} m and ends {:.2e} from the goal \
+         (K_p e + J M⁻¹ (I − J⁺J) τ₀ = {offset:.1e} of its terms; without τ₀ {:.1e}, {:.1e} through N); \
+         through N {:.1e} off its path, {:.1e} from the goal",
+        off_path(&pushed),
+        error(&pushed).amax(),
+        error(&free_kinematic).amax(),
+        error(&free).amax(),
+        off_path(&steered),
+        error(&steered).amax()
+    );
+    assert!((0.0186..1.86).contains(&off_path(&pushed)), "through I − J⁺J the tip is pushed off its path");
+    assert!((2.25e-3..0.225).contains(&error(&pushed).amax()) && offset < 1.3e-5, "the steady offset");
+    let tracked = [&free_kinematic, &free, &steered].map(|tip| error(tip).amax());
+    assert!(tracked[0] < 2e-12 && tracked[1] < 2e-12 && tracked[2] < 1.4e-12, "the task is tracked: {tracked:?}");
+    assert!(off_path(&steered) < 1.7e-8, "through N the tip keeps its path");
 }

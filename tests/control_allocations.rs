@@ -31,9 +31,10 @@ fn closed_loop_allocations<const N: usize>(robot: &impl Robot<N, Scalar = f64>) 
     let (pd, pd_gravity, computed) = (Pd::new(joint), PdGravity::new(joint), ComputedTorque::new(joint));
     let (operational, transpose) = (OperationalSpace::new(task, damping), JacobianTranspose::new(task, damping));
     let (pseudoinverse, compliant) = (JacobianPseudoinverse::new(task, damping), Impedance::new(impedance, damping));
+    let kinematic = PseudoinverseTaskForce::new(task, damping);
     let null = SVector::<f64, N>::repeat(0.1);
     let force = Vector6::new(1.0, 0.0, -2.0, 0.0, 0.0, 0.0);
-    let laws: [Law<N>; 7] = [
+    let laws: [Law<N>; 8] = [
         &|t, s| pd.torque(s, &trajectory.sample(t)),
         &|t, s| pd_gravity.torque(robot, s, &trajectory.sample(t)),
         &|t, s| computed.torque(robot, s, &trajectory.sample(t)),
@@ -41,6 +42,7 @@ fn closed_loop_allocations<const N: usize>(robot: &impl Robot<N, Scalar = f64>) 
         &|_, s| transpose.torque(robot, s, &goal, &null).unwrap(),
         &|_, s| pseudoinverse.torque(robot, s, &goal, &null).unwrap(),
         &|_, s| compliant.torque(robot, s, &goal, &force, &null).unwrap(),
+        &|_, s| kinematic.torque(robot, s, &goal, &null).unwrap(),
     ];
     let priority = TaskPriority::new(5.0, 2.0, 1e-4).unwrap();
     let resolved_rate = |_: f64, q: &SVector<f64, N>| {

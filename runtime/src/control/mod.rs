@@ -6,7 +6,9 @@
 //! tip's pose, `[linear; angular]` in the base frame, as the Jacobian):
 //! [`OperationalSpace`], [`JacobianTranspose`], [`JacobianPseudoinverse`],
 //! [`Impedance`], all with a null-space torque projected by the dynamically
-//! consistent projector of [`TaskDynamics`].
+//! consistent projector of [`TaskDynamics`]; [`PseudoinverseTaskForce`], the
+//! same task force with the kinematic projector `I − J⁺ J`, which lets the
+//! null-space torque accelerate the tip.
 //!
 //! Velocity level (for arms taking joint-velocity commands): [`ResolvedRate`]
 //! and [`TaskPriority`] over [`VelocityTask`]s.
@@ -26,8 +28,8 @@ pub use error::Error;
 pub use gains::{ImpedanceGains, JointGains, TaskGains};
 pub use joint::{ComputedTorque, Pd, PdGravity};
 pub use task::{
-    pose_error, Damping, Impedance, JacobianPseudoinverse, JacobianTranspose, OperationalSpace, TaskDynamics,
-    TaskReference,
+    pose_error, Damping, Impedance, JacobianPseudoinverse, JacobianTranspose, OperationalSpace, PseudoinverseTaskForce,
+    TaskDynamics, TaskReference,
 };
 pub use velocity::{ResolvedRate, TaskPriority, VelocityTask};
 

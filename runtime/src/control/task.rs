@@ -143,8 +143,12 @@ impl<T: Real + RealField, const N: usize> TaskDynamics<T, N> {
     /// `τ = Jᵀ (Λ a + μ + p) + N τ₀`: the torque that gives the tip the
     /// acceleration `a` (where `Λ` is not damped), plus `τ₀` projected into the null space.
     pub fn torque(&self, acceleration: &Vector6<T>, null_torque: &SVector<T, N>) -> SVector<T, N> {
-        let force = self.inertia * acceleration + self.coriolis + self.gravity;
-        self.jacobian.tr_mul(&force) + self.null_space * null_torque
+        self.task_torque(acceleration) + self.null_space * null_torque
+    }
+
+    /// `τ = Jᵀ F`, the task force `F = Λ a + μ + p` alone.
+    pub fn task_torque(&self, acceleration: &Vector6<T>) -> SVector<T, N> {
+        self.jacobian.tr_mul(&(self.inertia * acceleration + self.coriolis + self.gravity))
     }
 }
 
@@ -273,6 +277,44 @@ impl<T: Real + RealField> JacobianPseudoinverse<T> {
         let qdd = j.tr_mul(&(self.damping.inverse(&(j * j.transpose())) * a));
         let tau = robot.rnea(array(&state.q), array(&state.qd), array(&qdd));
         Ok(tau + dynamics.null_space * null_torque)
+    }
+}
+
+/// Pseudoinverse control with a task force, as the textbook writes it:
+/// `τ = Jᵀ F + (I − J⁺ J) τ₀`, `F = Λ (ẍ_d + K_d ė + K_p e) + μ + p`, with the
+/// kinematic null-space projector `I − J⁺ J`, `J⁺ = Jᵀ (J Jᵀ)⁺` inverted by [`Damping`].
+/// With `τ₀ = 0` it is [`OperationalSpace`]. `I − J⁺ J` projects joint
+/// velocities onto those that do not move the tip, not torques onto those that
+/// do not accelerate it: the tip acceleration from `τ₀` is `J M⁻¹ (I − J⁺ J) τ₀`,
+/// zero only where `M ∝ I`. The dynamically consistent `N = I − Jᵀ J̄ᵀ` of
+/// [`TaskDynamics`] (the other task-space controllers') has `J M⁻¹ N = 0`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PseudoinverseTaskForce<T: RealField + Copy> {
+    /// `K_p`, `K_d` on the pose error.
+    pub gains: TaskGains<T>,
+    /// How `Λ` and `(J Jᵀ)⁺` are inverted near singularities.
+    pub damping: Damping<T>,
+}
+
+impl<T: Real + RealField> PseudoinverseTaskForce<T> {
+    /// The controller with `gains` and `damping`.
+    pub fn new(gains: TaskGains<T>, damping: Damping<T>) -> Self {
+        PseudoinverseTaskForce { gains, damping }
+    }
+
+    /// `τ = Jᵀ (Λ (ẍ_d + K_d ė + K_p e) + μ + p) + (I − J⁺ J) τ₀`.
+    pub fn torque<const N: usize, R: Robot<N, Scalar = T>>(
+        &self,
+        robot: &R,
+        state: &JointState<T, N>,
+        reference: &TaskReference<T>,
+        null_torque: &SVector<T, N>,
+    ) -> Result<SVector<T, N>, Error> {
+        let (dynamics, e, ed) = task_state(robot, state, reference, &self.damping)?;
+        let j = &dynamics.jacobian;
+        let pseudo_inverse = j.tr_mul(&self.damping.inverse(&(j * j.transpose())));
+        let projector = SMatrix::<T, N, N>::identity() - pseudo_inverse * j;
+        Ok(dynamics.task_torque(&(reference.acceleration + self.gains.apply(&e, &ed))) + projector * null_torque)
     }
 }
 
