@@ -18,6 +18,8 @@ mod flatness;
 mod ik_convergence;
 #[path = "manipulability_ellipses.rs"]
 mod manipulability_ellipses;
+#[path = "mobile_reach.rs"]
+mod mobile_reach;
 #[path = "steering.rs"]
 mod steering;
 #[path = "tracking.rs"]
@@ -283,5 +285,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "── safe control: a unicycle past obstacles (CLF-CBF QP), eight robots swapping places (barrier certificates):"
     );
     cbf::main()?;
+    println!("── a mobile PUMA 560 reaching past a sphere and a disc (one whole-body CLF-CBF QP per tick):");
+    mobile_reach::main()?;
     Ok(())
 }

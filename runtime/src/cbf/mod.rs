@@ -10,7 +10,8 @@
 //!   small solver, with a braking fallback when the hard constraints conflict.
 //! - [`LieDerivatives`] (with `std`): `V`, `∇V`, `L_f V`, `L_g V` of a
 //!   [`StateFunction`] along a [`ControlAffine`](crate::affine::ControlAffine)
-//!   system, exact by dual numbers; [`DiscAhead`], a disc obstacle for a unicycle.
+//!   system, exact by dual numbers.
+//! - [`DiscAhead`]: a disc obstacle for a unicycle, its barrier in closed form.
 //! - [`BarrierCertificate`]: pairwise collision barriers for a team of
 //!   single-integrator robots, one centralised QP.
 //! - [`ArmAcceleration`] and [`SecondOrderBarrier`]: joint-limit and tip-obstacle
@@ -20,7 +21,6 @@
 mod arm;
 mod barrier;
 mod clf_cbf;
-#[cfg(feature = "lie")]
 mod disc;
 mod filter;
 #[cfg(feature = "lie")]
@@ -32,7 +32,6 @@ mod team;
 pub use arm::{ArmAcceleration, SecondOrderBarrier, SingularMassMatrix};
 pub use barrier::{Barrier, Lyapunov, SafeInput, TooManyBarriers};
 pub use clf_cbf::ClfCbfQp;
-#[cfg(feature = "lie")]
 pub use disc::DiscAhead;
 pub use filter::{filter_one, SafetyFilter};
 #[cfg(feature = "lie")]

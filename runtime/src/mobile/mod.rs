@@ -28,7 +28,7 @@ mod unicycle;
 
 pub use bicycle::Bicycle;
 pub use diff_drive::DiffDrive;
-pub use manipulator::MobileManipulator;
+pub use manipulator::{MobileManipulator, Reach, Sphere, WholeBodyReach};
 pub use unicycle::Unicycle;
 
 use core::fmt;
