@@ -211,10 +211,22 @@ const COUNTS: [(&str, [[usize; 5]; 11]); 8] = [
     ]),
 ];
 
+/// The bundled robots as `robot!` reads them, each with its row of `table`
+/// (one row per robot, in order).
+fn with_counts<C: Clone>(table: &[(&str, C)]) -> Vec<(&'static str, Model, C)> {
+    let robots = bundled(SNAP_TOLERANCE);
+    assert_eq!(robots.len(), table.len(), "a row of counts for every bundled robot");
+    let rows = robots.into_iter().zip(table);
+    rows.map(|((name, model), (row_name, counts))| {
+        assert_eq!(name, *row_name);
+        (name, model, counts.clone())
+    })
+    .collect()
+}
+
 #[test]
 fn operation_counts_of_the_bundled_robots() {
-    for ((name, model), (expected_name, expected)) in bundled(SNAP_TOLERANCE).into_iter().zip(COUNTS) {
-        assert_eq!(name, expected_name);
+    for (name, model, expected) in with_counts(&COUNTS) {
         let counts: Vec<[usize; 5]> = traced(&model)
             .iter()
             .map(|f| {
@@ -344,11 +356,12 @@ proptest! {
 /// The Christoffel symbols' operation counts (mul, add, neg, div, sin/cos), a
 /// function outside the default set (so outside [`COUNTS`]): for the Panda's
 /// 343 symbols fewer than the Coriolis matrix's 49 entries.
-const CHRISTOFFEL_COUNTS: [(&str, [usize; 5]); 7] = [
+const CHRISTOFFEL_COUNTS: [(&str, [usize; 5]); 8] = [
     ("panda", [1476, 1419, 41, 0, 7]),
     ("ur5", [735, 739, 37, 0, 6]),
     ("iiwa", [1413, 1351, 43, 0, 7]),
     ("puma560", [785, 750, 25, 0, 6]),
+    ("puma560_notes", [785, 753, 22, 0, 6]),
     ("planar2r", [12, 10, 2, 0, 2]),
     ("planar3r", [30, 30, 5, 0, 3]),
     ("panda_mdh", [1476, 1419, 41, 0, 7]),
@@ -360,8 +373,7 @@ fn christoffel_only(model: &Model) -> Vec<Function> {
 
 #[test]
 fn christoffel_symbols_of_the_bundled_robots() {
-    for ((name, model), (expected_name, expected)) in bundled(SNAP_TOLERANCE).into_iter().zip(CHRISTOFFEL_COUNTS) {
-        assert_eq!(name, expected_name);
+    for (name, model, expected) in with_counts(&CHRISTOFFEL_COUNTS) {
         let fs = christoffel_only(&model);
         for seed in 0..5 {
             compare(name, &fs, &model, &state(model.dof(), seed as f64), TOL);
