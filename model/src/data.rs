@@ -37,8 +37,9 @@ pub struct Data<T: Real> {
     /// Coriolis body matrices in the base frame (Coriolis matrix).
     pub(crate) world_axis: Vec<Motion<T>>,
     pub(crate) world_axis_dot: Vec<Motion<T>>,
-    pub(crate) world_inertia: Vec<Matrix6<T>>,
-    pub(crate) world_coriolis: Vec<Matrix6<T>>,
+    pub(crate) world_velocity: Vec<Motion<T>>,
+    pub(crate) world_rate: Vec<Inertia<T>>,
+    pub(crate) world_momentum: Vec<Force<T>>,
     /// Half the composite inertia of each subtree, in the base frame (Christoffel symbols).
     pub(crate) world_composite: Vec<Inertia<T>>,
     /// Joint torques (RNEA, gravity).
@@ -84,8 +85,9 @@ impl<T: Real> Data<T> {
             aba_tau: vec![T::zero(); n],
             world_axis: vec![Motion::zero(); n],
             world_axis_dot: vec![Motion::zero(); n],
-            world_inertia: vec![Matrix6::zeros(); n],
-            world_coriolis: vec![Matrix6::zeros(); n],
+            world_velocity: vec![Motion::zero(); n],
+            world_rate: vec![Inertia::zero(); n],
+            world_momentum: vec![Force::zero(); n],
             world_composite: vec![Inertia::zero(); n],
             tau: DVector::zeros(n),
             qdd: DVector::zeros(n),

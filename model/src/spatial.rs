@@ -242,6 +242,13 @@ impl<T: Real> core::ops::Add for Force<T> {
     }
 }
 
+impl<T: Real> core::ops::Sub for Force<T> {
+    type Output = Force<T>;
+    fn sub(self, f: Force<T>) -> Force<T> {
+        Force { ang: self.ang - f.ang, lin: self.lin - f.lin }
+    }
+}
+
 impl<T: Real> core::ops::AddAssign for Force<T> {
     fn add_assign(&mut self, f: Force<T>) {
         self.ang += f.ang;
@@ -387,6 +394,12 @@ impl<T: Real> core::ops::AddAssign for Inertia<T> {
 }
 
 impl Inertia<f64> {
+    /// `½ I`, exact in binary: algorithms that need `½ I` fold it into the
+    /// model's constants.
+    pub fn halved(&self) -> Inertia<f64> {
+        Inertia { mass: 0.5 * self.mass, first_moment: self.first_moment * 0.5, rot: self.rot * 0.5 }
+    }
+
     /// The centre of mass `c = h / m` (the origin for a massless body).
     pub fn com(&self) -> Vector3<f64> {
         if self.mass > 0.0 {

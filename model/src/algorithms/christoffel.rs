@@ -35,7 +35,8 @@ pub fn christoffel<'d, T: Real>(model: &Model, data: &'d mut Data<T>, q: &[T]) -
     for (i, joint) in model.joints.iter().enumerate() {
         let x = data.joint_poses[i];
         data.world_axis[i] = x.act_motion(&subspace(joint));
-        data.world_composite[i] = Inertia::from_f64(&half(&joint.inertia)).transformed(&x);
+        // on ½ I, so that the symbols need no factor ½
+        data.world_composite[i] = Inertia::from_f64(&joint.inertia.halved()).transformed(&x);
     }
     for i in (0..n).rev() {
         if let Some(p) = model.joints[i].parent {
@@ -89,10 +90,4 @@ pub fn christoffel<'d, T: Real>(model: &Model, data: &'d mut Data<T>, q: &[T]) -
         *x += *x;
     }
     Ok(&data.christoffel)
-}
-
-/// `½ I`: the algorithm runs on half the inertias, so that the symbols need no
-/// factor ½ (for the compiler, a constant folded into the model's; exact in binary).
-fn half(i: &Inertia<f64>) -> Inertia<f64> {
-    Inertia { mass: 0.5 * i.mass, first_moment: i.first_moment * 0.5, rot: i.rot * 0.5 }
 }

@@ -3,16 +3,21 @@
 //!
 //! Following Echeandia & Wensing (2021), in the base frame:
 //! `C = Σᵢ Jᵢᵀ (Iᵢ J̇ᵢ + Bᵢ Jᵢ)` with the body Jacobians `Jᵢ` (columns `Sⱼ`),
-//! `J̇ᵢ` (columns `Ṡⱼ = vⱼ × Sⱼ`) and
-//! `Bᵢ = ½ ((vᵢ ×*) Iᵢ − Iᵢ (vᵢ ×) + (Iᵢ vᵢ) ×̄)`, where `(f ×̄) m = m ×* f`.
-//! Summing over subtrees (`Iᶜ`, `Bᶜ`), for `s` an ancestor of (or equal to) `d`:
-//! `C_sd = Sₛᵀ (Iᶜ_d Ṡ_d + Bᶜ_d S_d)` and `C_ds = S_dᵀ (Iᶜ_d Ṡₛ + Bᶜ_d Sₛ)`.
+//! `J̇ᵢ` (columns `Ṡⱼ = vⱼ × Sⱼ = v_λ(j) × Sⱼ`), all in the base frame, where
+//! velocities add: `vⱼ = v_λ(j) + Sⱼ q̇ⱼ`, and
+//! `Bᵢ = ½ (İᵢ + (hᵢ ×̄))`, `İᵢ = (vᵢ ×*) Iᵢ − Iᵢ (vᵢ ×)` ([`Inertia::rate`]),
+//! `hᵢ = Iᵢ vᵢ` and `(h ×̄) m = m ×* h`. `İ` is symmetric and `(h ×̄)`
+//! antisymmetric, so `Bᵢ S = ½ (İᵢ S + S ×* hᵢ)` and `Bᵢᵀ S = ½ (İᵢ S − S ×* hᵢ)`.
+//! Summing over subtrees (`Iᶜ`, `İᶜ`, `hᶜ`), for `s` an ancestor of (or equal to) `d`:
+//! `C_sd = Sₛᵀ (Iᶜ_d Ṡ_d + Bᶜ_d S_d)` and `C_ds = (Iᶜ_d S_d)ᵀ Ṡₛ + (Bᶜ_dᵀ S_d)ᵀ Sₛ`.
+//! The sums run on half the inertias (`½ İ`, `½ h`: the ½ folded into the
+//! model's constants, exact in binary), with `Iᶜ = 2 (½ Iᶜ)`.
 
-use super::{motions, placements, subspace};
+use super::{check, placements, subspace};
 use crate::model::{Error, Model};
-use crate::spatial::{skew, Inertia, Motion};
+use crate::spatial::{Force, Inertia, Motion};
 use crate::{Data, Real};
-use nalgebra::{DMatrix, Matrix3, Matrix6, Vector6};
+use nalgebra::DMatrix;
 
 /// The Coriolis matrix at `(q, qd)`.
 pub fn coriolis_matrix<'d, T: Real>(
@@ -22,67 +27,46 @@ pub fn coriolis_matrix<'d, T: Real>(
     qd: &[T],
 ) -> Result<&'d DMatrix<T>, Error> {
     placements(model, data, q)?;
-    motions(model, data, Some(qd), None, Motion::zero())?;
+    check(model, "qd", qd)?;
     for (i, joint) in model.joints.iter().enumerate() {
         let x = data.joint_poses[i];
         let s = x.act_motion(&subspace(joint));
-        let v = x.act_motion(&data.v[i]);
-        let inertia = Inertia::from_f64(&joint.inertia).transformed(&x);
-        let im = inertia.to_matrix();
-        let h = im * v.to_vector();
-        let half = T::from_f64(0.5);
+        let v_parent = joint.parent.map_or(Motion::zero(), |p| data.world_velocity[p]);
+        let v = v_parent + Motion { ang: s.ang * qd[i], lin: s.lin * qd[i] };
+        let inertia = Inertia::from_f64(&joint.inertia.halved()).transformed(&x);
         data.world_axis[i] = s;
-        data.world_axis_dot[i] = v.cross(&s);
-        data.world_inertia[i] = im;
-        data.world_coriolis[i] = (force_cross(&v) * im - im * motion_cross(&v) + bar_cross(&h)) * half;
+        data.world_axis_dot[i] = v_parent.cross(&s);
+        data.world_velocity[i] = v;
+        data.world_rate[i] = inertia.rate(&v);
+        data.world_momentum[i] = inertia.mul_motion(&v);
+        data.world_composite[i] = inertia;
     }
     data.coriolis.fill(T::zero());
     for d in (0..model.dof()).rev() {
-        let (ic, bc) = (data.world_inertia[d], data.world_coriolis[d]);
-        let sd = data.world_axis[d].to_vector();
-        let col = ic * data.world_axis_dot[d].to_vector() + bc * sd;
-        let row_i = ic * sd;
-        let row_b = bc.transpose() * sd;
+        let (inertia, rate, momentum) = (data.world_composite[d], data.world_rate[d], data.world_momentum[d]);
+        let (sd, sd_dot) = (data.world_axis[d], data.world_axis_dot[d]);
+        let (rate_s, cross) = (rate.mul_motion(&sd), sd.cross_force(&momentum));
+        let col = double(&inertia.mul_motion(&sd_dot)) + rate_s + cross;
+        let row_i = double(&inertia.mul_motion(&sd));
+        let row_b = rate_s - cross;
         data.coriolis[(d, d)] = sd.dot(&col);
         let mut next = model.joints[d].parent;
         while let Some(s) = next {
-            let ss = data.world_axis[s].to_vector();
+            let ss = data.world_axis[s];
             data.coriolis[(s, d)] = ss.dot(&col);
-            data.coriolis[(d, s)] = row_i.dot(&data.world_axis_dot[s].to_vector()) + row_b.dot(&ss);
+            data.coriolis[(d, s)] = data.world_axis_dot[s].dot(&row_i) + ss.dot(&row_b);
             next = model.joints[s].parent;
         }
         if let Some(p) = model.joints[d].parent {
-            data.world_inertia[p] += ic;
-            data.world_coriolis[p] += bc;
+            data.world_composite[p] += inertia;
+            data.world_rate[p] += rate;
+            data.world_momentum[p] += momentum;
         }
     }
     Ok(&data.coriolis)
 }
 
-fn blocks<T: Real>(a: Matrix3<T>, b: Matrix3<T>, c: Matrix3<T>, d: Matrix3<T>) -> Matrix6<T> {
-    let mut m = Matrix6::zeros();
-    m.fixed_view_mut::<3, 3>(0, 0).copy_from(&a);
-    m.fixed_view_mut::<3, 3>(0, 3).copy_from(&b);
-    m.fixed_view_mut::<3, 3>(3, 0).copy_from(&c);
-    m.fixed_view_mut::<3, 3>(3, 3).copy_from(&d);
-    m
-}
-
-/// `(v ×)`: `[[ω×, 0], [v×, ω×]]`.
-fn motion_cross<T: Real>(v: &Motion<T>) -> Matrix6<T> {
-    let (w, u) = (skew(&v.ang), skew(&v.lin));
-    blocks(w, Matrix3::zeros(), u, w)
-}
-
-/// `(v ×*)`: `[[ω×, v×], [0, ω×]]`.
-fn force_cross<T: Real>(v: &Motion<T>) -> Matrix6<T> {
-    let (w, u) = (skew(&v.ang), skew(&v.lin));
-    blocks(w, u, Matrix3::zeros(), w)
-}
-
-/// `(f ×̄)` with `(f ×̄) m = m ×* f`: `[[−n×, −f×], [−f×, 0]]` for `f = [n; f]`.
-fn bar_cross<T: Real>(f: &Vector6<T>) -> Matrix6<T> {
-    let n = skew(&nalgebra::Vector3::new(f[0], f[1], f[2]));
-    let l = skew(&nalgebra::Vector3::new(f[3], f[4], f[5]));
-    blocks(-n, -l, -l, Matrix3::zeros())
+/// `f + f`.
+fn double<T: Real>(f: &Force<T>) -> Force<T> {
+    *f + *f
 }
