@@ -130,4 +130,8 @@ fn parameters_that_are_not_finite_and_positive_are_errors() {
     assert_eq!(message(SPHERE, DISC, f64::NAN), "gamma must be finite and positive");
     assert_eq!(message(Sphere { radius: 0.0, ..SPHERE }, DISC, 2.0), "sphere radius must be finite and positive");
     assert_eq!(message(SPHERE, DiscAhead { ahead: 0.0, ..DISC }, 2.0), "disc look-ahead must be finite and positive");
+    let mut limits = puma_limits();
+    limits[2].swap(0, 1);
+    let swapped = controller_within(limits, SPHERE, DISC, 2.0).unwrap_err().to_string();
+    assert_eq!(swapped, "joint range upper − lower must be finite and positive");
 }

@@ -62,11 +62,25 @@ pub fn far(sphere: Sphere, disc: DiscAhead) -> (Sphere, DiscAhead) {
 
 /// The controller of the scenario, past `sphere` and `disc`, with barrier gain `gamma`.
 pub fn controller(sphere: Sphere, disc: DiscAhead, gamma: f64) -> Result<Controller, InvalidParameter> {
+    controller_within(puma_limits(), sphere, disc, gamma)
+}
+
+/// The PUMA 560's joint limits, `[lower, upper]`.
+pub fn puma_limits() -> [[f64; 2]; 6] {
     let model = models::puma560();
-    let limits = core::array::from_fn(|k| {
+    core::array::from_fn(|k| {
         let l = model.joints[k].limits.expect("the PUMA's joints have limits");
         [l.lower, l.upper]
-    });
+    })
+}
+
+/// [`controller`] with the joint limits `limits`.
+pub fn controller_within(
+    limits: [[f64; 2]; 6],
+    sphere: Sphere,
+    disc: DiscAhead,
+    gamma: f64,
+) -> Result<Controller, InvalidParameter> {
     let bound = SVector::<f64, 8>::from_column_slice(&[0.5, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]);
     // the joints cost more than the wheels: the base does the travelling
     let weight =
