@@ -15,9 +15,9 @@
 //!
 //! One 6-vector dot product per non-zero derivative, `O(n³)` like the output.
 
-use super::{check, check_data, placements, subspace};
+use super::{check, check_data, placements, world_axis_and_half_inertia};
 use crate::model::{Error, Model, Problem};
-use crate::spatial::{Force, Inertia};
+use crate::spatial::Force;
 use crate::{Data, Real};
 use nalgebra::DMatrix;
 
@@ -33,10 +33,8 @@ pub fn christoffel<'d, T: Real>(model: &Model, data: &'d mut Data<T>, q: &[T]) -
     }
     placements(model, data, q)?;
     for (i, joint) in model.joints.iter().enumerate() {
-        let x = data.joint_poses[i];
-        data.world_axis[i] = x.act_motion(&subspace(joint));
         // on ½ I, so that the symbols need no factor ½
-        data.world_composite[i] = Inertia::from_f64(&joint.inertia.halved()).transformed(&x);
+        (data.world_axis[i], data.world_composite[i]) = world_axis_and_half_inertia(joint, &data.joint_poses[i]);
     }
     for i in (0..n).rev() {
         if let Some(p) = model.joints[i].parent {

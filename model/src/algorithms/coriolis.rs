@@ -5,7 +5,7 @@
 //! `C = Σᵢ Jᵢᵀ (Iᵢ J̇ᵢ + Bᵢ Jᵢ)` with the body Jacobians `Jᵢ` (columns `Sⱼ`),
 //! `J̇ᵢ` (columns `Ṡⱼ = vⱼ × Sⱼ = v_λ(j) × Sⱼ`), all in the base frame, where
 //! velocities add: `vⱼ = v_λ(j) + Sⱼ q̇ⱼ`, and
-//! `Bᵢ = ½ (İᵢ + (hᵢ ×̄))`, `İᵢ = (vᵢ ×*) Iᵢ − Iᵢ (vᵢ ×)` ([`Inertia::rate`]),
+//! `Bᵢ = ½ (İᵢ + (hᵢ ×̄))`, `İᵢ = (vᵢ ×*) Iᵢ − Iᵢ (vᵢ ×)` ([`Inertia::rate`](crate::spatial::Inertia::rate)),
 //! `hᵢ = Iᵢ vᵢ` and `(h ×̄) m = m ×* h`. `İ` is symmetric and `(h ×̄)`
 //! antisymmetric, so `Bᵢ S = ½ (İᵢ S + S ×* hᵢ)` and `Bᵢᵀ S = ½ (İᵢ S − S ×* hᵢ)`.
 //! Summing over subtrees (`Iᶜ`, `İᶜ`, `hᶜ`), for `s` an ancestor of (or equal to) `d`:
@@ -13,9 +13,9 @@
 //! The sums run on half the inertias (`½ İ`, `½ h`: the ½ folded into the
 //! model's constants, exact in binary), with `Iᶜ = 2 (½ Iᶜ)`.
 
-use super::{check, placements, subspace};
+use super::{check, placements, world_axis_and_half_inertia};
 use crate::model::{Error, Model};
-use crate::spatial::{Force, Inertia, Motion};
+use crate::spatial::{Force, Motion};
 use crate::{Data, Real};
 use nalgebra::DMatrix;
 
@@ -29,11 +29,9 @@ pub fn coriolis_matrix<'d, T: Real>(
     placements(model, data, q)?;
     check(model, "qd", qd)?;
     for (i, joint) in model.joints.iter().enumerate() {
-        let x = data.joint_poses[i];
-        let s = x.act_motion(&subspace(joint));
+        let (s, inertia) = world_axis_and_half_inertia(joint, &data.joint_poses[i]);
         let v_parent = joint.parent.map_or(Motion::zero(), |p| data.world_velocity[p]);
         let v = v_parent + Motion { ang: s.ang * qd[i], lin: s.lin * qd[i] };
-        let inertia = Inertia::from_f64(&joint.inertia.halved()).transformed(&x);
         data.world_axis[i] = s;
         data.world_axis_dot[i] = v_parent.cross(&s);
         data.world_velocity[i] = v;

@@ -26,7 +26,7 @@ pub use ldlt::{mass_matrix_inverse, solve_mass_matrix};
 pub use rnea::{gravity, nonlinear_effects, rnea};
 
 use crate::model::{Error, Joint, Model, Problem};
-use crate::spatial::{Force, Motion, Transform};
+use crate::spatial::{Force, Inertia, Motion, Transform};
 use crate::{Data, Real};
 
 /// `Ok` when `x` has one entry per degree of freedom.
@@ -67,6 +67,13 @@ pub(crate) fn subspace<T: Real>(joint: &Joint) -> Motion<T> {
     } else {
         Motion { ang: nalgebra::Vector3::zeros(), lin: axis }
     }
+}
+
+/// The joint's axis `Sᵢ` and half its body's inertia `½ Iᵢ` in the base frame,
+/// for the joint's pose `x` there: the Coriolis matrix and the Christoffel
+/// symbols fold their factor ½ into the inertias (exact in binary).
+pub(crate) fn world_axis_and_half_inertia<T: Real>(joint: &Joint, x: &Transform<T>) -> (Motion<T>, Inertia<T>) {
+    (x.act_motion(&subspace(joint)), Inertia::from_f64(&joint.inertia.halved()).transformed(x))
 }
 
 /// `S q̇`: the joint's velocity for rate `qd`.
