@@ -33,14 +33,14 @@ pub struct Data<T: Real> {
     pub(crate) aba_u: Vec<Motion<T>>,
     pub(crate) aba_d: Vec<T>,
     pub(crate) aba_tau: Vec<T>,
-    /// Joint motion axes, their time derivatives, composite inertias and
-    /// Coriolis body matrices in the base frame (Coriolis matrix).
+    /// In the base frame: joint axes, their rates, body velocities, and the
+    /// rates and momenta of half the bodies' inertias (Coriolis matrix).
     pub(crate) world_axis: Vec<Motion<T>>,
     pub(crate) world_axis_dot: Vec<Motion<T>>,
     pub(crate) world_velocity: Vec<Motion<T>>,
     pub(crate) world_rate: Vec<Inertia<T>>,
     pub(crate) world_momentum: Vec<Force<T>>,
-    /// Half the composite inertia of each subtree, in the base frame (Christoffel symbols).
+    /// Half the composite inertia of each subtree, in the base frame (Coriolis matrix, Christoffel symbols).
     pub(crate) world_composite: Vec<Inertia<T>>,
     /// Joint torques (RNEA, gravity).
     pub tau: DVector<T>,

@@ -5,6 +5,7 @@
 use articulate::robots::{models, Puma560};
 use articulate::runtime::affine::rk4_step;
 use articulate::runtime::cbf::{ClfCbfQp, DiscAhead, InvalidParameter};
+use articulate::runtime::ik::limits;
 use articulate::runtime::mobile::{MobileManipulator, Reach, Sphere, Unicycle, WholeBodyReach};
 use articulate::runtime::qp::Status;
 use articulate::runtime::spatial::Transform;
@@ -67,11 +68,7 @@ pub fn controller(sphere: Sphere, disc: DiscAhead, gamma: f64) -> Result<Control
 
 /// The PUMA 560's joint limits, `[lower, upper]`.
 pub fn puma_limits() -> [[f64; 2]; 6] {
-    let model = models::puma560();
-    core::array::from_fn(|k| {
-        let l = model.joints[k].limits.expect("the PUMA's joints have limits");
-        [l.lower, l.upper]
-    })
+    limits::of_model(&models::puma560()).expect("the PUMA 560 has six joints")
 }
 
 /// [`controller`] with the joint limits `limits`.

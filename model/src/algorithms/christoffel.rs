@@ -15,7 +15,7 @@
 //!
 //! One 6-vector dot product per non-zero derivative, `O(n³)` like the output.
 
-use super::{check, check_data, placements, world_axis_and_half_inertia};
+use super::{placements, world_axis_and_half_inertia};
 use crate::model::{Error, Model, Problem};
 use crate::spatial::Force;
 use crate::{Data, Real};
@@ -25,13 +25,11 @@ use nalgebra::DMatrix;
 /// (`C = Σ_k q̇_k Γ_k`), with `∂M/∂q_k` left in `data.mass_matrix_derivative`.
 /// `data` must come from [`Data::with_christoffel`] (the `n³` scratch).
 pub fn christoffel<'d, T: Real>(model: &Model, data: &'d mut Data<T>, q: &[T]) -> Result<&'d [DMatrix<T>], Error> {
-    check(model, "q", q)?;
-    check_data(model, data)?;
+    placements(model, data, q)?;
     let n = model.dof();
     if data.christoffel.len() != n || data.mass_matrix_derivative.len() != n {
         return Err(Problem::NoChristoffelScratch.into());
     }
-    placements(model, data, q)?;
     for (i, joint) in model.joints.iter().enumerate() {
         // on ½ I, so that the symbols need no factor ½
         (data.world_axis[i], data.world_composite[i]) = world_axis_and_half_inertia(joint, &data.joint_poses[i]);

@@ -217,7 +217,9 @@ impl PoeTable {
         let poses = home_poses(model);
         let tip = model.tip_frame();
         let chain: Vec<usize> = std::iter::successors(tip.joint, |&j| model.joints[j].parent).collect();
-        if let Some(off) = (0..model.dof()).find(|j| !chain.contains(j)) {
+        // the tip's ancestors are distinct: they are all the joints when there are as many
+        let off_chain = || (0..model.dof()).find(|j| !chain.contains(j));
+        if let Some(off) = if chain.len() == model.dof() { None } else { off_chain() } {
             return Err(poe(format!(
                 "joint `{}` is not on the chain from the base to the tip `{}`: a PoE description is a chain \
                  (choose one with `tip`)",

@@ -4,6 +4,7 @@
 
 use super::error::{check_each, check_value, Error, Rule};
 use super::{array, ImpedanceGains, JointState, TaskGains};
+use crate::ik::redundancy::null_space_projector;
 pub use crate::ik::task::pose_error;
 use crate::linalg::Ldlt;
 use crate::spatial::Transform;
@@ -313,7 +314,7 @@ impl<T: Real + RealField> PseudoinverseTaskForce<T> {
         let (dynamics, e, ed) = task_state(robot, state, reference, &self.damping)?;
         let j = &dynamics.jacobian;
         let pseudo_inverse = j.tr_mul(&self.damping.inverse(&(j * j.transpose())));
-        let projector = SMatrix::<T, N, N>::identity() - pseudo_inverse * j;
+        let projector = null_space_projector(j, &pseudo_inverse);
         Ok(dynamics.task_torque(&(reference.acceleration + self.gains.apply(&e, &ed))) + projector * null_torque)
     }
 }

@@ -113,19 +113,6 @@ fn finite<T: RealField + Copy, const N: usize>(name: &'static str, x: &SVector<T
     }
 }
 
-/// The angle `a` wrapped to `(−π, π]`.
-fn wrap<T: RealField + Copy>(a: T) -> T {
-    let (pi, two_pi) = (T::pi(), T::two_pi());
-    let w = a - two_pi * ((a + pi) / two_pi).floor();
-    if w <= -pi {
-        w + two_pi
-    } else if w > pi {
-        w - two_pi
-    } else {
-        w
-    }
-}
-
 /// Chained-form coordinates of a unicycle pose: `z = (θ, x cos θ + y sin θ, x sin θ − y cos θ)`,
 /// in which `ż₁ = w₁`, `ż₂ = w₂`, `ż₃ = z₂ w₁` with `ω = w₁`, `v = w₂ + z₃ w₁`.
 fn chained<T: RealField + Copy>(pose: &Vector3<T>) -> Vector3<T> {

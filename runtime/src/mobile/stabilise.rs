@@ -33,7 +33,8 @@
 //! Both give the unicycle's `(v, ω)` ([`Stabiliser::twist`]) and a differential
 //! drive's wheel speeds through its twist map ([`Stabiliser::wheel_speeds`]).
 
-use super::{chained, positive, wrap, DiffDrive, Error};
+use super::{chained, positive, DiffDrive, Error};
+use crate::rotation::wrap_angle as wrap;
 use nalgebra::{convert, RealField, Vector2, Vector3};
 
 /// A pose-stabilising feedback `u(t, x)` for the unicycle.

@@ -7,8 +7,9 @@
 //! parallel park, a sequence of arcs; [`Manoeuvre::lie_bracket`] moves along a
 //! bracket. Closed-loop stabilisation of a pose is in [`super::stabilise`].
 
-use super::{positive, wrap, Bicycle, Error, Unicycle};
+use super::{positive, Bicycle, Error, Unicycle};
 use crate::affine::{rk4_step, ControlAffine};
+use crate::rotation::wrap_angle as wrap;
 use core::f64::consts::PI;
 use nalgebra::{SVector, Vector2, Vector3};
 

@@ -1,7 +1,7 @@
 //! The UR-type 6R arm: a shoulder offset, three parallel axes (joints 2, 3, 4) and an
 //! offset wrist (axes 4 ⟂ 5 and 5 ⟂ 6 meet pairwise, not all three at one point).
 
-use super::{angle_between, finite, fit_limits, isometry_coordinates, two_link, FitAngle, IkError, Solutions};
+use super::{finite, fit_limits, isometry_coordinates, two_link, FitAngle, IkError, Solutions};
 use super::{REACH_TOLERANCE, SINGULARITY_TOLERANCE, STRUCTURE_TOLERANCE};
 use crate::rotation::wrap_angle;
 use core::f64::consts::PI;
@@ -162,10 +162,11 @@ impl UrIk {
         let mut unreachable = None;
         for u in [u, -u] {
             let b = [u, -g.d4];
-            let t1 = angle_between([p5.x, p5.y], b);
-            // |b| = r (to the reach slack): cos θ₁, sin θ₁ = b · p / r², b × p / r², no trig
+            // θ₁ from b × p and b · p; |b| = r (to the reach slack): sin θ₁, cos θ₁ = b × p / r², b · p / r², no trig
+            let (cross, dot) = (b[0] * p5.y - b[1] * p5.x, b[0] * p5.x + b[1] * p5.y);
+            let t1 = cross.atan2(dot);
             let (s1, c1) = match r2 > 0.0 {
-                true => ((b[0] * p5.y - b[1] * p5.x) / r2, (b[0] * p5.x + b[1] * p5.y) / r2),
+                true => (cross / r2, dot / r2),
                 false => (0.0, 1.0),
             };
             let along_z1 = |v: &nalgebra::Vector3<f64>| v.x * s1 - v.y * c1;
