@@ -235,10 +235,12 @@ impl Model {
                         Error::new(Problem::Option("root and lock apply to URDF files only".into())).in_file(path)
                     );
                 }
-                let built = if std::fs::read_to_string(path).is_ok_and(|text| poe::is_poe(&text)) {
-                    poe::read_file(path)?.snap(options.snap).build()
+                let text = read_text(path)?;
+                let in_file = |e: Problem| Error::from(e).in_file(path);
+                let built = if poe::is_poe(&text) {
+                    poe::parse_toml(&text).map_err(in_file)?.snap(options.snap).build()
                 } else {
-                    dh::read_file(path)?.snap(options.snap).build()
+                    dh::parse_toml(&text).map_err(in_file)?.snap(options.snap).build()
                 };
                 let mut model = built.map_err(|e| Error::from(e).in_file(path))?;
                 if let Some(tip) = &options.tip {

@@ -40,14 +40,19 @@ impl<R: Robot<N, Scalar = f64>, const N: usize, const U: usize> MobileManipulato
         Self { arm, mount }
     }
 
-    /// The arm's tip relative to the base axle, in the world's orientation: `R (m + p_arm(q))`.
-    fn reach(&self, heading: f64, q: &[f64; N]) -> Vector3<f64> {
-        Rotation3::from_axis_angle(&Vector3::z_axis(), heading) * (self.mount + self.arm.fk(q).trans)
+    /// The arm's tip relative to the base axle, in the world's orientation: `R (m + p_arm(q))`,
+    /// for the arm's tip pose `arm_tip`.
+    fn reach(&self, heading: f64, arm_tip: &Transform<f64>) -> Vector3<f64> {
+        Rotation3::from_axis_angle(&Vector3::z_axis(), heading) * (self.mount + arm_tip.trans)
     }
 
     /// The tip in the world, `p = (x, y, 0) + R (m + p_arm(q))`, the base at `pose = (x, y, θ)`.
     pub fn tip(&self, pose: &Vector3<f64>, q: &[f64; N]) -> Vector3<f64> {
-        Vector3::new(pose.x, pose.y, 0.0) + self.reach(pose.z, q)
+        self.tip_at(pose, &self.arm.fk(q))
+    }
+
+    fn tip_at(&self, pose: &Vector3<f64>, arm_tip: &Transform<f64>) -> Vector3<f64> {
+        Vector3::new(pose.x, pose.y, 0.0) + self.reach(pose.z, arm_tip)
     }
 
     /// The whole-body Jacobian `J_wb` of the tip, `ṗ = J_wb (v, ω, q̇)`.
@@ -57,23 +62,32 @@ impl<R: Robot<N, Scalar = f64>, const N: usize, const U: usize> MobileManipulato
 
     /// The tip's pose in the world: `p` as [`tip`](Self::tip), orientation `Rz(θ) R_arm(q)`.
     pub fn pose(&self, pose: &Vector3<f64>, q: &[f64; N]) -> Transform<f64> {
-        let tip = self.arm.fk(q);
+        self.pose_at(pose, &self.arm.fk(q))
+    }
+
+    fn pose_at(&self, pose: &Vector3<f64>, arm_tip: &Transform<f64>) -> Transform<f64> {
         let rotation = *Rotation3::from_axis_angle(&Vector3::z_axis(), pose.z).matrix();
-        Transform::new(rotation * tip.rot, Vector3::new(pose.x, pose.y, 0.0) + rotation * (self.mount + tip.trans))
+        Transform::new(
+            rotation * arm_tip.rot,
+            Vector3::new(pose.x, pose.y, 0.0) + rotation * (self.mount + arm_tip.trans),
+        )
     }
 
     /// The whole-body Jacobian of the tip's pose, `[ṗ; ω_tip] = J (v, ω, q̇)`: rows
     /// [`jacobian`](Self::jacobian)'s, then `[0, ẑ, Rz(θ) J_ω]`.
     pub fn pose_jacobian(&self, pose: &Vector3<f64>, q: &[f64; N]) -> SMatrix<f64, 6, U> {
+        self.pose_jacobian_at(pose, &Arm::at(&self.arm, q))
+    }
+
+    fn pose_jacobian_at(&self, pose: &Vector3<f64>, arm: &Arm<N>) -> SMatrix<f64, 6, U> {
         let rotation = Rotation3::from_axis_angle(&Vector3::z_axis(), pose.z);
-        let arm = self.arm.jacobian(q);
         let mut j = SMatrix::<f64, 6, U>::zeros();
         j.fixed_view_mut::<3, 1>(0, 0).copy_from(&(rotation * Vector3::x()));
-        j.fixed_view_mut::<3, 1>(0, 1).copy_from(&Vector3::z().cross(&self.reach(pose.z, q)));
+        j.fixed_view_mut::<3, 1>(0, 1).copy_from(&Vector3::z().cross(&self.reach(pose.z, &arm.tip)));
         j[(5, 1)] = 1.0;
         let r = rotation.matrix();
-        j.fixed_view_mut::<3, N>(0, 2).copy_from(&(r * arm.fixed_rows::<3>(0)));
-        j.fixed_view_mut::<3, N>(3, 2).copy_from(&(r * arm.fixed_rows::<3>(3)));
+        j.fixed_view_mut::<3, N>(0, 2).copy_from(&(r * arm.jacobian.fixed_rows::<3>(0)));
+        j.fixed_view_mut::<3, N>(3, 2).copy_from(&(r * arm.jacobian.fixed_rows::<3>(3)));
         j
     }
 
@@ -84,10 +98,14 @@ impl<R: Robot<N, Scalar = f64>, const N: usize, const U: usize> MobileManipulato
     /// not its square: `‖L_g V‖` stays away from 0 at the goal, so a slack
     /// penalised by `p δ²` cannot take over there.
     pub fn pose_clf(&self, pose: &Vector3<f64>, q: &[f64; N], target: &Transform<f64>, w: f64) -> Lyapunov<f64, U> {
+        self.pose_clf_at(pose, &Arm::at(&self.arm, q), target, w)
+    }
+
+    fn pose_clf_at(&self, pose: &Vector3<f64>, arm: &Arm<N>, target: &Transform<f64>, w: f64) -> Lyapunov<f64, U> {
         let root = ComplexField::sqrt(w);
-        let mut e = pose_error(target, &self.pose(pose, q));
+        let mut e = pose_error(target, &self.pose_at(pose, &arm.tip));
         e.fixed_rows_mut::<3>(3).scale_mut(root);
-        let mut j = self.pose_jacobian(pose, q);
+        let mut j = self.pose_jacobian_at(pose, arm);
         j.fixed_rows_mut::<3>(3).scale_mut(root);
         let v = e.norm();
         let lg_v = if v > 0.0 { -j.tr_mul(&e) / v } else { SVector::zeros() };
@@ -102,9 +120,27 @@ impl<R: Robot<N, Scalar = f64>, const N: usize, const U: usize> MobileManipulato
         sphere: &Sphere,
         gamma: f64,
     ) -> (f64, Barrier<f64, U>) {
-        let d = self.tip(pose, q) - sphere.centre;
+        self.tip_barrier_at(pose, &Arm::at(&self.arm, q), sphere, gamma)
+    }
+
+    fn tip_barrier_at(&self, pose: &Vector3<f64>, arm: &Arm<N>, sphere: &Sphere, gamma: f64) -> (f64, Barrier<f64, U>) {
+        let d = self.tip_at(pose, &arm.tip) - sphere.centre;
         let h = d.norm_squared() - sphere.radius * sphere.radius;
-        (h, Barrier { lf_h: 0.0, lg_h: self.jacobian(pose, q).tr_mul(&(d * 2.0)), alpha_h: gamma * h })
+        let j = self.pose_jacobian_at(pose, arm).fixed_rows::<3>(0).into_owned();
+        (h, Barrier { lf_h: 0.0, lg_h: j.tr_mul(&(d * 2.0)), alpha_h: gamma * h })
+    }
+}
+
+/// The arm's tip pose and Jacobian at one `q`: what every whole-body quantity
+/// of a tick reads, evaluated once.
+struct Arm<const N: usize> {
+    tip: Transform<f64>,
+    jacobian: SMatrix<f64, 6, N>,
+}
+
+impl<const N: usize> Arm<N> {
+    fn at<R: Robot<N, Scalar = f64>>(arm: &R, q: &[f64; N]) -> Self {
+        Arm { tip: arm.fk(q), jacobian: arm.jacobian(q) }
     }
 }
 
@@ -195,7 +231,8 @@ impl<const N: usize, const U: usize, const V: usize, const M: usize> WholeBodyRe
         q: &[f64; N],
     ) -> Reach<U, M> {
         const { assert!(U == N + 2 && M == 2 * N + 3, "U = N + 2 inputs, V = U + 1 variables, M = 2N + 3 rows") };
-        let clf = robot.pose_clf(pose, q, &self.target, self.orientation_weight);
+        let arm = Arm::at(&robot.arm, q);
+        let clf = robot.pose_clf_at(pose, &arm, &self.target, self.orientation_weight);
         // rows 1.. of the QP; the last entry is left out
         let mut barriers = [Barrier { lf_h: 0.0, lg_h: SVector::zeros(), alpha_h: 0.0 }; M];
         let mut values = [clf.v; M];
@@ -203,7 +240,7 @@ impl<const N: usize, const U: usize, const V: usize, const M: usize> WholeBodyRe
             values[i + 1] = h;
             barriers[i] = barrier;
         };
-        set(0, robot.tip_barrier(pose, q, &self.sphere, self.gamma));
+        set(0, robot.tip_barrier_at(pose, &arm, &self.sphere, self.gamma));
         set(1, self.disc.barrier(pose, self.gamma));
         for (k, [lower, upper]) in self.limits.iter().enumerate() {
             let rate = |sign: f64| SVector::from_fn(|i, _| if i == k + 2 { sign } else { 0.0 });
