@@ -18,6 +18,7 @@
 pub mod affine;
 pub mod cbf;
 pub mod control;
+mod derivatives;
 pub mod ik;
 pub mod linalg;
 pub mod manipulability;
@@ -36,6 +37,7 @@ mod generic;
 #[cfg(feature = "std")]
 pub use articulate_model::{algorithms, model, Data, Error, Model};
 pub use articulate_model::{nalgebra, scalar, spatial, Real};
+pub use derivatives::{Derivatives, ForwardDynamicsDerivatives, RneaDerivatives};
 #[cfg(feature = "std")]
 pub use generic::GenericRobot;
 pub use robot::Robot;
