@@ -229,6 +229,28 @@ proptest! {
         let g = gravity(&model, &mut data, &q).unwrap();
         prop_assert!((g.dot(&dv(&qd)) - dv_dt).abs() < 1e-6 * dv_dt.abs().max(1.0));
     }
+
+    #[test]
+    fn regrouped_parameters_keep_the_joint_space_dynamics((model, q, qd, qdd) in model_and_state()) {
+        let regrouped = model.regrouped();
+        let (mut a, mut b) = (model.data(), regrouped.data());
+        let same = |x: &DMatrix<f64>, y: &DMatrix<f64>| rel_err(y, x) <= 1e-12;
+        let column = |v: &DVector<f64>| DMatrix::from_column_slice(v.len(), 1, v.as_slice());
+        prop_assert!(same(crba(&model, &mut a, &q).unwrap(), crba(&regrouped, &mut b, &q).unwrap()));
+        prop_assert!(same(&column(rnea(&model, &mut a, &q, &qd, &qdd).unwrap()), &column(rnea(&regrouped, &mut b, &q, &qd, &qdd).unwrap())));
+        prop_assert!(same(&column(gravity(&model, &mut a, &q).unwrap()), &column(gravity(&regrouped, &mut b, &q).unwrap())));
+        prop_assert!(same(coriolis_matrix(&model, &mut a, &q, &qd).unwrap(), coriolis_matrix(&regrouped, &mut b, &q, &qd).unwrap()));
+        let t = kinetic_energy(&model, &mut a, &q, &qd).unwrap();
+        prop_assert!((t - kinetic_energy(&regrouped, &mut b, &q, &qd).unwrap()).abs() <= 1e-12 * t.max(1.0));
+        // the potential energy, up to the constant the fixed base took
+        let mut v = |m: &Model, d: &mut Data<f64>, x: &[f64]| potential_energy(m, d, x).unwrap();
+        let (v0, v1) = (v(&model, &mut a, &q) - v(&model, &mut a, &qd), v(&regrouped, &mut b, &q) - v(&regrouped, &mut b, &qd));
+        prop_assert!((v0 - v1).abs() <= 1e-12 * v0.abs().max(1.0));
+        // bodies on the base are massless: what they weigh, the base holds
+        for joint in regrouped.joints.iter().filter(|j| j.parent.is_none() && j.kind.is_rotational()) {
+            prop_assert_eq!(joint.inertia.mass, 0.0);
+        }
+    }
 }
 
 #[test]

@@ -104,6 +104,21 @@ impl Kind {
         }
     }
 
+    /// Whether its outputs read the inertias only through the Lagrangian, so
+    /// that it may be traced on the [regrouped](Model::regrouped) model.
+    pub fn joint_space_dynamics(self) -> bool {
+        matches!(
+            self,
+            Kind::MassMatrix
+                | Kind::Rnea
+                | Kind::Gravity
+                | Kind::Coriolis
+                | Kind::ForwardDynamics
+                | Kind::KineticEnergy
+                | Kind::Christoffel
+        )
+    }
+
     /// The equation, for the doc comment.
     pub fn doc(self) -> &'static str {
         match self {
@@ -170,9 +185,17 @@ fn pose_entries(x: &Transform<Expr>, out: &mut Vec<Expr>) {
     out.extend(x.trans.iter().copied());
 }
 
-/// Traces `kind` on `model`; an `Err` where the engine finds the model
-/// singular (a pivot of `M` that is the constant 0).
+/// Traces `kind` on `model` (the joint-space dynamics on its regrouped
+/// inertial parameters, see [`Kind::joint_space_dynamics`]); an `Err` where
+/// the engine finds the model singular (a pivot of `M` that is the constant 0).
 pub fn trace(model: &Model, kind: Kind) -> Result<Function, Error> {
+    let regrouped;
+    let model = if kind.joint_space_dynamics() {
+        regrouped = model.regrouped();
+        &regrouped
+    } else {
+        model
+    };
     let n = model.dof();
     let (graph, result) = record(|| {
         let args: Vec<Vec<Expr>> =

@@ -11,6 +11,7 @@ mod check;
 pub mod dh;
 mod error;
 pub mod poe;
+mod regroup;
 mod snap;
 #[cfg(feature = "urdf")]
 pub mod urdf;
