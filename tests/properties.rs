@@ -243,7 +243,7 @@ proptest! {
         let t = kinetic_energy(&model, &mut a, &q, &qd).unwrap();
         prop_assert!((t - kinetic_energy(&regrouped, &mut b, &q, &qd).unwrap()).abs() <= 1e-12 * t.max(1.0));
         // the potential energy, up to the constant the fixed base took
-        let mut v = |m: &Model, d: &mut Data<f64>, x: &[f64]| potential_energy(m, d, x).unwrap();
+        let v = |m: &Model, d: &mut Data<f64>, x: &[f64]| potential_energy(m, d, x).unwrap();
         let (v0, v1) = (v(&model, &mut a, &q) - v(&model, &mut a, &qd), v(&regrouped, &mut b, &q) - v(&regrouped, &mut b, &qd));
         prop_assert!((v0 - v1).abs() <= 1e-12 * v0.abs().max(1.0));
         // bodies on the base are massless: what they weigh, the base holds
