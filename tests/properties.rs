@@ -231,6 +231,17 @@ proptest! {
     }
 
     #[test]
+    fn both_newton_euler_formulations_agree((model, q, qd, qdd) in model_and_state()) {
+        let (mut a, mut b) = (model.data(), model.data());
+        let column = |v: &DVector<f64>| DMatrix::from_column_slice(v.len(), 1, v.as_slice());
+        for (qd, qdd) in [(Some(&qd[..]), Some(&qdd[..])), (Some(&qd[..]), None), (None, None)] {
+            let spatial = column(newton_euler(&model, &mut a, Formulation::Spatial, &q, qd, qdd).unwrap());
+            let classical = column(newton_euler(&model, &mut b, Formulation::Classical, &q, qd, qdd).unwrap());
+            prop_assert!(rel_err(&classical, &spatial) <= 1e-12, "{classical} against {spatial}");
+        }
+    }
+
+    #[test]
     fn regrouped_parameters_keep_the_joint_space_dynamics((model, q, qd, qdd) in model_and_state()) {
         let regrouped = model.regrouped();
         let (mut a, mut b) = (model.data(), regrouped.data());
@@ -272,6 +283,8 @@ fn wrong_sizes_are_errors() {
     assert_eq!(e.to_string(), "qd has 2 entries, the robot needs 1");
     assert_eq!(crba(&model, &mut data, &[]).unwrap_err().to_string(), "q has 0 entries, the robot needs 1");
     assert!(aba(&model, &mut data, &[0.0], &[0.0], &[1.0, 2.0]).is_err());
+    let e = newton_euler(&model, &mut data, Formulation::Classical, &[0.0], Some(&[0.0]), Some(&[])).unwrap_err();
+    assert_eq!(e.to_string(), "qdd has 0 entries, the robot needs 1");
 }
 
 #[test]

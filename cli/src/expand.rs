@@ -3,7 +3,7 @@
 
 use crate::args::ExpandArgs;
 use crate::Output;
-use articulate_codegen::{functions, Spec};
+use articulate_codegen::{functions, Formulation, Spec};
 use std::fmt::Write;
 
 /// `puma560` → `Puma560`, `lbr-iiwa_7` → `LbrIiwa7`.
@@ -34,18 +34,28 @@ pub fn run(a: &ExpandArgs) -> Result<Output, String> {
     let spec = spec(a, &model.name)?;
     let traced = functions(&model, &spec).map_err(|e| e.to_string())?;
     let mut out = format!("// `robot!` expansion of {} ({} DoF)\n//\n", a.model.file.display(), model.dof());
-    let _ = writeln!(out, "// {:24} {:>7} {:>7} {:>5} {:>5} {:>8}", "function", "mul", "add", "neg", "div", "sin/cos");
+    let _ = writeln!(
+        out,
+        "// {:24} {:>7} {:>7} {:>5} {:>5} {:>8}  Newton–Euler",
+        "function", "mul", "add", "neg", "div", "sin/cos"
+    );
     for f in &traced {
         let c = f.counts();
+        let formulation = match f.formulation {
+            Some(Formulation::Classical) => "classical",
+            Some(Formulation::Spatial) => "spatial",
+            None => "",
+        };
         let _ = writeln!(
             out,
-            "// {:24} {:>7} {:>7} {:>5} {:>5} {:>8}",
+            "// {:24} {:>7} {:>7} {:>5} {:>5} {:>8}  {}",
             f.kind.name(),
             c.mul,
             c.add,
             c.neg,
             c.div,
-            c.sin_cos
+            c.sin_cos,
+            formulation
         );
     }
     let tokens = articulate_codegen::expand_functions(&model, &spec, &traced);

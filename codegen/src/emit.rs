@@ -3,7 +3,7 @@
 //! one call, the outputs packed into nalgebra types.
 
 use crate::expr::{Expr, Node};
-use crate::function::{Function, Shape};
+use crate::function::{Formulation, Function, Shape};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 use std::collections::BTreeMap;
@@ -249,14 +249,19 @@ impl Target {
         });
         let c = f.counts();
         let doc = format!(
-            " {}\n\n Generated: {} multiplications, {} additions/subtractions, {} negations, {} divisions, {} sin/cos pairs{}.",
+            " {}\n\n Generated: {} multiplications, {} additions/subtractions, {} negations, {} divisions, {} sin/cos pairs{}{}.",
             f.kind.doc(),
             c.mul,
             c.add,
             c.neg,
             c.div,
             c.sin_cos,
-            if c.sqrt > 0 { format!(", {} square roots", c.sqrt) } else { String::new() }
+            if c.sqrt > 0 { format!(", {} square roots", c.sqrt) } else { String::new() },
+            match f.formulation {
+                Some(Formulation::Classical) => "; classical Newton–Euler (Luh, Walker & Paul), the cheaper here",
+                Some(Formulation::Spatial) => "; spatial Newton–Euler (Featherstone), the cheaper here",
+                None => "",
+            }
         );
         let (body, result, ret) = (self.statements(f), self.result(f), self.return_type(f));
         let out = match f.shape {

@@ -4,6 +4,7 @@
 
 use crate::expr::{record, Expr, Graph, Node, Unnegated};
 use articulate_model::algorithms as alg;
+pub use articulate_model::algorithms::Formulation;
 use articulate_model::model::Model;
 use articulate_model::spatial::Transform;
 use articulate_model::{Data, Error};
@@ -174,6 +175,9 @@ pub struct Function {
     pub outputs: Vec<Expr>,
     /// How the outputs form the return value.
     pub shape: Shape,
+    /// The Newton–Euler formulation traced, for the functions built on RNEA:
+    /// the cheaper of the two ([`trace`]).
+    pub formulation: Option<Formulation>,
 }
 
 fn pose_entries(x: &Transform<Expr>, out: &mut Vec<Expr>) {
@@ -186,8 +190,10 @@ fn pose_entries(x: &Transform<Expr>, out: &mut Vec<Expr>) {
 }
 
 /// Traces `kind` on `model` (the joint-space dynamics on its regrouped
-/// inertial parameters, see [`Kind::joint_space_dynamics`]); an `Err` where
-/// the engine finds the model singular (a pivot of `M` that is the constant 0).
+/// inertial parameters, see [`Kind::joint_space_dynamics`]; RNEA, gravity and
+/// forward dynamics in both Newton–Euler formulations, keeping the one of
+/// fewer operations); an `Err` where the engine finds the model singular (a
+/// pivot of `M` that is the constant 0).
 pub fn trace(model: &Model, kind: Kind) -> Result<Function, Error> {
     let regrouped;
     let model = if kind.joint_space_dynamics() {
@@ -196,22 +202,38 @@ pub fn trace(model: &Model, kind: Kind) -> Result<Function, Error> {
     } else {
         model
     };
+    if !matches!(kind, Kind::Rnea | Kind::Gravity | Kind::ForwardDynamics) {
+        return trace_in(model, kind, None);
+    }
+    let spatial = trace_in(model, kind, Some(Formulation::Spatial))?;
+    let classical = trace_in(model, kind, Some(Formulation::Classical))?;
+    Ok(if classical.counts().operations() < spatial.counts().operations() { classical } else { spatial })
+}
+
+/// Traces `kind`, by RNEA in `formulation` where it reads RNEA.
+fn trace_in(model: &Model, kind: Kind, formulation: Option<Formulation>) -> Result<Function, Error> {
     let n = model.dof();
     let (graph, result) = record(|| {
         let args: Vec<Vec<Expr>> =
             (0..kind.args().len()).map(|a| (0..n).map(|i| Expr::input(a, i)).collect()).collect();
         let mut data = if kind == Kind::Christoffel { Data::with_christoffel(model) } else { Data::new(model) };
-        evaluate(model, kind, &mut data, &args)
+        evaluate(model, kind, formulation.unwrap_or(Formulation::Spatial), &mut data, &args)
     });
     let (outputs, shape) = result?;
-    let mut f = Function { kind, dof: n, graph, outputs, shape };
+    let mut f = Function { kind, dof: n, graph, outputs, shape, formulation };
     f.graph = live(&f.graph, &mut f.outputs);
     Ok(f)
 }
 
 /// The outputs of `kind` (arguments are sized from the model, so only a
 /// singular mass matrix can make the engine fail).
-fn evaluate(model: &Model, kind: Kind, data: &mut Data<Expr>, args: &[Vec<Expr>]) -> Result<(Vec<Expr>, Shape), Error> {
+fn evaluate(
+    model: &Model,
+    kind: Kind,
+    formulation: Formulation,
+    data: &mut Data<Expr>,
+    args: &[Vec<Expr>],
+) -> Result<(Vec<Expr>, Shape), Error> {
     let n = model.dof();
     let mut out = vec![];
     let shape = match kind {
@@ -242,9 +264,9 @@ fn evaluate(model: &Model, kind: Kind, data: &mut Data<Expr>, args: &[Vec<Expr>]
         }
         Kind::Rnea | Kind::Gravity | Kind::ForwardDynamics => {
             let r = match kind {
-                Kind::Rnea => alg::rnea(model, data, &args[0], &args[1], &args[2]),
-                Kind::Gravity => alg::gravity(model, data, &args[0]),
-                _ => forward_dynamics(model, data, args),
+                Kind::Rnea => alg::newton_euler(model, data, formulation, &args[0], Some(&args[1]), Some(&args[2])),
+                Kind::Gravity => alg::newton_euler(model, data, formulation, &args[0], None, None),
+                _ => forward_dynamics(model, data, formulation, args),
             };
             out.extend(r?.iter().copied());
             Shape::Vector(n)
@@ -276,9 +298,10 @@ fn evaluate(model: &Model, kind: Kind, data: &mut Data<Expr>, args: &[Vec<Expr>]
 fn forward_dynamics<'d>(
     model: &Model,
     data: &'d mut Data<Expr>,
+    formulation: Formulation,
     args: &[Vec<Expr>],
 ) -> Result<&'d nalgebra::DVector<Expr>, articulate_model::Error> {
-    let h = alg::nonlinear_effects(model, data, &args[0], &args[1])?.clone();
+    let h = alg::newton_euler(model, data, formulation, &args[0], Some(&args[1]), None)?.clone();
     let b: Vec<Expr> = args[2].iter().zip(h.iter()).map(|(t, h)| *t - *h).collect();
     alg::solve_mass_matrix(model, data, &args[0], &b)
 }
@@ -333,6 +356,13 @@ pub struct Counts {
     pub sin_cos: usize,
     /// Square roots.
     pub sqrt: usize,
+}
+
+impl Counts {
+    /// Arithmetic operations: multiplications, additions, negations and divisions.
+    pub fn operations(&self) -> usize {
+        self.mul + self.add + self.neg + self.div
+    }
 }
 
 impl Function {

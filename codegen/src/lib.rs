@@ -23,7 +23,7 @@ pub mod function;
 
 use articulate_model::model::Model;
 pub use emit::{Scalar, Target};
-pub use function::{trace, Counts, Function, Kind};
+pub use function::{trace, Counts, Formulation, Function, Kind};
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;
 use std::path::PathBuf;

@@ -23,7 +23,7 @@ pub use energy::{kinetic_energy, potential_energy};
 pub use jacobian::{frame_jacobian, frame_jacobian_dot_times_qd};
 pub use kinematics::{forward_kinematics, frame_forward_kinematics, frame_pose};
 pub use ldlt::{mass_matrix_inverse, solve_mass_matrix};
-pub use rnea::{gravity, nonlinear_effects, rnea};
+pub use rnea::{gravity, newton_euler, nonlinear_effects, rnea, Formulation};
 
 use crate::model::{Error, Joint, Model, Problem};
 use crate::spatial::{Force, Inertia, Motion, Transform};
