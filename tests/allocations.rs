@@ -69,6 +69,56 @@ fn the_engine_does_not_allocate() {
     assert!(allocations(|| drop(model.data())) > 0);
 }
 
+#[test]
+fn the_floating_base_engine_does_not_allocate() {
+    use articulate::runtime::floating::*;
+    let path = format!("{}/tests/data/anymal_c.urdf", env!("CARGO_MANIFEST_DIR"));
+    let model = Model::from_urdf_file(path, &UrdfOptions::floating()).unwrap();
+    let mut data = FloatingData::new(&model);
+    let q: Vec<f64> = [&[0.1, -0.2, 0.5, 0.0, 0.6, 0.0, 0.8][..], &[0.2; 12]].concat();
+    let v: Vec<f64> = (0..18).map(|i| 0.1 * i as f64 - 0.8).collect();
+    let foot = model.frame_id("LF_FOOT").unwrap();
+    type FloatingCall<'a> = dyn FnMut(&mut FloatingData<f64>) + 'a;
+    let calls: [(&str, &mut FloatingCall); 10] = [
+        ("forward_kinematics", &mut |d| {
+            forward_kinematics(&model, d, &q).unwrap();
+        }),
+        ("frame_jacobian", &mut |d| {
+            frame_jacobian(&model, d, &q, foot).unwrap();
+        }),
+        ("frame_jacobian_dot_times_v", &mut |d| {
+            frame_jacobian_dot_times_v(&model, d, &q, &v, foot).unwrap();
+        }),
+        ("crba", &mut |d| {
+            crba(&model, d, &q).unwrap();
+        }),
+        ("rnea", &mut |d| {
+            rnea(&model, d, &q, &v, &v).unwrap();
+        }),
+        ("gravity and nonlinear effects", &mut |d| {
+            gravity(&model, d, &q).unwrap();
+            nonlinear_effects(&model, d, &q, &v).unwrap();
+        }),
+        ("aba", &mut |d| {
+            aba(&model, d, &q, &v, &v).unwrap();
+        }),
+        ("centre of mass", &mut |d| {
+            center_of_mass_jacobian(&model, d, &q).unwrap();
+        }),
+        ("centroidal", &mut |d| {
+            centroidal_momentum_matrix(&model, d, &q).unwrap();
+            centroidal_momentum(&model, d, &q, &v).unwrap();
+        }),
+        ("energies", &mut |d| {
+            kinetic_energy(&model, d, &q, &v).unwrap();
+            potential_energy(&model, d, &q).unwrap();
+        }),
+    ];
+    for (name, call) in calls {
+        assert_eq!(allocations(|| call(&mut data)), 0, "floating {name} allocated");
+    }
+}
+
 /// Every method of the `Robot` trait on `r`, once.
 fn every_function<const N: usize, R: articulate::runtime::Robot<N, Scalar = f64>>(
     r: &R,

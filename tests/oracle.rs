@@ -10,6 +10,9 @@ use articulate::runtime::Model;
 use nalgebra::{DMatrix, Matrix4};
 use serde_json::Value;
 
+mod json;
+use json::{matrix, max_error, row_major, vector};
+
 const TOL: f64 = 1e-12;
 
 /// For models read with angles snapped (what `robot!` compiles): `TOL` plus
@@ -24,17 +27,7 @@ fn descriptions(file: &str) -> String {
 }
 
 fn oracle(robot: &str) -> Value {
-    let path = format!("{}/tests/oracle/{robot}.json", env!("CARGO_MANIFEST_DIR"));
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
-
-fn vector(v: &Value) -> Vec<f64> {
-    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
-}
-
-fn matrix(v: &Value) -> DMatrix<f64> {
-    let rows: Vec<Vec<f64>> = v.as_array().unwrap().iter().map(vector).collect();
-    DMatrix::from_fn(rows.len(), rows[0].len(), |i, j| rows[i][j])
+    json::read(&format!("{robot}.json"))
 }
 
 fn pose(v: &Value) -> Matrix4<f64> {
@@ -42,22 +35,9 @@ fn pose(v: &Value) -> Matrix4<f64> {
     Matrix4::from_fn(|i, j| m[(i, j)])
 }
 
-/// Largest error relative to max(1, |expected|).
-fn max_error(got: &[f64], expected: &[f64], relative: bool) -> f64 {
-    assert_eq!(got.len(), expected.len());
-    got.iter()
-        .zip(expected)
-        .map(|(g, e)| (g - e).abs() / if relative { e.abs().max(1.0) } else { 1.0 })
-        .fold(0.0, f64::max)
-}
-
 fn assert_close(what: &str, robot: &str, sample: usize, got: &[f64], expected: &[f64], relative: bool, tol: f64) {
     let err = max_error(got, expected, relative);
     assert!(err <= tol, "{robot} sample {sample}: {what} off by {err:e}\n got {got:?}\n expected {expected:?}");
-}
-
-fn row_major(m: &DMatrix<f64>) -> Vec<f64> {
-    m.transpose().as_slice().to_vec()
 }
 
 fn check(robot: &str, model: &Model, tol: f64) {

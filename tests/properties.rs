@@ -2,6 +2,7 @@
 //! random axes, origins and inertias), for the generic engine.
 
 use articulate::runtime::algorithms::*;
+use articulate::runtime::floating as fl;
 use articulate::runtime::model::{JointKind, Limits, ModelBuilder};
 use articulate::runtime::spatial::Transform;
 use articulate::runtime::{Data, Model};
@@ -53,7 +54,20 @@ fn joint_spec() -> impl Strategy<Value = JointSpec> {
 }
 
 fn build(specs: &[JointSpec]) -> Model {
+    builder(specs, None).build().unwrap()
+}
+
+/// The random tree's builder; on a floating base whose body is `base`'s (and
+/// a frame on it), when given.
+fn builder(specs: &[JointSpec], base: Option<&JointSpec>) -> ModelBuilder {
     let mut b = ModelBuilder::new("random", "base", Vector3::new(0.3, -1.0, -9.81));
+    if let Some(s) = base {
+        b.floating();
+        let r = Rotation3::from_euler_angles(s.inertia_rpy[0], s.inertia_rpy[1], s.inertia_rpy[2]);
+        let inertia = r.matrix() * Matrix3::from_diagonal(&Vector3::from(s.moments)) * r.matrix().transpose();
+        b.add_body("base", None, &Transform::identity(), s.mass, Vector3::from(s.com), inertia).unwrap();
+        b.add_frame("on_base", None, Transform::from_xyz_rpy(s.xyz, s.rpy)).unwrap();
+    }
     for (i, s) in specs.iter().enumerate() {
         let parent = if i == 0 { None } else { Some(s.parent % (i + 1)).and_then(|p| p.checked_sub(1)) };
         // a coordinate axis, exactly (k < 3) or tilted by 1e-10 (CAD exports write 1e-13)
@@ -74,7 +88,7 @@ fn build(specs: &[JointSpec]) -> Model {
         b.add_body(&name, Some(j), &Transform::identity(), s.mass, Vector3::from(s.com), inertia).unwrap();
         b.add_frame(&format!("f{i}"), Some(j), Transform::from_xyz_rpy(s.com, s.rpy)).unwrap();
     }
-    b.build().unwrap()
+    b
 }
 
 fn model_and_state() -> impl Strategy<Value = (Model, Vec<f64>, Vec<f64>, Vec<f64>)> {
@@ -231,9 +245,9 @@ proptest! {
     }
 }
 
-#[test]
-fn wrong_sizes_are_errors() {
-    let model = build(&[JointSpec {
+/// One revolute joint about z carrying a body off its axis.
+fn revolute_z() -> JointSpec {
+    JointSpec {
         parent: 0,
         kind: 0,
         axis: [0.0, 0.0, 1.0],
@@ -244,7 +258,12 @@ fn wrong_sizes_are_errors() {
         com: [0.1, 0.0, 0.0],
         moments: [0.1, 0.1, 0.1],
         inertia_rpy: [0.0; 3],
-    }]);
+    }
+}
+
+#[test]
+fn wrong_sizes_are_errors() {
+    let model = build(&[revolute_z()]);
     let mut data = model.data();
     let e = rnea(&model, &mut data, &[0.0], &[0.0, 1.0], &[0.0]).unwrap_err();
     assert_eq!(e.to_string(), "qd has 2 entries, the robot needs 1");
@@ -269,4 +288,171 @@ fn the_engine_runs_in_f32() {
     let m = crba(&model, &mut d64, &q).unwrap().clone();
     let m32 = crba(&model, &mut d32, &single(&q)).unwrap();
     assert!(m.iter().zip(m32.iter()).all(|(a, b)| (a - *b as f64).abs() < 1e-5));
+}
+
+/// A random tree on a floating base, and a state: `q` (the quaternion random,
+/// normalised), `v`, `a`.
+fn floating_model_and_state() -> impl Strategy<Value = (Model, Vec<f64>, Vec<f64>, Vec<f64>)> {
+    (joint_spec(), prop::collection::vec(joint_spec(), 1..=12)).prop_flat_map(|(base, specs)| {
+        let n = specs.len();
+        let v = |r: f64, k: usize| prop::collection::vec(-r..r, k);
+        let q = (
+            v(2.0, 3),
+            v(1.0, 4).prop_filter("a quaternion", |r| r.iter().map(|x| x * x).sum::<f64>() > 0.01),
+            v(3.0, n),
+        )
+            .prop_map(|(p, r, joints)| {
+                let norm = r.iter().map(|x| x * x).sum::<f64>().sqrt();
+                [p, r.iter().map(|x| x / norm).collect(), joints].concat()
+            });
+        (Just(builder(&specs, Some(&base)).build().unwrap()), q, v(2.0, n + 6), v(2.0, n + 6))
+    })
+}
+
+/// `q ⊕ h v`.
+fn moved(model: &Model, q: &[f64], v: &[f64], h: f64) -> Vec<f64> {
+    let mut out = vec![0.0; q.len()];
+    fl::integrate(model, q, &v.iter().map(|v| v * h).collect::<Vec<_>>(), &mut out).unwrap();
+    out
+}
+
+/// Central differences along the manifold: `(f(q ⊕ h v) − f(q ⊖ h v)) / 2h`.
+fn along(model: &Model, q: &[f64], v: &[f64], f: impl Fn(&[f64]) -> DVector<f64>) -> DVector<f64> {
+    let h = 1e-6;
+    (f(&moved(model, q, v, h)) - f(&moved(model, q, v, -h))) / (2.0 * h)
+}
+
+/// The velocity `[ṗ; ω]` (world axes) of a pose along the manifold, by central differences.
+fn pose_rate(model: &Model, q: &[f64], v: &[f64], pose: impl Fn(&[f64]) -> Transform<f64>) -> DVector<f64> {
+    let h = 1e-6;
+    let (plus, minus) = (pose(&moved(model, q, v, h)), pose(&moved(model, q, v, -h)));
+    let lin = (plus.trans - minus.trans) / (2.0 * h);
+    // the small rotation R₊R₋ᵀ ≈ I + [2h ω]×
+    let r = plus.rot * minus.rot.transpose();
+    let w = Vector3::new(r[(2, 1)] - r[(1, 2)], r[(0, 2)] - r[(2, 0)], r[(1, 0)] - r[(0, 1)]) / (4.0 * h);
+    DVector::from_row_slice(&[lin.x, lin.y, lin.z, w.x, w.y, w.z])
+}
+
+fn close(got: &DVector<f64>, expected: &DVector<f64>, tol: f64) -> bool {
+    (got - expected).amax() <= tol * expected.amax().max(1.0)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 100, ..ProptestConfig::default() })]
+
+    #[test]
+    fn floating_aba_inverts_rnea((model, q, v, a) in floating_model_and_state()) {
+        let mut data = fl::FloatingData::new(&model);
+        let tau = fl::rnea(&model, &mut data, &q, &v, &a).unwrap().clone();
+        let got = fl::aba(&model, &mut data, &q, &v, tau.as_slice()).unwrap().clone();
+        let m = fl::crba(&model, &mut data, &q).unwrap().clone();
+        prop_assert!(m.clone().cholesky().is_some(), "M not positive definite: {m}");
+        prop_assert!(close(&got, &dv(&a), 1e-8), "ABA {got} vs a {:?}", a);
+    }
+
+    #[test]
+    fn floating_rnea_is_m_a_plus_nonlinear_effects((model, q, v, a) in floating_model_and_state()) {
+        let mut data = fl::FloatingData::new(&model);
+        let m = fl::crba(&model, &mut data, &q).unwrap().clone();
+        prop_assert!(rel_err(&m, &m.transpose()) == 0.0);
+        let nle = fl::nonlinear_effects(&model, &mut data, &q, &v).unwrap().clone();
+        let tau = fl::rnea(&model, &mut data, &q, &v, &a).unwrap().clone();
+        prop_assert!(close(&(&m * dv(&a) + nle), &tau, 1e-10), "M a + nle vs {tau}");
+        let t = fl::kinetic_energy(&model, &mut data, &q, &v).unwrap();
+        let expected = 0.5 * dv(&v).dot(&(&m * dv(&v)));
+        prop_assert!((t - expected).abs() < 1e-10 * expected.abs().max(1.0), "T {t} vs ½ vᵀ M v {expected}");
+        // g = ∂V/∂q along v
+        let g = fl::gravity(&model, &mut data, &q).unwrap().clone();
+        let dv_dt = along(&model, &q, &v, |q| DVector::from_element(1, fl::potential_energy(&model, &mut fl::FloatingData::new(&model), q).unwrap()));
+        prop_assert!((g.dot(&dv(&v)) - dv_dt[0]).abs() < 1e-6 * dv_dt[0].abs().max(1.0), "gᵀ v {} vs V̇ {}", g.dot(&dv(&v)), dv_dt[0]);
+    }
+
+    #[test]
+    fn floating_jacobians_are_derivatives_along_the_manifold((model, q, v, _a) in floating_model_and_state()) {
+        let mut data = fl::FloatingData::new(&model);
+        for frame in 0..model.frames.len() {
+            let twist = fl::frame_jacobian(&model, &mut data, &q, frame).unwrap() * dv(&v);
+            let expected = pose_rate(&model, &q, &v, |q| fl::forward_kinematics(&model, &mut fl::FloatingData::new(&model), q).unwrap()[frame]);
+            prop_assert!(close(&DVector::from_column_slice(twist.as_slice()), &expected, 1e-6), "frame {frame}: J v {twist} vs {expected}");
+            let got = fl::frame_jacobian_dot_times_v(&model, &mut data, &q, &v, frame).unwrap();
+            let expected = along(&model, &q, &v, |q| {
+                let j = fl::frame_jacobian(&model, &mut fl::FloatingData::new(&model), q, frame).unwrap() * dv(&v);
+                DVector::from_column_slice(j.as_slice())
+            });
+            prop_assert!(close(&DVector::from_column_slice(got.as_slice()), &expected, 1e-5), "frame {frame}: J̇ v {got} vs {expected}");
+        }
+        let jc = fl::center_of_mass_jacobian(&model, &mut data, &q).unwrap() * dv(&v);
+        let expected = along(&model, &q, &v, |q| {
+            let c = fl::center_of_mass(&model, &mut fl::FloatingData::new(&model), q).unwrap();
+            DVector::from_column_slice(c.as_slice())
+        });
+        prop_assert!(close(&DVector::from_column_slice(jc.as_slice()), &expected, 1e-6), "J_c v {jc} vs {expected}");
+    }
+
+    #[test]
+    fn centroidal_momentum_is_a_g_v((model, q, v, _a) in floating_model_and_state()) {
+        let mut data = fl::FloatingData::new(&model);
+        let ag = fl::centroidal_momentum_matrix(&model, &mut data, &q).unwrap().clone();
+        let h = fl::centroidal_momentum(&model, &mut data, &q, &v).unwrap();
+        let from_matrix = &ag * dv(&v);
+        prop_assert!(close(&DVector::from_column_slice(h.as_slice()), &DVector::from_column_slice(from_matrix.as_slice()), 1e-12), "h_g {h} vs A_g v {from_matrix}");
+        // the linear momentum is m ċ
+        let cdot = fl::center_of_mass_jacobian(&model, &mut data, &q).unwrap() * dv(&v) * fl::total_mass(&model).unwrap();
+        prop_assert!((h.fixed_rows::<3>(0) - cdot).amax() < 1e-12 * cdot.amax().max(1.0), "L {h} vs m ċ {cdot}");
+    }
+
+    /// With its base at the world's origin and at rest, the floating model is
+    /// the fixed-base one: the joints' rows of every quantity agree.
+    #[test]
+    fn a_held_base_is_the_fixed_base_engine((model, q, v, a) in floating_model_and_state()) {
+        let n = model.dof();
+        let q = [&[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0], &q[7..]].concat();
+        let (v, a) = ([&[0.0; 6], &v[6..]].concat(), [&[0.0; 6], &a[6..]].concat());
+        let (mut fd, mut data) = (fl::FloatingData::new(&model), model.data());
+        let joints = |x: &DVector<f64>| x.rows(6, n).into_owned();
+        let tau = fl::rnea(&model, &mut fd, &q, &v, &a).unwrap().clone();
+        prop_assert!(close(&joints(&tau), &rnea(&model, &mut data, &q[7..], &v[6..], &a[6..]).unwrap().clone(), 1e-13));
+        let m = fl::crba(&model, &mut fd, &q).unwrap().view((6, 6), (n, n)).into_owned();
+        prop_assert!(rel_err(&m, crba(&model, &mut data, &q[7..]).unwrap()) < 1e-13);
+        let poses = fl::forward_kinematics(&model, &mut fd, &q).unwrap().to_vec();
+        for (p, f) in poses.iter().zip(forward_kinematics(&model, &mut data, &q[7..]).unwrap()) {
+            prop_assert!((p.to_homogeneous() - f.to_homogeneous()).amax() < 1e-14);
+        }
+        let j = fl::frame_jacobian(&model, &mut fd, &q, model.tip).unwrap().columns(6, n).into_owned();
+        prop_assert!((j - frame_jacobian(&model, &mut data, &q[7..], model.tip).unwrap()).amax() < 1e-14);
+    }
+
+    #[test]
+    fn integrate_and_difference_are_inverse((model, q, v, _a) in floating_model_and_state()) {
+        let mut back = vec![0.0; v.len()];
+        let moved = moved(&model, &q, &v, 0.5);
+        fl::difference(&model, &q, &moved, &mut back).unwrap();
+        prop_assert!(close(&dv(&back), &(dv(&v) * 0.5), 1e-12), "{back:?} vs {v:?} / 2");
+        let r = &moved[3..7];
+        prop_assert!((r.iter().map(|x| x * x).sum::<f64>() - 1.0).abs() < 1e-15);
+        // a step keeps the quaternion's sign continuous
+        prop_assert!(r.iter().zip(&q[3..7]).map(|(a, b)| a * b).sum::<f64>() > 0.0);
+    }
+}
+
+#[test]
+fn floating_inputs_are_checked() {
+    let spec = revolute_z();
+    let model = builder(std::slice::from_ref(&spec), Some(&spec)).build().unwrap();
+    let mut data = fl::FloatingData::new(&model);
+    let q = [0.0, 0.0, 0.0, 0.0, 0.0, 0.6, 0.8, 0.3];
+    assert!(fl::crba(&model, &mut data, &q).is_ok());
+    let e = fl::crba(&model, &mut data, &[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 2.0, 0.3]).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "the base orientation's quaternion (q[3..7], x y z w) has norm 2: it must be a unit quaternion"
+    );
+    // within the tolerance: read as the unit quaternion it is close to
+    assert!(fl::crba(&model, &mut data, &[0.0, 0.0, 0.0, 0.0, 0.0, 0.6, 0.8 + 1e-7, 0.3]).is_ok());
+    let e = fl::rnea(&model, &mut data, &q, &[0.0; 6], &[0.0; 7]).unwrap_err();
+    assert_eq!(e.to_string(), "v has 6 entries, the robot needs 7");
+    assert!(fl::gravity(&model, &mut data, &q[..7]).is_err());
+    let fixed = build(&[spec]);
+    let e = fl::crba(&fixed, &mut fl::FloatingData::new(&fixed), &q).unwrap_err();
+    assert!(e.to_string().starts_with("the model has a fixed base"), "{e}");
 }

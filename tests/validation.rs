@@ -601,7 +601,7 @@ fn errors_in_a_file_are_prefixed_by_its_path() {
     assert_eq!(e.to_string(), format!("{}: DH row 2 (joint `j2`): qlim [1, -1] has lower > upper", toml.display()));
     let root = UrdfOptions { root: Some("link0".into()), ..Default::default() };
     let e = Model::from_file(&toml, &root).unwrap_err();
-    assert_eq!(e.to_string(), format!("{}: root and lock apply to URDF files only", toml.display()));
+    assert_eq!(e.to_string(), format!("{}: root, lock and floating apply to URDF files only", toml.display()));
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -84,7 +84,13 @@ impl ModelArgs {
     /// Loads the model, snapping angles within `snap` rad of a multiple of π/2
     /// (0: as written); the error is the loader's message (with the file).
     pub fn load(&self, snap: f64) -> Result<Model, String> {
-        let options = UrdfOptions { root: self.root.clone(), tip: self.tip.clone(), lock: self.lock.clone(), snap };
+        let options = UrdfOptions {
+            root: self.root.clone(),
+            tip: self.tip.clone(),
+            lock: self.lock.clone(),
+            snap,
+            floating: false,
+        };
         Model::from_file(&self.file, &options).map_err(|e| e.to_string())
     }
 }

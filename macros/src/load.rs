@@ -100,6 +100,7 @@ fn urdf(call: &Call, path: &LitStr, spec: &mut Spec) -> syn::Result<Model> {
         tip: call.tip.as_ref().map(LitStr::value),
         lock: call.lock.as_ref().map(|l| l.value.iter().map(|a| a.value.clone()).collect()).unwrap_or_default(),
         snap: snap(call),
+        floating: false,
     };
     let file = resolve(path);
     let model = Model::from_urdf_file(&file, &options).map_err(|e| {

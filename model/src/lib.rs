@@ -8,7 +8,9 @@
 //!   tables, validated, angles optionally snapped;
 //! - [`algorithms`] (with `std`): forward kinematics, Jacobians, CRBA, RNEA,
 //!   ABA, `L D Lᵀ` of `M`, Coriolis, Christoffel symbols, energies, over any [`Real`], with their
-//!   scratch [`Data`].
+//!   scratch [`Data`];
+//! - [`floating`] (with `std`): the same algorithms on a free-flying base
+//!   (legged robots, humanoids), in Pinocchio's conventions.
 //!
 //! The generic engine (`GenericRobot`) and everything built on the `Robot`
 //! trait live in `articulate-runtime`, which re-exports this crate's modules;
@@ -25,6 +27,8 @@ mod trig;
 pub mod algorithms;
 #[cfg(feature = "std")]
 mod data;
+#[cfg(feature = "std")]
+pub mod floating;
 #[cfg(feature = "std")]
 pub mod model;
 

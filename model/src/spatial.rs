@@ -416,6 +416,58 @@ impl Inertia<f64> {
     }
 }
 
+// The exponential map of SE(3), on twists `V = [ω; v]` (the order of [`Motion`];
+// Lynch & Park's): `articulate-runtime`'s `screw` module builds on them.
+
+/// Below this angle the coefficients of [`exp`] and [`log`] come from their
+/// Taylor series (the closed forms cancel: `θ − sin θ` loses `6ε/θ²` relative).
+const SERIES_BELOW: f64 = 0.02;
+
+/// `e^[V]` for the twist `V = S θ` (not necessarily unit): with `θ = |ω|`,
+/// `R = 1 + A [ω] + B [ω]²`, `p = (1 + B [ω] + C [ω]²) v`, `A = sin θ / θ`,
+/// `B = (1 − cos θ) / θ²`, `C = (θ − sin θ) / θ³`; exact at `θ = 0` (`(1, v)`).
+pub fn exp<T: Real + nalgebra::RealField>(v: &Vector6<T>) -> Transform<T> {
+    let (w, u) = (Vector3::new(v[0], v[1], v[2]), Vector3::new(v[3], v[4], v[5]));
+    let theta = w.norm();
+    let t2 = theta * theta;
+    let (a, b, c) = if theta < nalgebra::convert(SERIES_BELOW) {
+        let k = |x: f64| -> T { nalgebra::convert(x) };
+        (
+            T::one() - t2 * (k(1.0 / 6.0) - t2 * (k(1.0 / 120.0) - t2 * k(1.0 / 5040.0))),
+            k(0.5) - t2 * (k(1.0 / 24.0) - t2 * (k(1.0 / 720.0) - t2 * k(1.0 / 40320.0))),
+            k(1.0 / 6.0) - t2 * (k(1.0 / 120.0) - t2 * (k(1.0 / 5040.0) - t2 * k(1.0 / 362880.0))),
+        )
+    } else {
+        let (s, co) = Real::sin_cos(theta);
+        (s / theta, (T::one() - co) / t2, (theta - s) / (t2 * theta))
+    };
+    let wx = skew(&w);
+    let wx2 = wx * wx;
+    let rot = Matrix3::identity() + wx * a + wx2 * b;
+    let trans = (Matrix3::identity() + wx * b + wx2 * c) * u;
+    Transform::new(rot, trans)
+}
+
+/// `log T`: the twist `V = S θ` with `e^[V] = T` and `θ ∈ [0, π]`:
+/// `ω θ = log R` (through the quaternion, exact at 0 and π), `v θ = (1 − [ω]/2 + D [ω]²) p`,
+/// `D = (1 − (θ/2) cot(θ/2)) / θ²` (`1/12` at 0, `1/π²` at π).
+pub fn log<T: Real + nalgebra::RealField>(x: &Transform<T>) -> Vector6<T> {
+    let w = nalgebra::UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(x.rot))
+        .scaled_axis();
+    let theta = w.norm();
+    let d = if theta < nalgebra::convert(SERIES_BELOW) {
+        let t2 = theta * theta;
+        let k = |x: f64| -> T { nalgebra::convert(x) };
+        k(1.0 / 12.0) + t2 * (k(1.0 / 720.0) + t2 * k(1.0 / 30240.0))
+    } else {
+        let half = theta * nalgebra::convert(0.5);
+        (T::one() - half * half.cos() / half.sin()) / (theta * theta)
+    };
+    let wx = skew(&w);
+    let v = (Matrix3::identity() - wx * nalgebra::convert::<f64, T>(0.5) + wx * wx * d) * x.trans;
+    Vector6::new(w.x, w.y, w.z, v.x, v.y, v.z)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

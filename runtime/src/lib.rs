@@ -35,7 +35,7 @@ pub mod trajectory;
 mod generic;
 
 #[cfg(feature = "std")]
-pub use articulate_model::{algorithms, model, Data, Error, Model};
+pub use articulate_model::{algorithms, floating, model, Data, Error, Model};
 pub use articulate_model::{nalgebra, scalar, spatial, Real};
 pub use derivatives::{Derivatives, ForwardDynamicsDerivatives, RneaDerivatives};
 #[cfg(feature = "std")]

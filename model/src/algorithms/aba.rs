@@ -32,11 +32,21 @@ pub fn aba<'d, T: Real>(
     placements(model, data, q)?;
     check(model, "qd", qd)?;
     check(model, "tau", tau)?;
+    bodies(model, data, qd, None);
+    articulate(model, data, tau, None)?;
+    accelerations(model, data, gravity_acceleration(model));
+    Ok(&data.qdd)
+}
+
+/// The first pass (after `placements`): velocities `vᵢ` from the base's `v0`
+/// (`None`: at rest), bias accelerations `cᵢ` (in `data.a` for now), `IAᵢ = Iᵢ`, `pAᵢ`.
+pub(crate) fn bodies<T: Real>(model: &Model, data: &mut Data<T>, qd: &[T], v0: Option<&Motion<T>>) {
     for (i, joint) in model.joints.iter().enumerate() {
         let vj = joint_velocity(joint, qd[i]);
-        let v = match joint.parent {
-            Some(p) => data.local[i].inv_act_motion(&data.v[p]) + vj,
-            None => vj,
+        let v = match (joint.parent, v0) {
+            (Some(p), _) => data.local[i].inv_act_motion(&data.v[p]) + vj,
+            (None, Some(v0)) => data.local[i].inv_act_motion(v0) + vj,
+            (None, None) => vj,
         };
         let inertia = Inertia::from_f64(&joint.inertia);
         data.v[i] = v;
@@ -44,6 +54,17 @@ pub fn aba<'d, T: Real>(
         data.articulated[i] = inertia.to_matrix();
         data.bias[i] = v.cross_force(&inertia.mul_motion(&v));
     }
+}
+
+/// The backward pass: each joint's `Uᵢ`, `Dᵢ`, `uᵢ`, and its subtree's
+/// articulated inertia and bias handed to the parent; the root joints' to
+/// `base` (the floating base's `IA₀`, `pA₀`), when given.
+pub(crate) fn articulate<T: Real>(
+    model: &Model,
+    data: &mut Data<T>,
+    tau: &[T],
+    mut base: Option<(&mut Matrix6<T>, &mut Force<T>)>,
+) -> Result<(), Error> {
     for i in (0..model.dof()).rev() {
         let joint = &model.joints[i];
         let ia = data.articulated[i];
@@ -54,17 +75,33 @@ pub fn aba<'d, T: Real>(
         data.aba_u[i] = u;
         data.aba_d[i] = d;
         data.aba_tau[i] = torque;
-        if let Some(p) = joint.parent {
-            let uv = u.to_vector();
-            let ia = ia - uv * (uv.transpose() / d);
-            let pa = data.bias[i].to_vector() + ia * data.a[i].to_vector() + uv * (torque / d);
-            let x = data.local[i].force_matrix();
-            data.articulated[p] += x * ia * x.transpose();
-            let pa = data.local[i].act_force(&Force::from_vector(&pa));
-            data.bias[p] += pa;
+        if joint.parent.is_none() && base.is_none() {
+            continue;
+        }
+        let uv = u.to_vector();
+        let ia = ia - uv * (uv.transpose() / d);
+        let pa = data.bias[i].to_vector() + ia * data.a[i].to_vector() + uv * (torque / d);
+        let x = data.local[i].force_matrix();
+        let ia = x * ia * x.transpose();
+        let pa = data.local[i].act_force(&Force::from_vector(&pa));
+        match (joint.parent, base.as_mut()) {
+            (Some(p), _) => {
+                data.articulated[p] += ia;
+                data.bias[p] += pa;
+            }
+            (None, Some((ia0, pa0))) => {
+                **ia0 += ia;
+                **pa0 += pa;
+            }
+            (None, None) => {}
         }
     }
-    let a0 = gravity_acceleration::<T>(model);
+    Ok(())
+}
+
+/// The last pass: `aᵢ = ˡXᵢ⁻¹ a_λ + cᵢ`, `q̈ᵢ = (uᵢ − Uᵢᵀ aᵢ) / Dᵢ`, `aᵢ += S q̈ᵢ`,
+/// from the base's acceleration `a0`.
+pub(crate) fn accelerations<T: Real>(model: &Model, data: &mut Data<T>, a0: Motion<T>) {
     for (i, joint) in model.joints.iter().enumerate() {
         let parent = match joint.parent {
             Some(p) => data.a[p],
@@ -76,7 +113,6 @@ pub fn aba<'d, T: Real>(
         data.qdd[i] = qdd;
         data.a[i] = a + joint_velocity(joint, qdd);
     }
-    Ok(&data.qdd)
 }
 
 /// A joint whose pivot of `M` vanishes at both of two generic configurations

@@ -10,7 +10,7 @@ use super::{check_frame, motions, placements};
 use crate::model::{Error, Model};
 use crate::spatial::{vector, Motion, Transform};
 use crate::{Data, Real};
-use nalgebra::{Matrix6xX, Vector3, Vector6};
+use nalgebra::{Matrix3, Matrix6xX, Vector3, Vector6};
 
 /// The Jacobian of frame `frame` at `q` (6 × dof).
 pub fn frame_jacobian<'d, T: Real>(
@@ -58,11 +58,23 @@ pub fn frame_jacobian_dot_times_qd<T: Real>(
     let Some(j) = f.joint else {
         return Ok(Vector6::zeros());
     };
-    let placement = Transform::<T>::from_f64(&f.placement);
-    let v = placement.inv_act_motion(&data.v[j]);
-    let a = placement.inv_act_motion(&data.a[j]);
-    let rot = data.joint_poses[j].rot * placement.rot;
+    Ok(classical_acceleration(&data.joint_poses[j].rot, &f.placement, &data.v[j], &data.a[j]))
+}
+
+/// `[R (a_lin + ω × v); R ω̇]`: the classical acceleration of a frame at
+/// `placement` in a body moving at `(v, a)` (spatial, in the body's frame),
+/// in the axes where the body's rotation is `rot`.
+pub(crate) fn classical_acceleration<T: Real>(
+    rot: &Matrix3<T>,
+    placement: &Transform<f64>,
+    v: &Motion<T>,
+    a: &Motion<T>,
+) -> Vector6<T> {
+    let placement = Transform::<T>::from_f64(placement);
+    let v = placement.inv_act_motion(v);
+    let a = placement.inv_act_motion(a);
+    let rot = rot * placement.rot;
     let lin = rot * (a.lin + v.ang.cross(&v.lin));
     let ang = rot * a.ang;
-    Ok(Vector6::new(lin.x, lin.y, lin.z, ang.x, ang.y, ang.z))
+    Vector6::new(lin.x, lin.y, lin.z, ang.x, ang.y, ang.z)
 }

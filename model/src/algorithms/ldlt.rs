@@ -11,14 +11,24 @@ use nalgebra::{DMatrix, DVector};
 /// one division per column; an `Err` naming the joint whose pivot `D_j`
 /// vanishes next to `M_jj` (a singular `M`).
 fn factor<T: Real>(model: &Model, data: &mut Data<T>) -> Result<(), Error> {
-    let n = data.mass_matrix.nrows();
-    let (m, f, inv) = (&data.mass_matrix, &mut data.ldlt, &mut data.ldlt_inv_d);
+    factor_into(&data.mass_matrix, &mut data.ldlt, &mut data.ldlt_inv_d, |j, d, m_jj| check_pivot(model, j, d, m_jj))
+}
+
+/// The factors of the symmetric `m` into `f` and `D⁻¹` into `inv`, as [`factor`];
+/// `pivot(j, D_j, M_jj)` checks each pivot.
+pub(crate) fn factor_into<T: Real>(
+    m: &DMatrix<T>,
+    f: &mut DMatrix<T>,
+    inv: &mut [T],
+    pivot: impl Fn(usize, T, T) -> Result<(), Error>,
+) -> Result<(), Error> {
+    let n = m.nrows();
     for j in 0..n {
         let mut d = m[(j, j)];
         for k in 0..j {
             d -= f[(j, k)] * f[(j, k)] * f[(k, k)];
         }
-        check_pivot(model, j, d, m[(j, j)])?;
+        pivot(j, d, m[(j, j)])?;
         f[(j, j)] = d;
         inv[j] = T::one() / d;
         for i in j + 1..n {
@@ -33,7 +43,7 @@ fn factor<T: Real>(model: &Model, data: &mut Data<T>) -> Result<(), Error> {
 }
 
 /// Overwrites `x` with `(L D Lᵀ)⁻¹ x`.
-fn solve_in_place<T: Real>(f: &DMatrix<T>, inv_d: &[T], x: &mut [T]) {
+pub(crate) fn solve_in_place<T: Real>(f: &DMatrix<T>, inv_d: &[T], x: &mut [T]) {
     let n = x.len();
     for i in 0..n {
         for k in 0..i {

@@ -4,15 +4,15 @@
 //! (slices in joint order), writes its result into `data`, and returns a view
 //! of it. A state of the wrong size is an `Err`; nothing allocates.
 
-mod aba;
+pub(crate) mod aba;
 mod christoffel;
 mod coriolis;
 mod crba;
 mod energy;
-mod jacobian;
-mod kinematics;
-mod ldlt;
-mod rnea;
+pub(crate) mod jacobian;
+pub(crate) mod kinematics;
+pub(crate) mod ldlt;
+pub(crate) mod rnea;
 
 pub use aba::aba;
 pub(crate) use aba::singular_everywhere;
@@ -47,16 +47,20 @@ pub const PIVOT_TOLERANCE: f64 = 1000.0;
 /// negative, not finite, or `d ≤ PIVOT_TOLERANCE · ε · scale`. A symbolic
 /// pivot vanishes only when it is the constant 0.
 pub(crate) fn check_pivot<T: Real>(model: &Model, j: usize, d: T, scale: T) -> Result<(), Error> {
-    let vanishes = match (d.value(), scale.value()) {
-        (Some(d), Some(s)) => !(d.is_finite() && d > PIVOT_TOLERANCE * T::EPSILON * s),
-        (Some(d), None) => d == 0.0,
-        (None, _) => false,
-    };
-    if vanishes {
+    if pivot_vanishes(d, scale) {
         let pivot = d.value().unwrap_or(0.0);
         return Err(Problem::SingularMassMatrix { joint: model.joints[j].name.clone(), pivot }.into());
     }
     Ok(())
+}
+
+/// Does the pivot `d` vanish next to `scale` (as [`check_pivot`] reads it)?
+pub(crate) fn pivot_vanishes<T: Real>(d: T, scale: T) -> bool {
+    match (d.value(), scale.value()) {
+        (Some(d), Some(s)) => !(d.is_finite() && d > PIVOT_TOLERANCE * T::EPSILON * s),
+        (Some(d), None) => d == 0.0,
+        (None, _) => false,
+    }
 }
 
 /// The joint's motion subspace `S` (its axis as a unit motion) in its frame.
@@ -135,6 +139,18 @@ pub(crate) fn motions<T: Real>(
     qdd: Option<&[T]>,
     a0: Motion<T>,
 ) -> Result<(), Error> {
+    motions_from(model, data, None, qd, qdd, a0)
+}
+
+/// [`motions`] from a base moving at velocity `v0` (`None`: at rest), in the base frame.
+pub(crate) fn motions_from<T: Real>(
+    model: &Model,
+    data: &mut Data<T>,
+    v0: Option<&Motion<T>>,
+    qd: Option<&[T]>,
+    qdd: Option<&[T]>,
+    a0: Motion<T>,
+) -> Result<(), Error> {
     if let Some(qd) = qd {
         check(model, "qd", qd)?;
     }
@@ -145,7 +161,7 @@ pub(crate) fn motions<T: Real>(
         let x = &data.local[i];
         let (v_parent, a_parent) = match joint.parent {
             Some(p) => (x.inv_act_motion(&data.v[p]), x.inv_act_motion(&data.a[p])),
-            None => (Motion::zero(), x.inv_act_motion(&a0)),
+            None => (v0.map_or_else(Motion::zero, |v0| x.inv_act_motion(v0)), x.inv_act_motion(&a0)),
         };
         let (v, mut a) = match qd {
             Some(qd) => {

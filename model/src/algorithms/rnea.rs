@@ -47,7 +47,7 @@ pub fn nonlinear_effects<'d, T: Real>(
 }
 
 /// Body forces from the motions in `data`, then torques from the tip to the base.
-fn backward<T: Real>(model: &Model, data: &mut Data<T>) {
+pub(crate) fn backward<T: Real>(model: &Model, data: &mut Data<T>) {
     for (i, joint) in model.joints.iter().enumerate() {
         let inertia = Inertia::from_f64(&joint.inertia);
         let v = &data.v[i];

@@ -146,6 +146,19 @@ pub enum Problem {
         /// The pivot's value.
         pivot: f64,
     },
+    /// A floating-base configuration whose quaternion is not a unit one
+    /// (beyond [`QUATERNION_TOLERANCE`](crate::floating::QUATERNION_TOLERANCE)).
+    NotUnitQuaternion {
+        /// Its norm.
+        norm: f64,
+    },
+    /// A floating-base algorithm asked of a model with a fixed base.
+    FixedBase,
+    /// The articulated inertia of the whole robot at its floating base is singular (a pivot vanished).
+    SingularBase {
+        /// The pivot's value.
+        pivot: f64,
+    },
     /// A run-time argument of the wrong size.
     Dimension {
         /// Which argument (e.g. `q`, the model's joint list).
@@ -201,6 +214,18 @@ impl fmt::Display for Problem {
             Problem::NoChristoffelScratch => write!(
                 f,
                 "the Christoffel symbols need n³ scratch entries, which `Data::new` leaves out (make it with `Data::with_christoffel(&model)`)"
+            ),
+            Problem::NotUnitQuaternion { norm } => write!(
+                f,
+                "the base orientation's quaternion (q[3..7], x y z w) has norm {norm}: it must be a unit quaternion"
+            ),
+            Problem::FixedBase => write!(
+                f,
+                "the model has a fixed base: load it with a floating base (`UrdfOptions::floating()`) for the floating-base algorithms"
+            ),
+            Problem::SingularBase { pivot } => write!(
+                f,
+                "the mass matrix is singular at this state: a pivot of the floating base is {pivot:e} (the robot has no inertia in some direction)"
             ),
             Problem::SingularMassMatrix { joint, pivot } => write!(
                 f,

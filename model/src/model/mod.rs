@@ -136,6 +136,18 @@ pub struct Frame {
     pub placement: Transform<f64>,
 }
 
+/// How the base link is held.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Base {
+    /// Bolted to the world: the base frame is the world frame, the base link's inertia plays no part.
+    Fixed,
+    /// A free-flying body (a free-flyer root joint, 6 degrees of freedom): the
+    /// algorithms of [`crate::floating`] read the body's inertia (the base link
+    /// and everything rigidly attached to it, in the base frame). The fixed-base
+    /// algorithms see the same model with its base held at the world's origin.
+    Floating(Inertia<f64>),
+}
+
 /// A robot model: joints in depth-first order, frames, gravity.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Model {
@@ -145,8 +157,10 @@ pub struct Model {
     pub joints: Vec<Joint>,
     /// The named frames; the first is the base frame.
     pub frames: Vec<Frame>,
-    /// Gravity in the base frame, m/s².
+    /// Gravity in the base frame (floating base: in the world frame), m/s².
     pub gravity: Vector3<f64>,
+    /// Fixed or floating.
+    pub base: Base,
     /// The frame the tools call the tip (the end effector).
     pub tip: usize,
     /// What the loader noticed but accepted.
@@ -230,10 +244,9 @@ impl Model {
         let path = path.as_ref();
         match path.extension().and_then(|e| e.to_str()) {
             Some("toml") => {
-                if options.root.is_some() || !options.lock.is_empty() {
-                    return Err(
-                        Error::new(Problem::Option("root and lock apply to URDF files only".into())).in_file(path)
-                    );
+                if options.root.is_some() || !options.lock.is_empty() || options.floating {
+                    return Err(Error::new(Problem::Option("root, lock and floating apply to URDF files only".into()))
+                        .in_file(path));
                 }
                 let text = read_text(path)?;
                 let in_file = |e: Problem| Error::from(e).in_file(path);
@@ -275,6 +288,7 @@ impl ModelBuilder {
                 joints: vec![],
                 frames: vec![base],
                 gravity,
+                base: Base::Fixed,
                 tip: 0,
                 warnings: vec![],
                 snapping: Snapping::default(),
@@ -282,6 +296,12 @@ impl ModelBuilder {
             frame_names,
             joint_names: std::collections::HashSet::new(),
         }
+    }
+
+    /// Makes the base a free-flying body: from now on [`add_body`](Self::add_body)
+    /// adds the bodies given on the base to its inertia instead of ignoring them.
+    pub fn floating(&mut self) {
+        self.model.base = Base::Floating(Inertia::zero());
     }
 
     /// How angles are read (the loaders snap through it; `add_joint` snaps axes).
@@ -330,7 +350,8 @@ impl ModelBuilder {
     }
 
     /// Adds the body `(mass, com, inertia about the com)` given in the frame
-    /// `placement` of `joint` to what that joint carries (the base: ignored).
+    /// `placement` of `joint` to what that joint carries (the base: ignored,
+    /// unless it floats).
     /// `link` names it in messages; `joint` is one added already.
     pub fn add_body(
         &mut self,
@@ -346,14 +367,18 @@ impl ModelBuilder {
         if let Some(w) = check::inertia(link, mass, &com, &inertia)? {
             self.model.warnings.push(w);
         }
-        if let Some(j) = joint {
-            // one parallel-axis step, from the centre of mass in the joint frame:
-            // structural zeros stay exact (two steps, through the body frame's
-            // origin, would leave their rounding)
+        // one parallel-axis step, from the centre of mass in the joint frame:
+        // structural zeros stay exact (two steps, through the body frame's
+        // origin, would leave their rounding)
+        let body = || {
             let rotated = placement.rot * inertia * placement.rot.transpose();
             let symmetric = (rotated + rotated.transpose()) * 0.5;
-            let body = Inertia::from_com(mass, placement.act_point(&com), symmetric);
-            self.model.joints[j].inertia += body;
+            Inertia::from_com(mass, placement.act_point(&com), symmetric)
+        };
+        match (joint, &mut self.model.base) {
+            (Some(j), _) => self.model.joints[j].inertia += body(),
+            (None, Base::Floating(base)) => *base += body(),
+            (None, Base::Fixed) => {}
         }
         Ok(())
     }

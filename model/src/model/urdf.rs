@@ -6,7 +6,9 @@
 //! order of the tree, the children of a link in the byte-wise order of their
 //! joints' names (urdfdom's, so Pinocchio's, KDL's and MoveIt's joint order);
 //! `<mimic>` is ignored (a warning);
-//! `floating`, `planar` and `spherical` joints are an error. Meshes are never read.
+//! `floating`, `planar` and `spherical` joints are an error. The root link is
+//! bolted to the world, or with [`UrdfOptions::floating`] a free-flying body
+//! (Pinocchio's free-flyer root joint: [`Base::Floating`](super::Base::Floating)). Meshes are never read.
 //! A revolute joint without a range (no `<limit>`, or lower = upper) is
 //! continuous (a warning); a NaN limit or lower > upper is an error.
 //! Joints can be locked at a value (they become rigid), and a chain can be
@@ -33,12 +35,20 @@ pub struct UrdfOptions {
     /// The angle-snapping tolerance, rad (default 0: every angle as written;
     /// `robot!` reads with [`SNAP_TOLERANCE`](super::SNAP_TOLERANCE)). See [`Snapping`].
     pub snap: f64,
+    /// The root link flies free (a free-flyer root joint) instead of being fixed to the world.
+    pub floating: bool,
 }
 
 impl UrdfOptions {
     /// The chain from link `root` to link `tip`.
     pub fn chain(root: &str, tip: &str) -> Self {
         UrdfOptions { root: Some(root.into()), tip: Some(tip.into()), ..Default::default() }
+    }
+
+    /// The whole tree on a free-flying base: the root link's inertia is kept
+    /// ([`Base::Floating`](super::Base::Floating)), for the algorithms of [`crate::floating`].
+    pub fn floating() -> Self {
+        UrdfOptions { floating: true, ..Default::default() }
     }
 
     /// The chain from the URDF's root link to link `tip`.
@@ -202,6 +212,10 @@ impl<'a> Tree<'a> {
             leaf: None,
         };
         *walk.builder.snapping() = Snapping::new(options.snap)?;
+        if options.floating {
+            walk.builder.floating();
+            walk.body(root, None, &Transform::identity())?;
+        }
         walk.run(root)?;
         let tip = match &options.tip {
             Some(t) => t.clone(),
@@ -348,16 +362,20 @@ impl<'a> Walk<'_, 'a> {
         placement: Transform<f64>,
         stack: &mut Vec<Pending<'a>>,
     ) -> Result<(), Problem> {
-        let link = self.tree.links[name];
-        let inertial = &link.inertial;
+        self.body(name, joint, &placement)?;
+        self.builder.add_frame(name, joint, placement)?;
+        self.children(name, joint, placement, stack);
+        Ok(())
+    }
+
+    /// Adds the inertia of link `name`, at `placement` in the frame of `joint`.
+    fn body(&mut self, name: &str, joint: Option<usize>, placement: &Transform<f64>) -> Result<(), Problem> {
+        let inertial = &self.tree.links[name].inertial;
         let origin = pose(&mut self.builder, || format!("the inertial origin of link `{name}`"), &inertial.origin)?;
         let i = &inertial.inertia;
         let tensor = Matrix3::new(i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz);
         let body = placement.compose(&origin);
-        self.builder.add_body(name, joint, &body, inertial.mass.value, Vector3::zeros(), tensor)?;
-        self.builder.add_frame(name, joint, placement)?;
-        self.children(name, joint, placement, stack);
-        Ok(())
+        self.builder.add_body(name, joint, &body, inertial.mass.value, Vector3::zeros(), tensor)
     }
 
     /// Puts the child joints of link `name` on the stack, the first by name

@@ -1,0 +1,113 @@
+//! The floating-base engine against Pinocchio 4.1 on a free flyer
+//! (`tests/oracle/floating/`: anymal_c, 12 joints; g1, 29 joints; see the
+//! README there): every sample, every quantity, at `TOL` (absolute on poses
+//! and Jacobians, relative to max(1, |value|) on dynamics; 3.4e-14 seen) but
+//! forward dynamics, at `ABA_TOL` (1.6e-12 seen, on g1).
+
+use articulate::runtime::floating::*;
+use articulate::runtime::model::urdf::UrdfOptions;
+use articulate::runtime::Model;
+use nalgebra::DMatrix;
+use serde_json::Value;
+
+mod json;
+use json::{matrix, max_error, row_major, vector};
+
+fn oracle(robot: &str) -> Value {
+    json::read(&format!("floating/{robot}.json"))
+}
+
+const TOL: f64 = 1e-12;
+
+/// Forward dynamics: rounding amplified by the condition number of `M`
+/// (the humanoid's light hands and wrists make it ill-conditioned).
+const ABA_TOL: f64 = 1e-11;
+
+fn model(robot: &str) -> Model {
+    let path = format!("{}/tests/data/{robot}.urdf", env!("CARGO_MANIFEST_DIR"));
+    Model::from_urdf_file(path, &UrdfOptions::floating()).unwrap()
+}
+
+/// Compares, and returns the error (for the report of the worst).
+fn close(what: &str, robot: &str, sample: usize, got: &[f64], expected: &[f64], relative: bool) -> f64 {
+    let err = max_error(got, expected, relative);
+    let tol = if what == "ABA" { ABA_TOL } else { TOL };
+    assert!(err <= tol, "{robot} sample {sample}: {what} off by {err:e}\n got {got:?}\n expected {expected:?}");
+    err
+}
+
+fn check(robot: &str) {
+    let model = model(robot);
+    let o = oracle(robot);
+    let names: Vec<&str> = model.joint_names().collect();
+    let expected: Vec<&str> = o["joint_names"].as_array().unwrap().iter().map(|n| n.as_str().unwrap()).collect();
+    assert_eq!(names, expected, "{robot}: joint order");
+    assert_eq!((nq(&model), nv(&model)), (o["nq"].as_u64().unwrap() as usize, o["nv"].as_u64().unwrap() as usize));
+    assert!((total_mass(&model).unwrap() - o["total_mass"].as_f64().unwrap()).abs() < 1e-12, "{robot}: mass");
+    assert_eq!(vector(&o["gravity"]), model.gravity.as_slice());
+    let frames: Vec<usize> =
+        o["frames"].as_array().unwrap().iter().map(|n| model.frame_id(n.as_str().unwrap()).unwrap()).collect();
+    let mut data = FloatingData::new(&model);
+    let (mut worst, mut worst_aba) = (0.0f64, 0.0f64);
+    for (k, s) in o["samples"].as_array().unwrap().iter().enumerate() {
+        let (q, v, a) = (vector(&s["q"]), vector(&s["qd"]), vector(&s["qdd"]));
+        let mut err = |what: &str, got: &[f64], expected: &[f64], relative| {
+            let e = close(what, robot, k, got, expected, relative);
+            match what {
+                "ABA" => worst_aba = worst_aba.max(e),
+                _ => worst = worst.max(e),
+            }
+        };
+        forward_kinematics(&model, &mut data, &q).unwrap();
+        for (f, p) in frames.iter().zip(s["frame_poses"].as_array().unwrap()) {
+            let got = data.frame_poses[*f].to_homogeneous().transpose();
+            err("frame pose", got.as_slice(), &row_major(&matrix(p)), false);
+        }
+        for (f, j) in frames.iter().zip(s["frame_jacobians"].as_array().unwrap()) {
+            let got = frame_jacobian(&model, &mut data, &q, *f).unwrap().clone();
+            err(
+                "frame Jacobian",
+                &row_major(&DMatrix::from_column_slice(6, got.ncols(), got.as_slice())),
+                &row_major(&matrix(j)),
+                false,
+            );
+        }
+        let m = crba(&model, &mut data, &q).unwrap().clone();
+        err("mass matrix", &row_major(&m), &row_major(&matrix(&s["mass_matrix"])), true);
+        err("RNEA", rnea(&model, &mut data, &q, &v, &a).unwrap().as_slice(), &vector(&s["rnea_tau"]), true);
+        err("gravity", gravity(&model, &mut data, &q).unwrap().as_slice(), &vector(&s["gravity_tau"]), true);
+        let nle = nonlinear_effects(&model, &mut data, &q, &v).unwrap();
+        err("nonlinear effects", nle.as_slice(), &vector(&s["nonlinear_effects"]), true);
+        let qdd = aba(&model, &mut data, &q, &v, &vector(&s["aba_tau"])).unwrap();
+        err("ABA", qdd.as_slice(), &vector(&s["aba_qdd"]), true);
+        let c = center_of_mass(&model, &mut data, &q).unwrap();
+        err("centre of mass", c.as_slice(), &vector(&s["com"]), false);
+        let jc = center_of_mass_jacobian(&model, &mut data, &q).unwrap().clone();
+        err(
+            "CoM Jacobian",
+            &row_major(&DMatrix::from_column_slice(3, jc.ncols(), jc.as_slice())),
+            &row_major(&matrix(&s["com_jacobian"])),
+            false,
+        );
+        let ag = centroidal_momentum_matrix(&model, &mut data, &q).unwrap().clone();
+        let ag = DMatrix::from_column_slice(6, ag.ncols(), ag.as_slice());
+        err("A_g", &row_major(&ag), &row_major(&matrix(&s["centroidal_momentum_matrix"])), true);
+        let h = centroidal_momentum(&model, &mut data, &q, &v).unwrap();
+        err("h_g", h.as_slice(), &vector(&s["centroidal_momentum"]), true);
+        let t = kinetic_energy(&model, &mut data, &q, &v).unwrap();
+        err("kinetic energy", &[t], &[s["kinetic_energy"].as_f64().unwrap()], true);
+        let u = potential_energy(&model, &mut data, &q).unwrap();
+        err("potential energy", &[u], &[s["potential_energy"].as_f64().unwrap()], true);
+    }
+    println!("{robot}: worst error {worst:e}, of ABA {worst_aba:e}");
+}
+
+#[test]
+fn anymal_c_equals_pinocchio() {
+    check("anymal_c");
+}
+
+#[test]
+fn g1_equals_pinocchio() {
+    check("g1");
+}
