@@ -111,3 +111,47 @@ fn anymal_c_equals_pinocchio() {
 fn g1_equals_pinocchio() {
     check("g1");
 }
+
+#[test]
+fn the_generic_floating_robot_is_the_engine() {
+    use articulate::runtime::{FloatingRobot, GenericFloating};
+    let feet = ["LF_FOOT", "RF_FOOT", "LH_FOOT", "RH_FOOT"];
+    let robot = GenericFloating::<12, 19, 18>::new(model("anymal_c"), &feet).unwrap();
+    let o = oracle("anymal_c");
+    let s = &o["samples"][3];
+    let q: [f64; 19] = vector(&s["q"]).try_into().unwrap();
+    let v: [f64; 18] = vector(&s["qd"]).try_into().unwrap();
+    assert_eq!(robot.frame_name(1), Some("RF_FOOT"));
+    assert_eq!(robot.joint_names()[2], "LF_KFE");
+    let m = robot.mass_matrix(&q);
+    assert!(
+        max_error(
+            &row_major(&DMatrix::from_column_slice(18, 18, m.as_slice())),
+            &row_major(&matrix(&s["mass_matrix"])),
+            true
+        ) < TOL
+    );
+    let j = robot.frame_jacobian(&q, 2);
+    assert!(
+        max_error(
+            &row_major(&DMatrix::from_column_slice(6, 18, j.as_slice())),
+            &row_major(&matrix(&s["frame_jacobians"][2])),
+            false
+        ) < TOL
+    );
+    // τ = g(q) holds it still, and A_g v = h_g
+    let held = robot.forward_dynamics(&q, &[0.0; 18], &robot.gravity(&q).into());
+    assert!(held.amax() < 1e-9, "{held}");
+    assert!(
+        (robot.centroidal_momentum_matrix(&q) * nalgebra::SVector::from(v) - robot.centroidal_momentum(&q, &v)).amax()
+            < 1e-12
+    );
+    // a non-unit quaternion and a frame out of range give NaN; wrong lengths are errors
+    let mut bad = q;
+    bad[6] += 0.1;
+    assert!(robot.check_configuration(&bad).is_err() && robot.gravity(&bad)[0].is_nan());
+    assert!(robot.frame_pose(&q, 4).trans.x.is_nan() && robot.frame_name(4).is_none());
+    let e = GenericFloating::<12, 19, 19>::new(model("anymal_c"), &feet).unwrap_err();
+    assert_eq!(e.to_string(), "NV has 19 entries, the robot needs 18");
+    assert!(GenericFloating::<12, 19, 18>::new(model("anymal_c"), &["nose"]).is_err());
+}

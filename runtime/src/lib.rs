@@ -1,5 +1,6 @@
 //! The runtime of articulate: the [`Robot`] trait, the generic (interpreted)
-//! engine [`GenericRobot`] for any model loaded at run time, and what is built
+//! engine [`GenericRobot`] for any model loaded at run time, their floating-base
+//! counterparts [`FloatingRobot`] and [`GenericFloating`] (legged robots, humanoids), and what is built
 //! on the trait: rotations, manipulability, inverse kinematics, controllers,
 //! simulation, trajectories, mobile robots (control-affine systems), QPs and
 //! CLF/CBF control.
@@ -19,6 +20,7 @@ pub mod affine;
 pub mod cbf;
 pub mod control;
 mod derivatives;
+mod floating_robot;
 pub mod ik;
 pub mod linalg;
 pub mod manipulability;
@@ -33,11 +35,16 @@ pub mod trajectory;
 
 #[cfg(feature = "std")]
 mod generic;
+#[cfg(feature = "std")]
+mod generic_floating;
 
 #[cfg(feature = "std")]
 pub use articulate_model::{algorithms, floating, model, Data, Error, Model};
 pub use articulate_model::{nalgebra, scalar, spatial, Real};
 pub use derivatives::{Derivatives, ForwardDynamicsDerivatives, RneaDerivatives};
+pub use floating_robot::{check_lengths, FloatingRobot};
 #[cfg(feature = "std")]
 pub use generic::GenericRobot;
+#[cfg(feature = "std")]
+pub use generic_floating::GenericFloating;
 pub use robot::Robot;
