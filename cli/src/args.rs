@@ -78,9 +78,25 @@ pub struct ModelArgs {
     /// Hold JOINT fixed at VALUE (repeatable); URDF files only
     #[arg(long, value_name = "JOINT=VALUE", value_parser = lock)]
     pub lock: Vec<(String, f64)>,
+    /// The root link flies free (a free-flyer root joint, Pinocchio's
+    /// conventions): `eval`'s q is [base x y z, quaternion x y z w, joints],
+    /// qd and qdd [base linear, angular (base axes), joints]; URDF files,
+    /// `inspect` and `eval` only
+    #[arg(long, verbatim_doc_comment)]
+    pub floating: bool,
 }
 
 impl ModelArgs {
+    /// `Ok` unless `--floating` is given to `command`, which reads fixed-base models only.
+    pub fn fixed_base(&self, command: &str) -> Result<(), String> {
+        match self.floating {
+            true => {
+                Err(format!("`--floating` applies to `inspect` and `eval`; `{command}` reads fixed-base models only"))
+            }
+            false => Ok(()),
+        }
+    }
+
     /// Loads the model, snapping angles within `snap` rad of a multiple of π/2
     /// (0: as written); the error is the loader's message (with the file).
     pub fn load(&self, snap: f64) -> Result<Model, String> {
@@ -89,7 +105,7 @@ impl ModelArgs {
             tip: self.tip.clone(),
             lock: self.lock.clone(),
             snap,
-            floating: false,
+            floating: self.floating,
         };
         Model::from_file(&self.file, &options).map_err(|e| e.to_string())
     }

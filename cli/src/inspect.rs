@@ -3,7 +3,7 @@
 use crate::args::ModelArgs;
 use crate::format::{list, num};
 use crate::Output;
-use articulate_runtime::model::{Joint, JointKind};
+use articulate_runtime::model::{Base, Joint, JointKind};
 use articulate_runtime::Model;
 use std::fmt::Write;
 
@@ -18,9 +18,24 @@ pub fn describe(model: &Model, args: &ModelArgs) -> String {
     let tip = model.tip_frame();
     let _ = writeln!(out, "robot: {}", model.name);
     let _ = writeln!(out, "file: {}", args.file.display());
-    let _ = writeln!(out, "base frame: {}", model.base_frame().name);
+    let n = model.dof();
+    match &model.base {
+        Base::Fixed => {
+            let _ = writeln!(out, "base frame: {}", model.base_frame().name);
+        }
+        Base::Floating(body) => {
+            let (mass, com) = (num(body.mass), list(body.com().as_slice()));
+            let _ = writeln!(out, "base frame: {} (floating: carries {mass} kg, COM {com} m)", model.base_frame().name);
+        }
+    }
     let _ = writeln!(out, "tip frame: {} ({})", tip.name, rides_on(model, tip.joint));
-    let _ = writeln!(out, "DoF: {}", model.dof());
+    match model.base {
+        Base::Fixed => writeln!(out, "DoF: {n}"),
+        Base::Floating(_) => {
+            writeln!(out, "DoF: {} ({n} joints, 6 of the floating base; q has {} entries)", n + 6, n + 7)
+        }
+    }
+    .unwrap_or(());
     if !args.lock.is_empty() {
         let locks: Vec<String> = args.lock.iter().map(|(j, q)| format!("{j} = {}", num(*q))).collect();
         let _ = writeln!(out, "locked joints: {}", locks.join(", "));
@@ -45,8 +60,19 @@ pub fn describe(model: &Model, args: &ModelArgs) -> String {
         let _ = writeln!(out, "  {:<width$}  {}{role}", frame.name, rides_on(model, frame.joint));
     }
 
-    let _ = writeln!(out, "\ntotal mass: {} kg (moved by the joints, the base excluded)", num(model.total_mass()));
-    let _ = writeln!(out, "gravity: {} m/s² (base frame)", list(model.gravity.as_slice()));
+    let gravity = list(model.gravity.as_slice());
+    match &model.base {
+        Base::Fixed => {
+            let _ =
+                writeln!(out, "\ntotal mass: {} kg (moved by the joints, the base excluded)", num(model.total_mass()));
+            let _ = writeln!(out, "gravity: {gravity} m/s² (base frame)");
+        }
+        Base::Floating(body) => {
+            let total = num(model.total_mass() + body.mass);
+            let _ = writeln!(out, "\ntotal mass: {total} kg (the base's {} kg included)", num(body.mass));
+            let _ = writeln!(out, "gravity: {gravity} m/s² (world frame)");
+        }
+    }
     for w in &model.warnings {
         let _ = writeln!(out, "warning: {w}");
     }

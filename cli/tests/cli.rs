@@ -401,3 +401,45 @@ fn poe_writes_a_table_the_commands_read_back() {
     assert!(err.contains("is not on the chain from the base to the tip"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `--floating`: `eval --json` equals the floating-base oracle at a sample
+/// (Pinocchio's layout), `inspect` counts the base, and the fixed-base
+/// commands refuse the flag.
+#[test]
+fn floating_base() {
+    let file = root("tests/data/anymal_c.urdf");
+    let o = oracle("floating/anymal_c");
+    let s = &o["samples"][0];
+    let foot = o["frames"][0].as_str().unwrap();
+    let (q, qd, qdd) = (arg(&s["q"]), arg(&s["qd"]), arg(&s["qdd"]));
+    let args = ["eval", &file, "--floating", "--q", &q, "--qd", &qd, "--qdd", &qdd, "--frame", foot, "--json"];
+    let out: Value = serde_json::from_str(&ok(&args)).unwrap();
+    assert_eq!(names(&out["joint_names"]), names(&o["joint_names"]));
+    for (key, expected, dims) in [
+        ("pose", &s["frame_poses"][0], vec![4, 4]),
+        ("jacobian", &s["frame_jacobians"][0], vec![6, 18]),
+        ("mass_matrix", &s["mass_matrix"], vec![18, 18]),
+        ("rnea", &s["rnea_tau"], vec![18]),
+        ("gravity", &s["gravity_tau"], vec![18]),
+    ] {
+        assert_eq!(shape(&out[key]), dims, "shape of {key}");
+        let (got, want) = (flat(&out[key]), flat(expected));
+        let err = got.iter().zip(&want).map(|(g, e)| (g - e).abs() / e.abs().max(1.0)).fold(0.0, f64::max);
+        assert!(err <= TOL, "{key} off by {err:e}");
+    }
+    let text = ok(&["inspect", &file, "--floating"]);
+    assert!(text.contains("DoF: 18 (12 joints, 6 of the floating base; q has 19 entries)"), "{text}");
+    let total = o["total_mass"].as_f64().unwrap();
+    assert!((number_after(&text, "total mass:") - total).abs() < 1e-4, "{text}");
+    let err = fails(&["eval", &file, "--floating", "--q", "0,0,0,0,0,0,1"]);
+    assert!(err.contains("`--q` has 7 values, but the robot has 19 configuration entries (base_x, "), "{err}");
+    let err = fails(&["eval", &file, "--floating", "--q", &q, "--qd", &format!("{qd},0")]);
+    assert!(err.contains("`--qd` has 19 values, but the robot has 18 velocity entries (base_vx, "), "{err}");
+    let mut bad: Vec<f64> = flat(&s["q"]);
+    bad[6] *= 2.0;
+    let bad = bad.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(",");
+    assert!(fails(&["eval", &file, "--floating", "--q", &bad]).contains("must be a unit quaternion"));
+    assert!(fails(&["expand", &file, "--floating"]).contains("`expand` reads fixed-base models only"));
+    let dh = root("robots/descriptions/puma560.toml");
+    assert!(fails(&["inspect", &dh, "--floating"]).contains("apply to URDF files only"));
+}
