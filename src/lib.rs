@@ -22,7 +22,7 @@
 //! `robots` (the bundled robots, compiled and as models), `full` (all).
 //!
 //! Guides, in `docs/` of the repository: the model and its formats
-//! (`model.md`), the compiler (`compiler.md`), manipulators (`manipulators.md`),
+//! (`model.md`), floating-base robots (`floating-base.md`), the compiler (`compiler.md`), manipulators (`manipulators.md`),
 //! mobile robots (`mobile.md`), safe control (`safe-control.md`), benchmarks
 //! (`benchmarks.md`), conventions (`conventions.md`), the crates
 //! (`architecture.md`). Their code blocks, and the README's, run as this
@@ -36,6 +36,8 @@ mod guides {
     struct Readme;
     #[doc = include_str!("../docs/model.md")]
     struct Model;
+    #[doc = include_str!("../docs/floating-base.md")]
+    struct FloatingBase;
     #[doc = include_str!("../docs/compiler.md")]
     struct Compiler;
     #[doc = include_str!("../docs/manipulators.md")]
