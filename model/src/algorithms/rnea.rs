@@ -71,21 +71,25 @@ pub fn newton_euler<'d, T: Real>(
     match formulation {
         Formulation::Spatial => {
             motions(model, data, qd, qdd, gravity_acceleration(model))?;
-            spatial_forces(model, data);
+            backward(model, data);
         }
-        Formulation::Classical => classical_forces(model, data, qd, qdd)?,
+        Formulation::Classical => {
+            classical_forces(model, data, qd, qdd)?;
+            transmit(model, data);
+        }
     }
-    transmit(model, data);
     Ok(&data.tau)
 }
 
-/// `fᵢ = Iᵢ aᵢ + vᵢ ×* Iᵢ vᵢ` from the spatial motions in `data`.
-fn spatial_forces<T: Real>(model: &Model, data: &mut Data<T>) {
+/// `fᵢ = Iᵢ aᵢ + vᵢ ×* Iᵢ vᵢ` from the spatial motions in `data`, then the
+/// torques from the tip to the base.
+pub(crate) fn backward<T: Real>(model: &Model, data: &mut Data<T>) {
     for (i, joint) in model.joints.iter().enumerate() {
         let inertia = Inertia::from_f64(&joint.inertia);
         let v = &data.v[i];
         data.f[i] = inertia.mul_motion(&data.a[i]) + v.cross_force(&inertia.mul_motion(v));
     }
+    transmit(model, data);
 }
 
 /// The classical recursion's motions (`ω` in `data.v[i].ang`, `ω̇` and `v̇`

@@ -9,19 +9,19 @@
 //! axis and, for a coordinate axis, the share `β` of the rotational inertia
 //! that zeroes one of its other diagonal entries (Khalil's `XXR = XX − YY`).
 //! For a prismatic joint, `B = (0, 0, Ī)`: the whole rotational inertia.
-//! Moved from the tip to the base, parts that reach the fixed base vanish; a
-//! body on the base keeps only what its own joint can feel: `aᵀĪa` (and its
-//! first moment across the axis unless gravity is along it) for a revolute
-//! joint, its mass for a prismatic one.
+//! Moved from the tip to the base, parts that reach a fixed base vanish, and a
+//! body on it keeps only what its own joint can feel: `aᵀĪa` (and its first
+//! moment across the axis unless gravity is along it) for a revolute joint,
+//! its mass for a prismatic one. A floating base body takes them on.
 //!
-//! The Lagrangian is unchanged (its potential energy up to a constant), so is
+//! The Lagrangian is unchanged (on a fixed base, its potential energy up to a constant), so is
 //! every joint-space quantity: `M`, RNEA, `g`, `C`, forward dynamics, the
 //! Christoffel symbols, the kinetic energy, equal to rounding. Body-level
 //! quantities change: centre of mass, potential energy, the bodies'
 //! momenta and forces. The compiler traces the joint-space functions on the
 //! regrouped model, where the zeros fold away.
 
-use super::Model;
+use super::{Base, Model};
 use crate::spatial::Inertia;
 use nalgebra::{Matrix3, Vector3};
 
@@ -31,15 +31,14 @@ impl Model {
     pub fn regrouped(&self) -> Model {
         let mut model = self.clone();
         for j in (0..model.dof()).rev() {
-            let joint = &model.joints[j];
-            let moved = movable_part(joint.kind.is_rotational(), &joint.axis, &joint.inertia);
-            let mut kept = difference(&joint.inertia, &moved);
-            match joint.parent {
-                Some(p) => {
-                    let moved = moved.transformed(&joint.placement);
-                    model.joints[p].inertia += moved;
-                }
-                None => {
+            let joint = &self.joints[j];
+            let moved = movable_part(joint.kind.is_rotational(), &joint.axis, &model.joints[j].inertia);
+            let mut kept = difference(&model.joints[j].inertia, &moved);
+            let moved = moved.transformed(&joint.placement);
+            match (joint.parent, &mut model.base) {
+                (Some(p), _) => model.joints[p].inertia += moved,
+                (None, Base::Floating(base)) => *base += moved,
+                (None, Base::Fixed) => {
                     let gravity_along_axis =
                         (joint.placement.rot * joint.axis).cross(&self.gravity) == Vector3::zeros();
                     kept = felt_from_the_base(joint.kind.is_rotational(), &joint.axis, &kept, gravity_along_axis);
