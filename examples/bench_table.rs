@@ -11,7 +11,10 @@
 //! `benches/generated.rs` and `peers_<robot>/<op>/{generated,k,dynibo}` of
 //! `benches/peers.rs`; and, when present, Pinocchio's `run<k>.tsv` in
 //! `${ARTICULATE_PEERS_DIR:-/tmp/articulate-peers}/pinocchio/results/` (median
-//! over the runs; its `RESULTS.md` when there is no TSV). Prints Markdown.
+//! over the runs; its `RESULTS.md` when there is no TSV) and CasADi-generated
+//! Pinocchio's `bench<k>.tsv` in `.../casadi/results/` (`bash
+//! ../shared/peers/casadi/run.sh`; its `cse` variant, median over the runs).
+//! Prints Markdown.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -36,6 +39,47 @@ fn pinocchio_op(function: &str) -> Option<&'static str> {
     })
 }
 
+/// CasADi's generated functions (`peer.py`'s names) → our operations.
+fn casadi_op(function: &str) -> Option<&'static str> {
+    Some(match function {
+        "fk" => "fk_tip",
+        "jac" => "jacobian",
+        "crba" => "mass_matrix",
+        "rnea" => "rnea",
+        "aba" => "forward_dynamics",
+        _ => return None,
+    })
+}
+
+/// CasADi-generated Pinocchio's ns per call (`cse` variant) by (robot, op):
+/// the median over its runs' `bench<k>.tsv` (`robot fn variant median_ns ...`).
+fn casadi(results: &Path) -> HashMap<(String, &'static str), f64> {
+    let mut all: HashMap<(String, &'static str), Vec<f64>> = HashMap::new();
+    for run in runs(results, "bench") {
+        let text = std::fs::read_to_string(run).unwrap_or_default();
+        for line in text.lines().skip(1) {
+            let f: Vec<&str> = line.split('\t').collect();
+            if let [robot, function, "cse", ns, ..] = f[..] {
+                if let (Some(op), Ok(ns)) = (casadi_op(function), ns.parse::<f64>()) {
+                    all.entry((robot.to_string(), op)).or_default().push(ns);
+                }
+            }
+        }
+    }
+    all.into_iter().map(|(k, v)| (k, median(v))).collect()
+}
+
+/// The files `<prefix>*.tsv` in `results`, sorted.
+fn runs(results: &Path, prefix: &str) -> Vec<PathBuf> {
+    let mut runs: Vec<PathBuf> =
+        std::fs::read_dir(results).map(|d| d.filter_map(|e| e.ok().map(|e| e.path())).collect()).unwrap_or_default();
+    runs.retain(|p| {
+        p.file_name().and_then(|n| n.to_str()).is_some_and(|n| n.starts_with(prefix) && n.ends_with(".tsv"))
+    });
+    runs.sort();
+    runs
+}
+
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
     let n = v.len();
@@ -56,12 +100,7 @@ fn criterion(dir: &Path, group: &str, op: &str, who: &str) -> Option<f64> {
 
 /// Pinocchio's ns per call by (robot, op), and what they were read from.
 fn pinocchio(results: &Path) -> (HashMap<(String, &'static str), f64>, String) {
-    let mut runs: Vec<PathBuf> =
-        std::fs::read_dir(results).map(|d| d.filter_map(|e| e.ok().map(|e| e.path())).collect()).unwrap_or_default();
-    runs.retain(|p| {
-        p.file_name().and_then(|n| n.to_str()).is_some_and(|n| n.starts_with("run") && n.ends_with(".tsv"))
-    });
-    runs.sort();
+    let runs = runs(results, "run");
     let mut all: HashMap<(String, &'static str), Vec<f64>> = HashMap::new();
     for run in &runs {
         let text = std::fs::read_to_string(run).unwrap_or_default();
@@ -125,9 +164,10 @@ fn main() {
     let peers_dir =
         std::env::var_os("ARTICULATE_PEERS_DIR").map_or_else(|| PathBuf::from("/tmp/articulate-peers"), PathBuf::from);
     let (pin, pin_from) = pinocchio(&peers_dir.join("pinocchio/results"));
+    let cas = casadi(&peers_dir.join("casadi/results"));
 
-    println!("| robot | operation | generated | engine | Pinocchio | k | dynibo | engine / generated | Pinocchio / generated | k / generated | dynibo / generated |");
-    println!("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    println!("| robot | operation | generated | engine | Pinocchio | CasADi | k | dynibo | engine / generated | Pinocchio / generated | CasADi / generated | k / generated | dynibo / generated |");
+    println!("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     // The generated code and the engine, timed again in `benches/peers.rs`: a noise gauge.
     let mut drift: Vec<f64> = Vec::new();
     let mut off: Vec<String> = Vec::new();
@@ -138,6 +178,7 @@ fn main() {
             let generated = criterion(&dir, robot, op, "generated");
             let engine = criterion(&dir, robot, op, "engine");
             let pinocchio = pin.get(&(robot.to_string(), op)).copied();
+            let casadi = cas.get(&(robot.to_string(), op)).copied();
             let k = criterion(&dir, &peers, op, "k");
             let dynibo = criterion(&dir, &peers, op, "dynibo");
             for (who, here) in [("generated", generated), ("engine", engine)] {
@@ -150,21 +191,23 @@ fn main() {
             }
             missing += usize::from(generated.is_none());
             println!(
-                "| {robot} | {op} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                "| {robot} | {op} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
                 ns(generated),
                 ns(engine),
                 ns(pinocchio),
+                ns(casadi),
                 ns(k),
                 ns(dynibo),
                 ratio(engine, generated),
                 ratio(pinocchio, generated),
+                ratio(casadi, generated),
                 ratio(k, generated),
                 ratio(dynibo, generated),
             );
         }
     }
     println!();
-    println!("ns per call (criterion's median; Pinocchio: {pin_from}). Ratios above 1: the generated code is that many times faster.");
+    println!("ns per call (criterion's median; Pinocchio: {pin_from}; CasADi: its `cse` variant, median over `casadi/results/bench*.tsv`). Ratios above 1: the generated code is that many times faster.");
     println!("`generated` and `engine`: `benches/generated.rs`; `k` and `dynibo`: `benches/peers.rs`; every ratio divides by the `generated` column.");
     if !drift.is_empty() {
         let lo = drift.iter().copied().fold(f64::INFINITY, f64::min);
