@@ -29,8 +29,9 @@ pub fn center_of_mass_jacobian<'d, T: Real>(
     data: &'d mut FloatingData<T>,
     q: &[T],
 ) -> Result<&'d Matrix3xX<T>, Error> {
-    center_of_mass(model, data, q)?;
+    placements(model, data, q)?;
     let c = com_in_base(model, data)?;
+    data.com = data.base.act_point(&c);
     let inv_mass = T::from_f64(1.0 / total_mass(model)?);
     let r = data.base.rot;
     let j = &mut data.com_jacobian;
