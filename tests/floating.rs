@@ -155,3 +155,20 @@ fn the_generic_floating_robot_is_the_engine() {
     assert_eq!(e.to_string(), "NV has 19 entries, the robot needs 18");
     assert!(GenericFloating::<12, 19, 18>::new(model("anymal_c"), &["nose"]).is_err());
 }
+
+/// The engine is generic over the scalar: in `f32` it gives the `f64`
+/// numbers to `f32`'s precision (5e-7 seen; the quaternion, rounded to `f32`, passes).
+#[test]
+fn the_floating_base_engine_runs_in_f32() {
+    let model = model("g1");
+    let o = oracle("g1");
+    let s = &o["samples"][5];
+    let (q, v, a) = (vector(&s["q"]), vector(&s["qd"]), vector(&s["qdd"]));
+    let single = |x: &[f64]| x.iter().map(|&x| x as f32).collect::<Vec<f32>>();
+    let mut data = FloatingData::<f32>::new(&model);
+    let tau: Vec<f64> =
+        rnea(&model, &mut data, &single(&q), &single(&v), &single(&a)).unwrap().iter().map(|&x| x as f64).collect();
+    assert!(max_error(&tau, &vector(&s["rnea_tau"]), true) < 1e-5);
+    let m = crba(&model, &mut data, &single(&q)).unwrap().map(|x| x as f64);
+    assert!(max_error(&row_major(&m), &row_major(&matrix(&s["mass_matrix"])), true) < 1e-5);
+}
