@@ -21,7 +21,7 @@ fn the_engine_does_not_allocate() {
     let qd = [0.5, -0.2, 0.1, 0.3, -0.6, 0.2, 0.9];
     let qdd = [1.0, 0.5, -0.5, 0.2, 0.1, -0.3, 0.4];
     let tip = model.tip;
-    let calls: [(&str, &mut Call); 11] = [
+    let calls: [(&str, &mut Call); 14] = [
         ("forward_kinematics", &mut |d| {
             let _ = forward_kinematics(&model, d, &q).unwrap();
         }),
@@ -51,6 +51,15 @@ fn the_engine_does_not_allocate() {
         }),
         ("solve_mass_matrix", &mut |d| {
             let _ = solve_mass_matrix(&model, d, &q, &qdd).unwrap();
+        }),
+        ("rnea_derivatives", &mut |d| {
+            let _ = rnea_derivatives(&model, d, &q, &qd, &qdd).unwrap();
+        }),
+        ("gravity_derivatives", &mut |d| {
+            let _ = gravity_derivatives(&model, d, &q).unwrap();
+        }),
+        ("aba_derivatives", &mut |d| {
+            let _ = aba_derivatives(&model, d, &q, &qd, &qdd).unwrap();
         }),
         ("energies", &mut |d| {
             kinetic_energy(&model, d, &q, &qd).unwrap();

@@ -1,7 +1,8 @@
 //! The generic engine against Pinocchio 4.1 (`tests/oracle/`, see its README):
 //! every robot, every sample, every quantity, at 1e-12 (absolute on poses and
 //! Jacobians, relative to max(1, |value|) on dynamics; 1.9e-13 seen), as
-//! written and read with angles snapped (what the code generator compiles).
+//! written and read with angles snapped (what the code generator compiles);
+//! the derivatives of the dynamics against `<robot>.derivatives.json` likewise.
 
 use articulate::runtime::algorithms::*;
 use articulate::runtime::model::SNAP_TOLERANCE;
@@ -24,7 +25,11 @@ fn descriptions(file: &str) -> String {
 }
 
 fn oracle(robot: &str) -> Value {
-    let path = format!("{}/tests/oracle/{robot}.json", env!("CARGO_MANIFEST_DIR"));
+    read_oracle(&format!("{robot}.json"))
+}
+
+fn read_oracle(file: &str) -> Value {
+    let path = format!("{}/tests/oracle/{file}", env!("CARGO_MANIFEST_DIR"));
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 
@@ -120,6 +125,47 @@ fn check(robot: &str, model: &Model, tol: f64) {
             .collect();
         let qdd_ldlt = solve_mass_matrix(model, &mut data, &q, &rhs).unwrap();
         assert_close("M⁻¹ (τ − h)", robot, k, qdd_ldlt.as_slice(), &vector(&s["aba_qdd"]), true, tol);
+    }
+    check_derivatives(robot, model, tol);
+}
+
+/// The derivatives of the dynamics against `<robot>.derivatives.json`
+/// (Pinocchio's `computeRNEADerivatives`, `computeABADerivatives`,
+/// `computeGeneralizedGravityDerivatives`) at the same samples: `∂τ/∂q`,
+/// `∂τ/∂q̇` and `∂g/∂q` entry by entry at `tol` relative to max(1, |value|)
+/// (2.6e-14 seen on the models as written); `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹`,
+/// which a rounding of `M` moves by its condition number `κ(M)` times as much,
+/// norm-wise (largest error over the largest entry) at `tol · κ(M)` (on the
+/// models as written 9.1e-13 seen, on the PUMA 560, whose `κ(M)` is the largest).
+fn check_derivatives(robot: &str, model: &Model, tol: f64) {
+    let o = read_oracle(&format!("{robot}.derivatives.json"));
+    let dynamics = oracle(robot);
+    let names: Vec<&str> = model.joint_names().collect();
+    let expected: Vec<&str> = o["joint_names"].as_array().unwrap().iter().map(|n| n.as_str().unwrap()).collect();
+    assert_eq!(names, expected, "{robot}: joint order of the derivatives");
+    let mut data = model.data();
+    for (k, s) in o["samples"].as_array().unwrap().iter().enumerate() {
+        let (q, qd, qdd, tau) = (vector(&s["q"]), vector(&s["qd"]), vector(&s["qdd"]), vector(&s["aba_tau"]));
+        let entries = |what: &str, got: &DMatrix<f64>, key: &str| {
+            assert_close(what, robot, k, &row_major(got), &row_major(&matrix(&s[key])), true, tol)
+        };
+        let eigen = crba(model, &mut data, &q).unwrap().clone().symmetric_eigenvalues();
+        let kappa = eigen.max() / eigen.min();
+        let normwise = |what: &str, got: &DMatrix<f64>, key: &str| {
+            let expected = matrix(&s[key]);
+            let err = (got - &expected).amax() / expected.amax();
+            assert!(err <= tol * kappa, "{robot} sample {k}: {what} off by {err:e} (κ(M) = {kappa:e})");
+        };
+        let (dq, dqd) = rnea_derivatives(model, &mut data, &q, &qd, &qdd).unwrap();
+        entries("∂τ/∂q", dq, "drnea_dq");
+        entries("∂τ/∂q̇", dqd, "drnea_dqd");
+        entries("∂g/∂q", gravity_derivatives(model, &mut data, &q).unwrap(), "dgravity_dq");
+        let fd = aba_derivatives(model, &mut data, &q, &qd, &tau).unwrap();
+        assert_close("q̈", robot, k, fd.qdd.as_slice(), &vector(&dynamics["samples"][k]["aba_qdd"]), true, tol * kappa);
+        normwise("∂q̈/∂q", fd.dqdd_dq, "daba_dq");
+        normwise("∂q̈/∂q̇", fd.dqdd_dqd, "daba_dqd");
+        normwise("M⁻¹", fd.minv, "minv");
+        normwise("M⁻¹ (mass_matrix_inverse)", mass_matrix_inverse(model, &mut data, &q).unwrap(), "minv");
     }
 }
 

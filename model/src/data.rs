@@ -40,6 +40,10 @@ pub struct Data<T: Real> {
     pub(crate) world_velocity: Vec<Motion<T>>,
     pub(crate) world_rate: Vec<Inertia<T>>,
     pub(crate) world_momentum: Vec<Force<T>>,
+    /// Body accelerations, forces and `ψᵢ = a_λ(i) × Sᵢ + v_λ(i) × Ṡᵢ` in the base frame (derivatives).
+    pub(crate) world_acceleration: Vec<Motion<T>>,
+    pub(crate) world_force: Vec<Force<T>>,
+    pub(crate) world_psi: Vec<Motion<T>>,
     /// Half the composite inertia of each subtree, in the base frame (Coriolis matrix, Christoffel symbols).
     pub(crate) world_composite: Vec<Inertia<T>>,
     /// Joint torques (RNEA, gravity).
@@ -56,6 +60,14 @@ pub struct Data<T: Real> {
     pub minv: DMatrix<T>,
     /// The Coriolis matrix `C(q, q̇)`.
     pub coriolis: DMatrix<T>,
+    /// `∂τ/∂q` of RNEA (or `∂g/∂q`).
+    pub dtau_dq: DMatrix<T>,
+    /// `∂τ/∂q̇` of RNEA.
+    pub dtau_dqd: DMatrix<T>,
+    /// `∂q̈/∂q` of forward dynamics.
+    pub dqdd_dq: DMatrix<T>,
+    /// `∂q̈/∂q̇` of forward dynamics.
+    pub dqdd_dqd: DMatrix<T>,
     /// The Jacobian of the last frame asked for: rows linear, then angular.
     pub jacobian: Matrix6xX<T>,
     /// `∂M/∂q_k` for each joint `k` (empty unless made by [`Data::with_christoffel`]).
@@ -89,6 +101,9 @@ impl<T: Real> Data<T> {
             world_rate: vec![Inertia::zero(); n],
             world_momentum: vec![Force::zero(); n],
             world_composite: vec![Inertia::zero(); n],
+            world_acceleration: vec![Motion::zero(); n],
+            world_force: vec![Force::zero(); n],
+            world_psi: vec![Motion::zero(); n],
             tau: DVector::zeros(n),
             qdd: DVector::zeros(n),
             mass_matrix: DMatrix::zeros(n, n),
@@ -96,6 +111,10 @@ impl<T: Real> Data<T> {
             ldlt_inv_d: vec![T::zero(); n],
             minv: DMatrix::zeros(n, n),
             coriolis: DMatrix::zeros(n, n),
+            dtau_dq: DMatrix::zeros(n, n),
+            dtau_dqd: DMatrix::zeros(n, n),
+            dqdd_dq: DMatrix::zeros(n, n),
+            dqdd_dqd: DMatrix::zeros(n, n),
             jacobian: Matrix6xX::zeros(n),
             mass_matrix_derivative: vec![],
             christoffel: vec![],

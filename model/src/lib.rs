@@ -7,7 +7,8 @@
 //! - [`model`] (with `std`): the [`Model`], read from URDF (urdf-rs) or DH
 //!   tables, validated, angles optionally snapped;
 //! - [`algorithms`] (with `std`): forward kinematics, Jacobians, CRBA, RNEA,
-//!   ABA, `L D Lᵀ` of `M`, Coriolis, Christoffel symbols, energies, over any [`Real`], with their
+//!   ABA, `L D Lᵀ` of `M`, Coriolis, Christoffel symbols, energies, the
+//!   derivatives of RNEA, gravity and forward dynamics, over any [`Real`], with their
 //!   scratch [`Data`].
 //!
 //! The generic engine (`GenericRobot`) and everything built on the `Robot`

@@ -3,7 +3,7 @@
 use crate::algorithms::*;
 use crate::model::{Error, Model, Problem};
 use crate::spatial::Transform;
-use crate::{Data, Robot};
+use crate::{Data, Derivatives, ForwardDynamicsDerivatives, RneaDerivatives, Robot};
 use core::cell::RefCell;
 use nalgebra::{SMatrix, SVector};
 
@@ -120,5 +120,47 @@ impl<const N: usize> Robot<N> for GenericRobot<N> {
 
     fn potential_energy(&self, q: &[f64; N]) -> f64 {
         self.with(|m, d| potential_energy(m, d, q))
+    }
+}
+
+impl<const N: usize> Derivatives<N> for GenericRobot<N> {
+    fn rnea_derivatives(&self, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> RneaDerivatives<f64, N> {
+        self.with(|m, d| {
+            rnea_derivatives(m, d, q, qd, qdd)
+                .map(|(dq, dqd)| RneaDerivatives { dtau_dq: matrix(dq), dtau_dqd: matrix(dqd) })
+        })
+    }
+
+    /// NaN where `M(q)` is singular (as [`Robot::forward_dynamics`]).
+    fn forward_dynamics_derivatives(
+        &self,
+        q: &[f64; N],
+        qd: &[f64; N],
+        tau: &[f64; N],
+    ) -> ForwardDynamicsDerivatives<f64, N> {
+        let mut data = self.data.borrow_mut();
+        match aba_derivatives(&self.model, &mut data, q, qd, tau) {
+            Ok(d) => ForwardDynamicsDerivatives {
+                qdd: vector(d.qdd),
+                dqdd_dq: matrix(d.dqdd_dq),
+                dqdd_dqd: matrix(d.dqdd_dqd),
+                minv: matrix(d.minv),
+            },
+            Err(_) => ForwardDynamicsDerivatives {
+                qdd: SVector::repeat(f64::NAN),
+                dqdd_dq: SMatrix::repeat(f64::NAN),
+                dqdd_dqd: SMatrix::repeat(f64::NAN),
+                minv: SMatrix::repeat(f64::NAN),
+            },
+        }
+    }
+
+    fn gravity_derivatives(&self, q: &[f64; N]) -> SMatrix<f64, N, N> {
+        self.with(|m, d| gravity_derivatives(m, d, q).map(matrix))
+    }
+
+    /// NaN where `M(q)` is singular.
+    fn inverse_mass_matrix(&self, q: &[f64; N]) -> SMatrix<f64, N, N> {
+        mass_matrix_inverse(&self.model, &mut self.data.borrow_mut(), q).map_or(SMatrix::repeat(f64::NAN), matrix)
     }
 }

@@ -1,4 +1,4 @@
-//! `M = L D Lᵀ` and solves with it: `M⁻¹` and `M⁻¹ b`, in place.
+//! `M = L D Lᵀ` and solves with it: `M⁻¹` (symmetric, one triangle computed) and `M⁻¹ b`, in place.
 
 use super::{check, check_pivot, crba};
 use crate::model::{Error, Model};
@@ -10,7 +10,7 @@ use nalgebra::{DMatrix, DVector};
 /// `D_j = M_jj − Σ_k L_jk² D_k`, `L_ij = (M_ij − Σ_k L_ik L_jk D_k) D_j⁻¹`,
 /// one division per column; an `Err` naming the joint whose pivot `D_j`
 /// vanishes next to `M_jj` (a singular `M`).
-fn factor<T: Real>(model: &Model, data: &mut Data<T>) -> Result<(), Error> {
+pub(crate) fn factor<T: Real>(model: &Model, data: &mut Data<T>) -> Result<(), Error> {
     let n = data.mass_matrix.nrows();
     let (m, f, inv) = (&data.mass_matrix, &mut data.ldlt, &mut data.ldlt_inv_d);
     for j in 0..n {
@@ -33,7 +33,7 @@ fn factor<T: Real>(model: &Model, data: &mut Data<T>) -> Result<(), Error> {
 }
 
 /// Overwrites `x` with `(L D Lᵀ)⁻¹ x`.
-fn solve_in_place<T: Real>(f: &DMatrix<T>, inv_d: &[T], x: &mut [T]) {
+pub(crate) fn solve_in_place<T: Real>(f: &DMatrix<T>, inv_d: &[T], x: &mut [T]) {
     let n = x.len();
     for i in 0..n {
         for k in 0..i {
@@ -60,14 +60,41 @@ pub fn mass_matrix_inverse<'d, T: Real>(
 ) -> Result<&'d DMatrix<T>, Error> {
     crba(model, data, q)?;
     factor(model, data)?;
-    let n = model.dof();
-    for j in 0..n {
-        let mut col = data.minv.column_mut(j);
-        col.fill(T::zero());
-        col[j] = T::one();
-        solve_in_place(&data.ldlt, &data.ldlt_inv_d, col.as_mut_slice());
-    }
+    inverse_in_place(&data.ldlt, &data.ldlt_inv_d, &mut data.minv);
     Ok(&data.minv)
+}
+
+/// `out = (L D Lᵀ)⁻¹`, symmetric: column `j` below the diagonal only (`L⁻¹ eⱼ`
+/// vanishes above row `j`, and `Lᵀ`'s back substitution for the rows from `j`
+/// down reads only them), mirrored: a third of `n` full solves.
+pub(crate) fn inverse_in_place<T: Real>(f: &DMatrix<T>, inv_d: &[T], out: &mut DMatrix<T>) {
+    let n = inv_d.len();
+    for j in 0..n {
+        let mut col = out.column_mut(j);
+        let x = col.as_mut_slice();
+        x[j] = T::one();
+        for i in j + 1..n {
+            let mut s = -(f[(i, j)]);
+            for k in j + 1..i {
+                s -= f[(i, k)] * x[k];
+            }
+            x[i] = s;
+        }
+        for i in j..n {
+            x[i] *= inv_d[i];
+        }
+        for i in (j..n).rev() {
+            for k in i + 1..n {
+                let lx = f[(k, i)] * x[k];
+                x[i] -= lx;
+            }
+        }
+    }
+    for j in 0..n {
+        for i in 0..j {
+            out[(i, j)] = out[(j, i)];
+        }
+    }
 }
 
 /// `M(q)⁻¹ b`, into `data.qdd`; an `Err` naming the joint where `M` is singular.
