@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # What `robot!` costs at compile time: a crate with one 7-DoF URDF robot (the
-# Panda, all functions), release build, with and without the macro call.
+# Panda, all functions), release build, with and without the macro call, and
+# with the derivatives of the dynamics (`derivatives = true`).
 #   bash benches/compile_cost.sh        (from the repository root)
 # Dependencies are built first; then each variant's crate alone is rebuilt
 # (touch + cargo build --release) three times and the median wall time printed.
@@ -19,7 +20,13 @@ articulate = { path = "$ROOT" }
 [workspace]
 TOML
 variant() {
-  if [ "$1" = with ]; then
+  if [ "$1" = with-derivatives ]; then
+    cat > "$W/src/lib.rs" <<'RS'
+articulate::robot!(Panda, urdf = "panda.urdf", root = "panda_link0", tip = "panda_hand_tcp",
+    lock = { panda_finger_joint1: 0.0, panda_finger_joint2: 0.0 }, derivatives = true);
+pub fn torque(q: &[f64; 7]) -> f64 { Panda::gravity(q)[0] }
+RS
+  elif [ "$1" = with ]; then
     cat > "$W/src/lib.rs" <<'RS'
 articulate::robot!(Panda, urdf = "panda.urdf", root = "panda_link0", tip = "panda_hand_tcp",
     lock = { panda_finger_joint1: 0.0, panda_finger_joint2: 0.0 });
@@ -33,7 +40,7 @@ RS
 }
 cd "$W"
 variant with && cargo build --release -q 2>/dev/null   # dependencies, once
-for v in without with; do
+for v in without with with-derivatives; do
   variant "$v"
   times=()
   for _ in 1 2 3; do

@@ -8,13 +8,18 @@
 use articulate::robots::{self, models};
 use articulate::runtime::algorithms::*;
 use articulate::runtime::spatial::Transform;
-use articulate::runtime::{Model, Robot};
+use articulate::runtime::{Derivatives, Model, Robot};
 use criterion::{criterion_group, criterion_main, Criterion};
 
 mod common;
 use common::{bench, states};
 
-fn robot<const N: usize, R: Robot<N, Scalar = f64>>(c: &mut Criterion, name: &str, generated: R, model: Model) {
+fn robot<const N: usize, R: Derivatives<N> + Robot<N, Scalar = f64>>(
+    c: &mut Criterion,
+    name: &str,
+    generated: R,
+    model: Model,
+) {
     let s = states::<N>(&model);
     let mut d = model.data();
     let tip = model.tip;
@@ -37,6 +42,16 @@ fn robot<const N: usize, R: Robot<N, Scalar = f64>>(c: &mut Criterion, name: &st
     bench(&mut g, "coriolis/engine", &s, |q, qd, _| coriolis_matrix(m, &mut d, q, qd).unwrap()[(0, 0)]);
     bench(&mut g, "forward_dynamics/generated", &s, |q, qd, u| generated.forward_dynamics(q, qd, u));
     bench(&mut g, "forward_dynamics/engine", &s, |q, qd, u| aba(m, &mut d, q, qd, u).unwrap()[0]);
+    bench(&mut g, "rnea_derivatives/generated", &s, |q, qd, u| generated.rnea_derivatives(q, qd, u));
+    bench(&mut g, "rnea_derivatives/engine", &s, |q, qd, u| rnea_derivatives(m, &mut d, q, qd, u).unwrap().0[(0, 0)]);
+    bench(&mut g, "forward_dynamics_derivatives/generated", &s, |q, qd, u| {
+        generated.forward_dynamics_derivatives(q, qd, u)
+    });
+    bench(&mut g, "forward_dynamics_derivatives/engine", &s, |q, qd, u| {
+        aba_derivatives(m, &mut d, q, qd, u).unwrap().dqdd_dq[(0, 0)]
+    });
+    bench(&mut g, "gravity_derivatives/generated", &s, |q, _, _| generated.gravity_derivatives(q));
+    bench(&mut g, "inverse_mass_matrix/generated", &s, |q, _, _| generated.inverse_mass_matrix(q));
     g.finish();
 }
 

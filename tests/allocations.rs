@@ -78,8 +78,11 @@ fn the_engine_does_not_allocate() {
     assert!(allocations(|| drop(model.data())) > 0);
 }
 
-/// Every method of the `Robot` trait on `r`, once.
-fn every_function<const N: usize, R: articulate::runtime::Robot<N, Scalar = f64>>(
+/// Every method of the `Robot` and `Derivatives` traits on `r`, once.
+fn every_function<
+    const N: usize,
+    R: articulate::runtime::Derivatives<N> + articulate::runtime::Robot<N, Scalar = f64>,
+>(
     r: &R,
     frames: &mut [articulate::runtime::spatial::Transform<f64>],
 ) {
@@ -96,6 +99,12 @@ fn every_function<const N: usize, R: articulate::runtime::Robot<N, Scalar = f64>
         r.forward_dynamics(&q, &qd, &qd),
         r.kinetic_energy(&q, &qd),
         r.potential_energy(&q),
+    ));
+    std::hint::black_box((
+        r.rnea_derivatives(&q, &qd, &qd),
+        r.forward_dynamics_derivatives(&q, &qd, &qd),
+        r.gravity_derivatives(&q),
+        r.inverse_mass_matrix(&q),
     ));
     r.frame_poses(&q, frames);
 }

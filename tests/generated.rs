@@ -1,12 +1,13 @@
 //! The code `robot!` generated for the bundled robots equals the generic engine
 //! on many random states: to 1e-12 relative on the model as compiled (angles
 //! snapped), and on the file's model to 1e-12 plus `SNAP_GAIN` times the
-//! largest angle snapping changed; and it matches the Pinocchio oracle to 1e-9.
+//! largest angle snapping changed; and it matches the Pinocchio oracle to 1e-9,
+//! the derivatives of the dynamics (`derivatives = true`) included.
 
 use articulate::robots::{self, models};
 use articulate::runtime::ik::random::Xorshift64;
 use articulate::runtime::spatial::Transform;
-use articulate::runtime::{GenericRobot, Model, Robot};
+use articulate::runtime::{Derivatives, GenericRobot, Model, Robot};
 use nalgebra::DMatrix;
 use serde_json::Value;
 
@@ -16,7 +17,7 @@ const TOL: f64 = 1e-12;
 const SNAP_GAIN: f64 = 100.0;
 
 /// Entries of every output of `r` at the state, in one flat list per output.
-fn outputs<const N: usize, R: Robot<N, Scalar = f64>>(
+fn outputs<const N: usize, R: Derivatives<N> + Robot<N, Scalar = f64>>(
     r: &R,
     frames: usize,
     q: &[f64; N],
@@ -38,6 +39,14 @@ fn outputs<const N: usize, R: Robot<N, Scalar = f64>>(
         ("forward_dynamics", r.forward_dynamics(q, qd, u).as_slice().to_vec()),
         ("kinetic_energy", vec![r.kinetic_energy(q, qd)]),
         ("potential_energy", vec![r.potential_energy(q)]),
+        ("rnea_derivatives ∂τ/∂q", r.rnea_derivatives(q, qd, u).dtau_dq.as_slice().to_vec()),
+        ("rnea_derivatives ∂τ/∂q̇", r.rnea_derivatives(q, qd, u).dtau_dqd.as_slice().to_vec()),
+        ("forward_dynamics_derivatives q̈", r.forward_dynamics_derivatives(q, qd, u).qdd.as_slice().to_vec()),
+        ("forward_dynamics_derivatives ∂q̈/∂q", r.forward_dynamics_derivatives(q, qd, u).dqdd_dq.as_slice().to_vec()),
+        ("forward_dynamics_derivatives ∂q̈/∂q̇", r.forward_dynamics_derivatives(q, qd, u).dqdd_dqd.as_slice().to_vec()),
+        ("forward_dynamics_derivatives M⁻¹", r.forward_dynamics_derivatives(q, qd, u).minv.as_slice().to_vec()),
+        ("gravity_derivatives", r.gravity_derivatives(q).as_slice().to_vec()),
+        ("inverse_mass_matrix", r.inverse_mass_matrix(q).as_slice().to_vec()),
     ]
 }
 
@@ -49,16 +58,39 @@ fn state<const N: usize>(seed: u64, k: u64) -> [f64; N] {
 }
 
 /// Every output of `generated` within `tol` (relative to max(1, its largest
-/// entry)) of the engine on `model`, on 200 states.
-fn same_as<const N: usize, R: Robot<N, Scalar = f64>>(name: &str, generated: &R, model: &Model, tol: f64) {
+/// entry)) of the engine on `model`, on 200 states; what is computed through
+/// `M⁻¹` (forward dynamics' derivatives, `M⁻¹`) within `tol · κ(M)`.
+fn same_as<const N: usize, R: Derivatives<N> + Robot<N, Scalar = f64>>(
+    name: &str,
+    generated: &R,
+    model: &Model,
+    tol: f64,
+) {
+    same_within(name, generated, model, tol, tol)
+}
+
+/// [`same_as`] with `inverting` (times `κ(M)`) for what goes through `M⁻¹`.
+fn same_within<const N: usize, R: Derivatives<N> + Robot<N, Scalar = f64>>(
+    name: &str,
+    generated: &R,
+    model: &Model,
+    tol: f64,
+    inverting: f64,
+) {
     assert_eq!(generated.joint_names(), core::array::from_fn::<&str, N, _>(|i| model.joints[i].name.as_str()));
     let frames = model.frames.len();
     let engine = GenericRobot::<N>::new(model.clone()).unwrap();
     for k in 0..200 {
         let (q, qd, u) = (state::<N>(k, 1), state::<N>(k, 2), state::<N>(k, 3));
+        let eigen = DMatrix::from_column_slice(N, N, engine.mass_matrix(&q).as_slice()).symmetric_eigenvalues();
+        let kappa = eigen.max() / eigen.min();
         for ((what, got), (_, expected)) in
             outputs(generated, frames, &q, &qd, &u).into_iter().zip(outputs(&engine, frames, &q, &qd, &u))
         {
+            // what M⁻¹ makes: κ(M) times the rounding of M (the engine's and the generated
+            // code's L D Lᵀ round differently)
+            let inverts = what.starts_with("forward_dynamics_derivatives") || what == "inverse_mass_matrix";
+            let tol = if inverts { inverting * kappa } else { tol };
             let scale = expected.iter().fold(1.0f64, |m, x| m.max(x.abs()));
             for (g, e) in got.iter().zip(&expected) {
                 assert!((g - e).abs() <= tol * scale, "{name} {what} at state {k}: {g} vs {e} (tolerance {tol:e})");
@@ -68,7 +100,7 @@ fn same_as<const N: usize, R: Robot<N, Scalar = f64>>(name: &str, generated: &R,
 }
 
 /// The same on the model as compiled and on the file's model.
-fn same_as_engine<const N: usize, R: Robot<N, Scalar = f64>>(
+fn same_as_engine<const N: usize, R: Derivatives<N> + Robot<N, Scalar = f64>>(
     name: &str,
     generated: &R,
     written: Model,
@@ -116,8 +148,9 @@ const FD_SNAP_GAIN: f64 = 1e3;
 
 /// The generated code against the oracle at 1e-9; forward dynamics at 1e-9 +
 /// `FD_SNAP_GAIN · δ` for `δ` the largest angle snapping changed.
-fn check<const N: usize, R: Robot<N, Scalar = f64>>(robot: &str, r: &R, delta: f64) {
+fn check<const N: usize, R: Derivatives<N> + Robot<N, Scalar = f64>>(robot: &str, r: &R, delta: f64) {
     let o = oracle(robot);
+    let od = oracle(&format!("{robot}.derivatives"));
     let close = |what: &str, k: usize, got: &[f64], expected: &[f64], tol: f64| {
         for (g, e) in got.iter().zip(expected) {
             assert!((g - e).abs() <= tol * e.abs().max(1.0), "{robot} sample {k}: {what} {g} vs {e}");
@@ -140,6 +173,28 @@ fn check<const N: usize, R: Robot<N, Scalar = f64>>(robot: &str, r: &R, delta: f
             &flat(&s["aba_qdd"]),
             1e-9 + FD_SNAP_GAIN * delta,
         );
+        // the derivatives: ∂τ/∂q, ∂τ/∂q̇, ∂g/∂q at 1e-9 plus what snapping moves
+        // (the UR5's ∂τ/∂q by 2.2e-10 at 4.9e-12 rad); ∂q̈/∂q, ∂q̈/∂q̇, M⁻¹ norm-wise,
+        // their largest error over their largest entry (κ(M) amplifies the rounding
+        // of M in their small entries: see tests/oracle.rs)
+        let d = &od["samples"][k];
+        let rd = r.rnea_derivatives(&q, &qd, &qdd);
+        let tol = 1e-9 + SNAP_GAIN * delta;
+        close("∂τ/∂q", k, &row_major(rd.dtau_dq.as_slice(), N), &flat(&d["drnea_dq"]), tol);
+        close("∂τ/∂q̇", k, &row_major(rd.dtau_dqd.as_slice(), N), &flat(&d["drnea_dqd"]), tol);
+        close("∂g/∂q", k, &row_major(r.gravity_derivatives(&q).as_slice(), N), &flat(&d["dgravity_dq"]), tol);
+        let fd = r.forward_dynamics_derivatives(&q, &qd, &arr("aba_tau"));
+        let normwise = |what: &str, got: &[f64], key: &str| {
+            let expected = flat(&d[key]);
+            let largest = expected.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            let err = got.iter().zip(&expected).fold(0.0f64, |m, (g, e)| m.max((g - e).abs())) / largest;
+            assert!(err <= 1e-9 + FD_SNAP_GAIN * delta, "{robot} sample {k}: {what} off by {err:e}");
+        };
+        close("q̈", k, fd.qdd.as_slice(), &flat(&s["aba_qdd"]), 1e-9 + FD_SNAP_GAIN * delta);
+        normwise("∂q̈/∂q", &row_major(fd.dqdd_dq.as_slice(), N), "daba_dq");
+        normwise("∂q̈/∂q̇", &row_major(fd.dqdd_dqd.as_slice(), N), "daba_dqd");
+        normwise("M⁻¹", &row_major(fd.minv.as_slice(), N), "minv");
+        normwise("inverse_mass_matrix", &row_major(r.inverse_mass_matrix(&q).as_slice(), N), "minv");
     }
 }
 
@@ -169,8 +224,14 @@ fn generated_matches_oracle() {
     check("panda", &robots::Panda, compiled::panda().snapping.largest);
 }
 
-articulate::robot!(CadPendulum, urdf = "tests/data/cad_pendulum.urdf", tip = "tip");
-articulate::robot!(CadPendulumAsWritten, urdf = "tests/data/cad_pendulum.urdf", tip = "tip", snap = 0.0);
+articulate::robot!(CadPendulum, urdf = "tests/data/cad_pendulum.urdf", tip = "tip", derivatives = true);
+articulate::robot!(
+    CadPendulumAsWritten,
+    urdf = "tests/data/cad_pendulum.urdf",
+    tip = "tip",
+    snap = 0.0,
+    derivatives = true
+);
 
 /// A CAD export (tests/data/cad_pendulum.urdf: COM offsets of 2.6e-13 and
 /// 1.9e-10 m, products of inertia of 1e-13, an ill-conditioned mass matrix)
@@ -198,5 +259,8 @@ fn a_cad_export_compiles_to_its_own_physics() {
     assert!(change > 1e-9, "{change:e}");
     same_as("cad_pendulum", &CadPendulumAsWritten, &written, TOL);
     same_as("cad_pendulum", &CadPendulum, &compiled, TOL);
-    same_as("cad_pendulum", &CadPendulum, &written, TOL + SNAP_GAIN * compiled.snapping.largest);
+    // ∂q̈/∂q of this pendulum (M⁻¹ up to 8e5, κ(M) ≈ 500) moves by 5e-8 relative to
+    // its largest entry when its 1e-13 axis component snaps: 1e3 δ κ(M), within 1e4 δ κ(M)
+    let delta = compiled.snapping.largest;
+    same_within("cad_pendulum", &CadPendulum, &written, TOL + SNAP_GAIN * delta, TOL + 10.0 * FD_SNAP_GAIN * delta);
 }

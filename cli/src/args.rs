@@ -124,12 +124,18 @@ pub struct ExpandArgs {
     /// The scalar of the generated code
     #[arg(long, value_name = "f32|f64", value_parser = scalar, default_value = "f64")]
     pub scalar: Scalar,
-    /// The functions to generate (default: all but christoffel): fk,
+    /// The functions to generate (default: the Robot trait's eleven): fk,
     /// frame_poses, jacobian, jacobian_dot_times_qd, mass_matrix, rnea,
-    /// gravity, coriolis, forward_dynamics, kinetic_energy, potential_energy,
-    /// christoffel
+    /// gravity, coriolis, forward_dynamics, kinetic_energy, potential_energy;
+    /// christoffel, rnea_derivatives, forward_dynamics_derivatives,
+    /// gravity_derivatives, inverse_mass_matrix
     #[arg(long, value_name = "F1,F2,...", value_parser = function, value_delimiter = ',', verbatim_doc_comment)]
     pub functions: Option<Vec<Kind>>,
+    /// Add the derivatives of the dynamics (rnea_derivatives,
+    /// forward_dynamics_derivatives, gravity_derivatives, inverse_mass_matrix),
+    /// as `robot!(..., derivatives = true)`
+    #[arg(long, verbatim_doc_comment)]
+    pub derivatives: bool,
     /// The angle-snapping tolerance: angles within TOL rad of a multiple of π/2
     /// are read as exact
     #[arg(long, value_name = "TOL", value_parser = snap, default_value_t = SNAP_TOLERANCE, allow_negative_numbers = true)]

@@ -26,6 +26,13 @@ fn spec(a: &ExpandArgs, model_name: &str) -> Result<Spec, String> {
     if let Some(functions) = &a.functions {
         spec.functions.clone_from(functions);
     }
+    if a.derivatives {
+        for k in articulate_codegen::Kind::DERIVATIVES {
+            if !spec.functions.contains(&k) {
+                spec.functions.push(k);
+            }
+        }
+    }
     Ok(spec)
 }
 
@@ -34,12 +41,12 @@ pub fn run(a: &ExpandArgs) -> Result<Output, String> {
     let spec = spec(a, &model.name)?;
     let traced = functions(&model, &spec).map_err(|e| e.to_string())?;
     let mut out = format!("// `robot!` expansion of {} ({} DoF)\n//\n", a.model.file.display(), model.dof());
-    let _ = writeln!(out, "// {:24} {:>7} {:>7} {:>5} {:>5} {:>8}", "function", "mul", "add", "neg", "div", "sin/cos");
+    let _ = writeln!(out, "// {:28} {:>7} {:>7} {:>5} {:>5} {:>8}", "function", "mul", "add", "neg", "div", "sin/cos");
     for f in &traced {
         let c = f.counts();
         let _ = writeln!(
             out,
-            "// {:24} {:>7} {:>7} {:>5} {:>5} {:>8}",
+            "// {:28} {:>7} {:>7} {:>5} {:>5} {:>8}",
             f.kind.name(),
             c.mul,
             c.add,

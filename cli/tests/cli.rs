@@ -202,7 +202,7 @@ fn help() {
     for (command, flags) in [
         ("inspect", &["--root", "--tip", "--lock"][..]),
         ("eval", &["--q <Q1,Q2,...>", "--qd", "--qdd", "--frame", "--json", "--tip", "--lock"]),
-        ("expand", &["--name", "--scalar", "--functions", "--snap", "--root", "--tip", "--lock"]),
+        ("expand", &["--name", "--scalar", "--functions", "--derivatives", "--snap", "--root", "--tip", "--lock"]),
     ] {
         for help in [&[command, "--help"][..], &[command, "-h"], &["help", command]] {
             let out = ok(help);
@@ -369,6 +369,16 @@ fn expand_prints_the_generated_code_and_its_operation_counts() {
         code.contains("pub fn gravity(") && code.contains("q: &[f32; 2usize]") && !code.contains("fn rnea"),
         "{code}"
     );
+    let with_derivatives = std::process::Command::new(env!("CARGO_BIN_EXE_articulate"))
+        .args(["expand", &root("robots/descriptions/planar2r.toml"), "--derivatives"])
+        .output()
+        .unwrap();
+    let code = String::from_utf8(with_derivatives.stdout).unwrap();
+    assert!(code.contains("impl ::articulate::runtime::Derivatives<2usize> for Planar2r"), "{code}");
+    // the counts of every function, the derivatives' with them
+    assert!(code.contains("// rnea_derivatives                  47      38     0     0        2"), "{code}");
+    assert!(code.contains("// forward_dynamics_derivatives      96      68     4     2        2"), "{code}");
+    assert!(code.contains("pub fn inverse_mass_matrix(") && code.contains("pub fn gravity_derivatives("), "{code}");
     let bad = std::process::Command::new(env!("CARGO_BIN_EXE_articulate"))
         .args(["expand", &root("robots/descriptions/planar2r.toml"), "--functions", "fly"])
         .output()

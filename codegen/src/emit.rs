@@ -197,6 +197,26 @@ impl Target {
             Shape::Scalar => outs[0].clone(),
             Shape::Vector(n) => quote!(#krate::nalgebra::SVector::<#t, #n>::from_column_slice(&[#(#outs),*])),
             Shape::Matrix(r, c) => quote!(#krate::nalgebra::SMatrix::<#t, #r, #c>::from_column_slice(&[#(#outs),*])),
+            Shape::RneaDerivatives(n) => {
+                let (dq, dqd) = (&outs[..n * n], &outs[n * n..]);
+                let m = quote!(#krate::nalgebra::SMatrix::<#t, #n, #n>);
+                quote!(#krate::RneaDerivatives {
+                    dtau_dq: #m::from_column_slice(&[#(#dq),*]),
+                    dtau_dqd: #m::from_column_slice(&[#(#dqd),*]),
+                })
+            }
+            Shape::ForwardDynamicsDerivatives(n) => {
+                let (qdd, rest) = outs.split_at(n);
+                let (dq, rest) = rest.split_at(n * n);
+                let (dqd, minv) = rest.split_at(n * n);
+                let m = quote!(#krate::nalgebra::SMatrix::<#t, #n, #n>);
+                quote!(#krate::ForwardDynamicsDerivatives {
+                    qdd: #krate::nalgebra::SVector::<#t, #n>::from_column_slice(&[#(#qdd),*]),
+                    dqdd_dq: #m::from_column_slice(&[#(#dq),*]),
+                    dqdd_dqd: #m::from_column_slice(&[#(#dqd),*]),
+                    minv: #m::from_column_slice(&[#(#minv),*]),
+                })
+            }
             Shape::Matrices(_, r, c) => {
                 let matrices = outs
                     .chunks(r * c)
@@ -234,6 +254,8 @@ impl Target {
             Shape::Vector(n) => quote!(#krate::nalgebra::SVector<#t, #n>),
             Shape::Matrix(r, c) => quote!(#krate::nalgebra::SMatrix<#t, #r, #c>),
             Shape::Matrices(k, r, c) => quote!([#krate::nalgebra::SMatrix<#t, #r, #c>; #k]),
+            Shape::RneaDerivatives(n) => quote!(#krate::RneaDerivatives<#t, #n>),
+            Shape::ForwardDynamicsDerivatives(n) => quote!(#krate::ForwardDynamicsDerivatives<#t, #n>),
             Shape::Pose => quote!(#krate::spatial::Transform<#t>),
             Shape::Poses(_) => quote!(()),
         }

@@ -36,6 +36,15 @@ pub enum Kind {
     /// `christoffel`: the Christoffel symbols `Γ_k = [c_ijk]_ij`, `n³` outputs
     /// (not in the default set).
     Christoffel,
+    /// `rnea_derivatives`: `∂τ/∂q` and `∂τ/∂q̇` of RNEA (not in the default set;
+    /// [`Kind::DERIVATIVES`]).
+    RneaDerivatives,
+    /// `forward_dynamics_derivatives`: `q̈`, `∂q̈/∂q`, `∂q̈/∂q̇`, `∂q̈/∂τ = M⁻¹`.
+    ForwardDynamicsDerivatives,
+    /// `gravity_derivatives`: `∂g/∂q`.
+    GravityDerivatives,
+    /// `inverse_mass_matrix`: `M(q)⁻¹`.
+    InverseMassMatrix,
 }
 
 impl Kind {
@@ -54,13 +63,24 @@ impl Kind {
         Kind::PotentialEnergy,
     ];
 
+    /// The derivatives of the dynamics (the runtime's `Derivatives` trait,
+    /// implemented when these and the default ones are all generated): what
+    /// `derivatives = true` adds.
+    pub const DERIVATIVES: [Kind; 4] =
+        [Kind::RneaDerivatives, Kind::ForwardDynamicsDerivatives, Kind::GravityDerivatives, Kind::InverseMassMatrix];
+
     /// Every kind: the default ones, then those generated only when asked for.
-    pub const ALL: [Kind; 12] = {
-        let mut all = [Kind::Christoffel; 12];
+    pub const ALL: [Kind; 16] = {
+        let mut all = [Kind::Christoffel; 16];
         let mut i = 0;
         while i < Kind::DEFAULT.len() {
             all[i] = Kind::DEFAULT[i];
             i += 1;
+        }
+        let mut j = 0;
+        while j < Kind::DERIVATIVES.len() {
+            all[Kind::DEFAULT.len() + 1 + j] = Kind::DERIVATIVES[j];
+            j += 1;
         }
         all
     };
@@ -80,6 +100,10 @@ impl Kind {
             Kind::KineticEnergy => "kinetic_energy",
             Kind::PotentialEnergy => "potential_energy",
             Kind::Christoffel => "christoffel",
+            Kind::RneaDerivatives => "rnea_derivatives",
+            Kind::ForwardDynamicsDerivatives => "forward_dynamics_derivatives",
+            Kind::GravityDerivatives => "gravity_derivatives",
+            Kind::InverseMassMatrix => "inverse_mass_matrix",
         }
     }
 
@@ -97,10 +121,12 @@ impl Kind {
             | Kind::MassMatrix
             | Kind::Gravity
             | Kind::PotentialEnergy
-            | Kind::Christoffel => &["q"],
+            | Kind::Christoffel
+            | Kind::GravityDerivatives
+            | Kind::InverseMassMatrix => &["q"],
             Kind::JacobianDotTimesQd | Kind::Coriolis | Kind::KineticEnergy => &["q", "qd"],
-            Kind::Rnea => &["q", "qd", "qdd"],
-            Kind::ForwardDynamics => &["q", "qd", "tau"],
+            Kind::Rnea | Kind::RneaDerivatives => &["q", "qd", "qdd"],
+            Kind::ForwardDynamics | Kind::ForwardDynamicsDerivatives => &["q", "qd", "tau"],
         }
     }
 
@@ -125,6 +151,14 @@ impl Kind {
             Kind::Christoffel => {
                 "Christoffel symbols of the first kind, `Γ_k = [c_ijk]_ij` with `c_ijk = ½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i)` and `C(q, q̇) = Σ_k q̇_k Γ_k`."
             }
+            Kind::RneaDerivatives => {
+                "`∂τ/∂q` and `∂τ/∂q̇` of inverse dynamics `τ = RNEA(q, q̇, q̈)` (`∂τ/∂q̈ = M(q)`; analytical, Carpentier & Mansard 2018)."
+            }
+            Kind::ForwardDynamicsDerivatives => {
+                "Forward dynamics `q̈` and its derivatives `∂q̈/∂q = −M⁻¹ ∂τ/∂q`, `∂q̈/∂q̇ = −M⁻¹ ∂τ/∂q̇` (RNEA's at `q̈`), `∂q̈/∂τ = M⁻¹`."
+            }
+            Kind::GravityDerivatives => "`∂g/∂q` of the gravity torques.",
+            Kind::InverseMassMatrix => "The inverse of the joint-space inertia matrix, `M(q)⁻¹` (an unrolled `L D Lᵀ`).",
         }
     }
 }
@@ -144,6 +178,11 @@ pub enum Shape {
     Poses(usize),
     /// `k` matrices of `r × c`, one after the other, each column-major: `(k, r, c)`.
     Matrices(usize, usize, usize),
+    /// The runtime's `RneaDerivatives` of `n` joints: `∂τ/∂q`, then `∂τ/∂q̇`, each column-major.
+    RneaDerivatives(usize),
+    /// The runtime's `ForwardDynamicsDerivatives` of `n` joints: `q̈`, then
+    /// `∂q̈/∂q`, `∂q̈/∂q̇`, `M⁻¹`, each column-major.
+    ForwardDynamicsDerivatives(usize),
 }
 
 /// One algorithm on one model, as an expression graph.
@@ -243,6 +282,24 @@ fn evaluate(model: &Model, kind: Kind, data: &mut Data<Expr>, args: &[Vec<Expr>]
             alg::christoffel(model, data, &args[0])?.iter().for_each(|g| out.extend(g.iter().copied()));
             Shape::Matrices(n, n, n)
         }
+        Kind::RneaDerivatives => {
+            let (dq, dqd) = alg::rnea_derivatives(model, data, &args[0], &args[1], &args[2])?;
+            out.extend(dq.iter().chain(dqd.iter()).copied());
+            Shape::RneaDerivatives(n)
+        }
+        Kind::ForwardDynamicsDerivatives => {
+            let d = alg::aba_derivatives(model, data, &args[0], &args[1], &args[2])?;
+            out.extend(d.qdd.iter().chain(d.dqdd_dq.iter()).chain(d.dqdd_dqd.iter()).chain(d.minv.iter()).copied());
+            Shape::ForwardDynamicsDerivatives(n)
+        }
+        Kind::GravityDerivatives => {
+            out.extend(alg::gravity_derivatives(model, data, &args[0])?.iter().copied());
+            Shape::Matrix(n, n)
+        }
+        Kind::InverseMassMatrix => {
+            out.extend(alg::mass_matrix_inverse(model, data, &args[0])?.iter().copied());
+            Shape::Matrix(n, n)
+        }
     };
     Ok((out, shape))
 }
@@ -293,6 +350,85 @@ fn live(graph: &Graph, outputs: &mut [Expr]) -> Graph {
         }
     });
     kept
+}
+
+/// Forward-mode differentiation of a traced function's graph: the
+/// derivatives of its outputs with respect to every entry of the arguments
+/// `args` (positions in [`Kind::args`]), one pass per entry, each tangent
+/// folded and shared with the values as the graph is rebuilt. The outputs are
+/// laid out as one column-major `outputs × dof` Jacobian per argument, in the
+/// order of `args` (for RNEA and `args = [0, 1]`: `∂τ/∂q`, then `∂τ/∂q̇`, as
+/// [`Kind::RneaDerivatives`] lays them out); the result keeps `f`'s kind.
+///
+/// The alternative to tracing the analytical recursions, kept to measure it
+/// against them (`codegen/tests/interpreter.rs`): on the bundled robots it
+/// costs more operations.
+pub fn forward_mode(f: &Function, args: &[usize]) -> Function {
+    use articulate_model::Real;
+    let nodes = f.graph.nodes();
+    let directions: Vec<(u16, u16)> =
+        args.iter().flat_map(|&a| (0..f.dof).map(move |i| (a as u16, i as u16))).collect();
+    let (graph, mut outputs) = record(|| {
+        let mut value: Vec<Expr> = Vec::with_capacity(nodes.len());
+        let mut tangent: Vec<Vec<Option<Expr>>> = vec![Vec::with_capacity(nodes.len()); directions.len()];
+        for node in nodes {
+            let x = crate::expr::rebuild(node, &value);
+            value.push(x);
+            let v = |e: &Expr| value[e.0 as usize];
+            for (d, direction) in directions.iter().enumerate() {
+                let t = |e: &Expr| tangent[d][e.0 as usize];
+                let dx = match *node {
+                    Node::Const(_) => None,
+                    Node::Input { arg, index } => ((arg, index) == *direction).then(|| Expr::constant(1.0)),
+                    Node::Add(a, b) => match (t(&a), t(&b)) {
+                        (Some(p), Some(q)) => Some(p + q),
+                        (p, q) => p.or(q),
+                    },
+                    Node::Sub(a, b) => match (t(&a), t(&b)) {
+                        (Some(p), Some(q)) => Some(p - q),
+                        (p, None) => p,
+                        (None, q) => q.map(|q| -q),
+                    },
+                    Node::Mul(a, b) => match (t(&a), t(&b)) {
+                        (Some(p), Some(q)) => Some(p * v(&b) + v(&a) * q),
+                        (Some(p), None) => Some(p * v(&b)),
+                        (None, Some(q)) => Some(v(&a) * q),
+                        (None, None) => None,
+                    },
+                    Node::Div(a, b) => match (t(&a), t(&b)) {
+                        (None, None) => None,
+                        (p, q) => {
+                            let num = match (p, q) {
+                                (Some(p), Some(q)) => p - x * q,
+                                (Some(p), None) => p,
+                                (None, Some(q)) => -(x * q),
+                                (None, None) => unreachable!(),
+                            };
+                            Some(num / v(&b))
+                        }
+                    },
+                    Node::Neg(a) => t(&a).map(|p| -p),
+                    Node::Sin(a) => t(&a).map(|p| v(&a).sin_cos().1 * p),
+                    Node::Cos(a) => t(&a).map(|p| -(v(&a).sin_cos().0 * p)),
+                    Node::Sqrt(a) => t(&a).map(|p| p / (x + x)),
+                };
+                tangent[d].push(dx);
+            }
+        }
+        let zero = Expr::constant(0.0);
+        let mut out = vec![];
+        for t in &tangent {
+            // direction (argument, joint j): column j of that argument's Jacobian
+            out.extend(f.outputs.iter().map(|o| t[o.0 as usize].unwrap_or(zero)));
+        }
+        out
+    });
+    let shape = match (f.kind, args) {
+        (Kind::Rnea, [0, 1]) => Shape::RneaDerivatives(f.dof),
+        _ => Shape::Matrix(f.outputs.len(), f.dof * args.len()),
+    };
+    let graph = live(&graph, &mut outputs);
+    Function { kind: f.kind, dof: f.dof, graph, outputs, shape }
 }
 
 /// Operation counts of a function, as emitted.

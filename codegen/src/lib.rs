@@ -23,7 +23,7 @@ pub mod function;
 
 use articulate_model::model::Model;
 pub use emit::{Scalar, Target};
-pub use function::{trace, Counts, Function, Kind};
+pub use function::{forward_mode, trace, Counts, Function, Kind};
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;
 use std::path::PathBuf;
@@ -70,10 +70,12 @@ pub enum Error {
         /// The model's degrees of freedom.
         dof: usize,
     },
-    /// Forward dynamics asked for, but the mass matrix is singular everywhere.
+    /// Forward dynamics (or `M⁻¹`) asked for, but the mass matrix is singular everywhere.
     SingularMassMatrix {
         /// The joint whose pivot vanishes.
         joint: String,
+        /// The function asked for that needs `M⁻¹`.
+        function: &'static str,
     },
     /// The engine failed while being traced.
     Engine(articulate_model::Error),
@@ -87,12 +89,19 @@ impl std::fmt::Display for Error {
                 "the robot has {dof} degrees of freedom: robot! unrolls at most {MAX_DOF} \
                  (use the generic engine, `GenericRobot` or `articulate::runtime::algorithms`, for larger models)"
             ),
-            Error::SingularMassMatrix { joint } => write!(
-                f,
-                "`forward_dynamics` needs M(q)⁻¹, but the mass matrix is singular at every state: nothing that joint \
-                 `{joint}` moves has inertia about its axis; give its links mass and inertia, or leave \
-                 `forward_dynamics` out of `functions`"
-            ),
+            Error::SingularMassMatrix { joint, function } => {
+                let leave = match Kind::from_name(function) {
+                    Some(k) if Kind::DERIVATIVES.contains(&k) => {
+                        format!("leave `{function}` out (of `functions`; `derivatives = true` asks for it)")
+                    }
+                    _ => format!("leave `{function}` out of `functions`"),
+                };
+                write!(
+                    f,
+                    "`{function}` needs M(q)⁻¹, but the mass matrix is singular at every state: nothing that joint \
+                     `{joint}` moves has inertia about its axis; give its links mass and inertia, or {leave}"
+                )
+            }
             Error::Engine(e) => write!(f, "{e}"),
         }
     }
@@ -105,10 +114,11 @@ pub fn functions(model: &Model, spec: &Spec) -> Result<Vec<Function>, Error> {
     if model.dof() > MAX_DOF {
         return Err(Error::TooManyJoints { dof: model.dof() });
     }
-    if spec.functions.contains(&Kind::ForwardDynamics) {
+    let inverts = [Kind::ForwardDynamics, Kind::ForwardDynamicsDerivatives, Kind::InverseMassMatrix];
+    if let Some(kind) = spec.functions.iter().find(|k| inverts.contains(k)) {
         for w in &model.warnings {
             if let articulate_model::model::Warning::SingularMassMatrix { joint } = w {
-                return Err(Error::SingularMassMatrix { joint: joint.clone() });
+                return Err(Error::SingularMassMatrix { joint: joint.clone(), function: kind.name() });
             }
         }
     }
@@ -144,6 +154,8 @@ pub fn expand_functions(model: &Model, spec: &Spec, functions: &[Function]) -> T
     });
     let all = Kind::DEFAULT.iter().all(|k| spec.functions.contains(k));
     let robot_impl = all.then(|| robot_impl(&name, n, model.frames.len(), &t, krate));
+    let derivatives = all && Kind::DERIVATIVES.iter().all(|k| spec.functions.contains(k));
+    let derivatives_impl = derivatives.then(|| derivatives_impl(&name, n, &t, krate));
     let doc = format!(
         " The robot `{}` ({} DoF, tip frame `{}`), compiled by `robot!`: every function is straight-line code for this model alone.",
         model.name,
@@ -176,6 +188,28 @@ pub fn expand_functions(model: &Model, spec: &Spec, functions: &[Function]) -> T
         }
 
         #robot_impl
+        #derivatives_impl
+    }
+}
+
+fn derivatives_impl(name: &Ident, n: usize, t: &TokenStream, krate: &TokenStream) -> TokenStream {
+    let v = quote!(&[#t; #n]);
+    let m = quote!(#krate::nalgebra::SMatrix<#t, #n, #n>);
+    quote! {
+        impl #krate::Derivatives<#n> for #name {
+            fn rnea_derivatives(&self, q: #v, qd: #v, qdd: #v) -> #krate::RneaDerivatives<#t, #n> {
+                Self::rnea_derivatives(q, qd, qdd)
+            }
+            fn forward_dynamics_derivatives(&self, q: #v, qd: #v, tau: #v) -> #krate::ForwardDynamicsDerivatives<#t, #n> {
+                Self::forward_dynamics_derivatives(q, qd, tau)
+            }
+            fn gravity_derivatives(&self, q: #v) -> #m {
+                Self::gravity_derivatives(q)
+            }
+            fn inverse_mass_matrix(&self, q: #v) -> #m {
+                Self::inverse_mass_matrix(q)
+            }
+        }
     }
 }
 

@@ -83,6 +83,16 @@ fn engine(model: &Model, kind: Kind, args: &[Vec<f64>]) -> Vec<f64> {
             .iter()
             .flat_map(|g| g.as_slice().to_vec())
             .collect(),
+        Kind::RneaDerivatives => {
+            let (dq, dqd) = alg::rnea_derivatives(model, &mut d, &args[0], &args[1], &args[2]).unwrap();
+            dq.iter().chain(dqd.iter()).copied().collect()
+        }
+        Kind::ForwardDynamicsDerivatives => {
+            let r = alg::aba_derivatives(model, &mut d, &args[0], &args[1], &args[2]).unwrap();
+            r.qdd.iter().chain(r.dqdd_dq.iter()).chain(r.dqdd_dqd.iter()).chain(r.minv.iter()).copied().collect()
+        }
+        Kind::GravityDerivatives => alg::gravity_derivatives(model, &mut d, &args[0]).unwrap().as_slice().to_vec(),
+        Kind::InverseMassMatrix => alg::mass_matrix_inverse(model, &mut d, &args[0]).unwrap().as_slice().to_vec(),
     }
 }
 
@@ -112,8 +122,10 @@ fn natural_scale(model: &Model, kind: Kind, state: &[Vec<f64>]) -> f64 {
         Kind::JacobianDotTimesQd => reach * qd * qd,
         Kind::MassMatrix | Kind::Christoffel => m,
         Kind::Coriolis => m * qd,
-        Kind::Rnea => m * (qdd + qd * qd) + weight,
-        Kind::Gravity | Kind::PotentialEnergy => weight,
+        Kind::Rnea | Kind::RneaDerivatives => m * (qdd + qd * qd) + weight,
+        Kind::Gravity | Kind::PotentialEnergy | Kind::GravityDerivatives => weight,
+        // their own norms (and κ(M) in the allowance)
+        Kind::ForwardDynamicsDerivatives | Kind::InverseMassMatrix => 0.0,
         Kind::KineticEnergy => m * qd * qd,
         Kind::ForwardDynamics => (tau + h) / m,
     }
@@ -129,7 +141,8 @@ fn compare(name: &str, fs: &[Function], model: &Model, state: &[Vec<f64>], tol: 
         let args: Vec<&[f64]> = state[..f.kind.args().len()].iter().map(|a| a.as_slice()).collect();
         let got = DVector::from_vec(f.eval(&args));
         let expected = DVector::from_vec(engine(model, f.kind, &state[..f.kind.args().len()]));
-        let allowed = if f.kind == Kind::ForwardDynamics { tol * kappa } else { tol };
+        let inverts = [Kind::ForwardDynamics, Kind::ForwardDynamicsDerivatives, Kind::InverseMassMatrix];
+        let allowed = if inverts.contains(&f.kind) { tol * kappa } else { tol };
         let scale = expected.norm().max(natural_scale(model, f.kind, state)).max(f64::MIN_POSITIVE);
         let error = (&got - &expected).norm() / scale;
         assert!(
@@ -151,10 +164,16 @@ fn traced(model: &Model) -> Vec<Function> {
     functions(model, &Spec::new("R")).unwrap()
 }
 
+/// What `derivatives = true` adds.
+fn derivatives_only(model: &Model) -> Vec<Function> {
+    functions(model, &Spec { functions: Kind::DERIVATIVES.to_vec(), ..Spec::new("R") }).unwrap()
+}
+
 #[test]
 fn bundled_robots_equal_the_engine_as_compiled_and_as_written() {
     for ((name, compiled), (_, written)) in bundled(SNAP_TOLERANCE).into_iter().zip(bundled(0.0)) {
-        let fs = traced(&compiled);
+        let mut fs = traced(&compiled);
+        fs.extend(derivatives_only(&compiled));
         let delta = compiled.snapping.largest;
         for seed in 0..5 {
             let s = state(compiled.dof(), seed as f64);
@@ -299,7 +318,8 @@ proptest! {
             let error = (x.rot.transpose() * x.rot - Matrix3::identity()).amax();
             prop_assert!(error <= 4.0 * f64::EPSILON, "a snapped rotation {error:e} from orthonormal");
         }
-        let fs = traced(&compiled);
+        let mut fs = traced(&compiled);
+        fs.extend(derivatives_only(&compiled));
         let s = state(compiled.dof(), seed);
         compare("random", &fs, &compiled, &s, TOL);
         compare("random", &fs, &written, &s, TOL + SNAP_GAIN * compiled.snapping.largest);
@@ -349,6 +369,7 @@ proptest! {
         let model = tree(&joints);
         let mut fs = traced(&model);
         fs.extend(christoffel_only(&model));
+        fs.extend(derivatives_only(&model));
         compare("tree", &fs, &model, &state(model.dof(), seed), TOL);
     }
 }
@@ -397,4 +418,77 @@ fn the_expansion_is_deterministic() {
         let b = articulate_codegen::expand(&model, &Spec::new("R")).unwrap().to_string();
         assert!(a == b, "{name}: two expansions differ");
     }
+}
+
+/// The derivatives' operation counts (mul, add, neg, div, sin/cos) in
+/// `Kind::DERIVATIVES` order: `rnea_derivatives`, `forward_dynamics_derivatives`,
+/// `gravity_derivatives`, `inverse_mass_matrix`.
+#[rustfmt::skip]
+const DERIVATIVE_COUNTS: [(&str, [[usize; 5]; 4]); 8] = [
+    ("panda", [[2628, 2576, 24, 0, 7], [4274, 3951, 29, 7, 7], [389, 258, 8, 0, 7], [441, 369, 4, 7, 6]]),
+    ("ur5", [[1824, 1817, 9, 0, 6], [2804, 2598, 30, 6, 6], [202, 123, 2, 0, 5], [243, 203, 8, 6, 5]]),
+    ("iiwa", [[2565, 2509, 23, 0, 7], [4084, 3745, 28, 7, 7], [346, 225, 10, 0, 6], [391, 306, 9, 7, 5]]),
+    ("puma560", [[1774, 1733, 13, 0, 6], [2760, 2508, 28, 6, 6], [225, 139, 3, 0, 5], [240, 186, 6, 6, 4]]),
+    ("puma560_notes", [[1774, 1733, 15, 0, 6], [2760, 2512, 24, 6, 6], [225, 139, 3, 0, 5], [240, 190, 5, 6, 4]]),
+    ("planar2r", [[47, 38, 0, 0, 2], [96, 68, 4, 2, 2], [9, 5, 0, 0, 2], [6, 7, 1, 2, 1]]),
+    ("planar3r", [[108, 107, 3, 0, 3], [245, 204, 6, 3, 3], [20, 12, 0, 0, 3], [25, 25, 2, 3, 2]]),
+    ("panda_mdh", [[2628, 2576, 24, 0, 7], [4274, 3950, 32, 7, 7], [387, 256, 9, 0, 7], [441, 368, 6, 7, 6]]),
+];
+
+#[test]
+fn operation_counts_of_the_derivatives() {
+    let mut failed = false;
+    for (name, model, expected) in with_counts(&DERIVATIVE_COUNTS) {
+        let counts: Vec<[usize; 5]> = derivatives_only(&model)
+            .iter()
+            .map(|f| {
+                let c = f.counts();
+                [c.mul, c.add, c.neg, c.div, c.sin_cos]
+            })
+            .collect();
+        println!("    (\"{name}\", {counts:?}),");
+        failed |= counts != expected;
+    }
+    assert!(!failed, "the derivatives' operation counts (mul, add, neg, div, sin/cos) changed: printed above");
+}
+
+/// Forward-mode differentiation of the traced RNEA (`forward_mode`, one
+/// tangent pass per entry of `q` and `q̇`), the alternative to tracing the
+/// analytical recursions, against them: the same values, and the operations
+/// (mul + add + neg) of each, `(robot, forward mode, analytical)`. Forward mode
+/// wins only on the UR5 (4 %: its parallel axes and zero offsets make its local
+/// frames sparse), the analytical recursions on the others by up to 42 %
+/// (Panda) and by 19 % over the eight: `rnea_derivatives` traces them.
+const FORWARD_MODE_COUNTS: [(&str, usize, usize); 8] = [
+    ("panda", 9033, 5228),
+    ("ur5", 3498, 3650),
+    ("iiwa", 7430, 5097),
+    ("puma560", 3811, 3520),
+    ("puma560_notes", 3818, 3522),
+    ("planar2r", 94, 85),
+    ("planar3r", 328, 218),
+    ("panda_mdh", 9033, 5228),
+];
+
+#[test]
+fn forward_mode_of_rnea_against_the_analytical_derivatives() {
+    let total = |c: articulate_codegen::Counts| c.mul + c.add + c.neg;
+    let mut sums = (0, 0);
+    for (name, model, (forward_ops, analytical_ops)) in
+        with_counts(&FORWARD_MODE_COUNTS.map(|(name, f, a)| (name, (f, a))))
+    {
+        let rnea = functions(&model, &Spec { functions: vec![Kind::Rnea], ..Spec::new("R") }).unwrap();
+        let forward = articulate_codegen::forward_mode(&rnea[0], &[0, 1]);
+        let analytical = &derivatives_only(&model)[0];
+        for seed in 0..5 {
+            let s = state(model.dof(), seed as f64);
+            let args: Vec<&[f64]> = s.iter().map(|a| a.as_slice()).collect();
+            let (a, b) = (DVector::from_vec(forward.eval(&args)), DVector::from_vec(analytical.eval(&args)));
+            let scale = b.norm().max(natural_scale(&model, Kind::Rnea, &s));
+            assert!((&a - &b).norm() <= TOL * scale, "{name}: forward mode ≠ analytical");
+        }
+        assert_eq!((total(forward.counts()), total(analytical.counts())), (forward_ops, analytical_ops), "{name}");
+        sums = (sums.0 + forward_ops, sums.1 + analytical_ops);
+    }
+    assert!(sums.1 * 100 < sums.0 * 82, "{sums:?}");
 }

@@ -53,11 +53,13 @@ pub struct Call {
     pub tool: Option<At<Tool>>,
     pub scalar: Option<At<Scalar>>,
     pub functions: Option<At<Vec<Kind>>>,
+    /// `derivatives = true`: the derivatives of the dynamics too.
+    pub derivatives: Option<At<bool>>,
     pub snap: Option<At<f64>>,
     pub runtime: Option<syn::Path>,
 }
 
-const OPTIONS: &str = "urdf, dh, poe, root, tip, lock, gravity, tool, scalar, functions, snap, runtime";
+const OPTIONS: &str = "urdf, dh, poe, root, tip, lock, gravity, tool, scalar, functions, derivatives, snap, runtime";
 
 const STARTS_WITH_NAME: &str =
     "robot! starts with the name of the type to generate, then the options: `robot!(Panda, urdf = \"panda.urdf\")`";
@@ -336,6 +338,7 @@ impl Parse for Call {
             tool: None,
             scalar: None,
             functions: None,
+            derivatives: None,
             snap: None,
             runtime: None,
         };
@@ -371,6 +374,12 @@ impl Parse for Call {
                     set(&mut call.scalar, At { value: scalar, span }, &key)?
                 }
                 "functions" => set(&mut call.functions, functions(input)?, &key)?,
+                "derivatives" => {
+                    let b: syn::LitBool = input.parse().map_err(|e| {
+                        syn::Error::new(e.span(), "`derivatives` takes `true` or `false`: `derivatives = true`")
+                    })?;
+                    set(&mut call.derivatives, At { value: b.value, span }, &key)?
+                }
                 "snap" => {
                     let x = number(input)?;
                     if let Err(e) = Snapping::new(x) {

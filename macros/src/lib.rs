@@ -14,8 +14,10 @@
 //! crate being built, `ARTICULATE_MANIFEST_DIR` replaces it when set: the
 //! compile-fail tests use it, trybuild building elsewhere). Options:
 //! `root`, `tip`, `lock` (URDF); `gravity`; `tool = { xyz: [..], rpy: [..], name: "flange" }`
-//! (inline DH); `scalar = f32 | f64`; `functions = [fk, jacobian, ...]` (default: all
-//! but `christoffel`);
+//! (inline DH); `scalar = f32 | f64`; `functions = [fk, jacobian, ...]` (default: the
+//! `Robot` trait's eleven); `derivatives = true` (adds `rnea_derivatives`,
+//! `forward_dynamics_derivatives`, `gravity_derivatives`, `inverse_mass_matrix`: the
+//! `Derivatives` trait);
 //! `snap = 1e-9` (the angle-snapping tolerance, at most 1e-6: angles closer than it
 //! to a multiple of π/2 are read as exact; lengths and inertias never move); `runtime = path` (the
 //! runtime crate's path in the generated code, default `::articulate::runtime`).

@@ -3,7 +3,7 @@
 //! every problem into a compile error at the offending token.
 
 use crate::call::{At, Call, Source};
-use articulate_codegen::{Scalar, Spec};
+use articulate_codegen::{Kind, Scalar, Spec};
 use articulate_model::model::dh::{self, Convention, DhJoint, DhTable};
 use articulate_model::model::poe;
 use articulate_model::model::urdf::UrdfOptions;
@@ -243,7 +243,7 @@ fn snap(call: &Call) -> f64 {
     call.snap.as_ref().map_or(SNAP_TOLERANCE, |s| s.value)
 }
 
-/// The options of the generated code: `scalar`, `functions`, `runtime`.
+/// The options of the generated code: `scalar`, `functions`, `derivatives`, `runtime`.
 fn options(call: &Call, spec: &mut Spec) -> syn::Result<()> {
     if let Some(s) = &call.scalar {
         spec.scalar = s.value;
@@ -253,6 +253,13 @@ fn options(call: &Call, spec: &mut Spec) -> syn::Result<()> {
             return Err(error(f.span, "`functions` is empty: name at least one, or leave the option out for all"));
         }
         spec.functions = f.value.clone();
+    }
+    if call.derivatives.as_ref().is_some_and(|d| d.value) {
+        for k in Kind::DERIVATIVES {
+            if !spec.functions.contains(&k) {
+                spec.functions.push(k);
+            }
+        }
     }
     if let Some(p) = &call.runtime {
         spec.krate = quote!(#p);

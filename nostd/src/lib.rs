@@ -1,6 +1,6 @@
 //! Proof that the code `robot!` generates is `no_std`-ready: two robots
 //! compiled to `f32` (the PUMA 560 from its DH file, a planar 2R arm from an
-//! inline DH table), and the runtime's PD + gravity controller and simulation
+//! inline DH table, with the derivatives of its dynamics), and the runtime's PD + gravity controller and simulation
 //! driving them through the [`Robot`] trait, built on `articulate-runtime` without its `std`
 //! feature (libm trigonometry, stack-only nalgebra types).
 //!
@@ -14,7 +14,7 @@ use articulate_macros::robot;
 use articulate_runtime::control::{JointGains, JointReference, JointState, PdGravity};
 use articulate_runtime::nalgebra::RealField;
 use articulate_runtime::sim::{self, simulate, Integrator};
-use articulate_runtime::{Real, Robot};
+use articulate_runtime::{Derivatives, ForwardDynamicsDerivatives, Real, Robot};
 
 robot!(Puma560F32, dh = "../robots/descriptions/puma560.toml", scalar = f32, runtime = ::articulate_runtime);
 
@@ -26,6 +26,7 @@ robot!(
     ],
     gravity = [0.0, -9.81, 0.0],
     scalar = f32,
+    derivatives = true,
     runtime = ::articulate_runtime
 );
 
@@ -50,6 +51,22 @@ pub fn planar2r_regulate(
     steps: usize,
 ) -> Result<(), sim::Error> {
     regulate(&Planar2RF32, state, target, gains, (dt, steps))
+}
+
+/// The planar 2R arm's forward dynamics and its derivatives (`derivatives =
+/// true`) at `(q, q̇, τ)`: what a linearisation `A`, `B` is made of.
+pub fn planar2r_linearise(q: &[f32; 2], qd: &[f32; 2], tau: &[f32; 2]) -> ForwardDynamicsDerivatives<f32, 2> {
+    linearise(&Planar2RF32, q, qd, tau)
+}
+
+/// The forward dynamics' derivatives of any robot that has them.
+pub fn linearise<const N: usize, R: Derivatives<N>>(
+    robot: &R,
+    q: &[R::Scalar; N],
+    qd: &[R::Scalar; N],
+    tau: &[R::Scalar; N],
+) -> ForwardDynamicsDerivatives<R::Scalar, N> {
+    robot.forward_dynamics_derivatives(q, qd, tau)
 }
 
 /// `steps` semi-implicit Euler steps of `dt` under [`PdGravity`] towards `target`,

@@ -17,6 +17,7 @@ robot!(
     ],
     gravity = [0.0, -9.81, 0.0],
     scalar = f64,
+    derivatives = true,
     runtime = ::articulate_runtime
 );
 
@@ -106,6 +107,38 @@ fn puma560_f32_agrees_with_f64() {
 fn planar2r_f32_agrees_with_f64() {
     let worst = agree("planar2r", &Planar2RF32, &Planar2RF64, Planar2RF64::FRAME_NAMES.len(), 200);
     println!("planar2r worst relative errors: {worst:?}");
+}
+
+/// The derivatives in `f32` against `f64`, through [`linearise`].
+#[test]
+fn planar2r_f32_derivatives_agree_with_f64() {
+    for k in 0..200 {
+        let (q, qd, u) = (state::<2>(k, 1), state::<2>(k, 2), state::<2>(k, 3));
+        let wide = |x: [f32; 2]| x.map(f64::from);
+        let (lo, hi) = (planar2r_linearise(&q, &qd, &u), linearise(&Planar2RF64, &wide(q), &wide(qd), &wide(u)));
+        let pairs = [
+            (lo.qdd.as_slice(), hi.qdd.as_slice()),
+            (lo.dqdd_dq.as_slice(), hi.dqdd_dq.as_slice()),
+            (lo.dqdd_dqd.as_slice(), hi.dqdd_dqd.as_slice()),
+            (lo.minv.as_slice(), hi.minv.as_slice()),
+        ];
+        for (what, (lo, hi)) in ["q̈", "∂q̈/∂q", "∂q̈/∂q̇", "M⁻¹"].into_iter().zip(pairs) {
+            let scale = hi.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+            for (g, e) in lo.iter().zip(hi) {
+                assert!((f64::from(*g) - e).abs() <= TOL * scale, "{what} at state {k}: {g} (f32) vs {e} (f64)");
+            }
+        }
+        let (lo, hi) =
+            (Planar2RF32.rnea_derivatives(&q, &qd, &u), Planar2RF64.rnea_derivatives(&wide(q), &wide(qd), &wide(u)));
+        for (lo, hi) in
+            [(lo.dtau_dq.as_slice(), hi.dtau_dq.as_slice()), (lo.dtau_dqd.as_slice(), hi.dtau_dqd.as_slice())]
+        {
+            let scale = hi.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+            for (g, e) in lo.iter().zip(hi) {
+                assert!((f64::from(*g) - e).abs() <= TOL * scale, "∂τ at state {k}: {g} (f32) vs {e} (f64)");
+            }
+        }
+    }
 }
 
 #[test]

@@ -17,19 +17,26 @@
 pub mod generated {
     use articulate_macros::robot;
 
-    robot!(Planar2R, dh = "descriptions/planar2r.toml", runtime = ::articulate_runtime);
-    robot!(Planar3R, dh = "descriptions/planar3r.toml", runtime = ::articulate_runtime);
-    robot!(Puma560, dh = "descriptions/puma560.toml", runtime = ::articulate_runtime);
-    robot!(Puma560Notes, dh = "descriptions/puma560_notes.toml", runtime = ::articulate_runtime);
-    robot!(PandaMdh, dh = "descriptions/panda_mdh.toml", runtime = ::articulate_runtime);
-    robot!(Ur5, urdf = "descriptions/ur5.urdf", tip = "tool0", runtime = ::articulate_runtime);
-    robot!(Iiwa, urdf = "descriptions/iiwa.urdf", tip = "lbr_iiwa_link_7", runtime = ::articulate_runtime);
+    robot!(Planar2R, dh = "descriptions/planar2r.toml", derivatives = true, runtime = ::articulate_runtime);
+    robot!(Planar3R, dh = "descriptions/planar3r.toml", derivatives = true, runtime = ::articulate_runtime);
+    robot!(Puma560, dh = "descriptions/puma560.toml", derivatives = true, runtime = ::articulate_runtime);
+    robot!(Puma560Notes, dh = "descriptions/puma560_notes.toml", derivatives = true, runtime = ::articulate_runtime);
+    robot!(PandaMdh, dh = "descriptions/panda_mdh.toml", derivatives = true, runtime = ::articulate_runtime);
+    robot!(Ur5, urdf = "descriptions/ur5.urdf", tip = "tool0", derivatives = true, runtime = ::articulate_runtime);
+    robot!(
+        Iiwa,
+        urdf = "descriptions/iiwa.urdf",
+        tip = "lbr_iiwa_link_7",
+        derivatives = true,
+        runtime = ::articulate_runtime
+    );
     robot!(
         Panda,
         urdf = "descriptions/panda.urdf",
         root = "panda_link0",
         tip = "panda_hand_tcp",
         lock = { panda_finger_joint1: 0.0, panda_finger_joint2: 0.0 },
+        derivatives = true,
         runtime = ::articulate_runtime
     );
 }
