@@ -21,7 +21,7 @@ fn the_engine_does_not_allocate() {
     let qd = [0.5, -0.2, 0.1, 0.3, -0.6, 0.2, 0.9];
     let qdd = [1.0, 0.5, -0.5, 0.2, 0.1, -0.3, 0.4];
     let tip = model.tip;
-    let calls: [(&str, &mut Call); 11] = [
+    let calls: [(&str, &mut Call); 14] = [
         ("forward_kinematics", &mut |d| {
             let _ = forward_kinematics(&model, d, &q).unwrap();
         }),
@@ -51,6 +51,15 @@ fn the_engine_does_not_allocate() {
         }),
         ("solve_mass_matrix", &mut |d| {
             let _ = solve_mass_matrix(&model, d, &q, &qdd).unwrap();
+        }),
+        ("rnea_derivatives", &mut |d| {
+            let _ = rnea_derivatives(&model, d, &q, &qd, &qdd).unwrap();
+        }),
+        ("gravity_derivatives", &mut |d| {
+            let _ = gravity_derivatives(&model, d, &q).unwrap();
+        }),
+        ("aba_derivatives", &mut |d| {
+            let _ = aba_derivatives(&model, d, &q, &qd, &qdd).unwrap();
         }),
         ("energies", &mut |d| {
             kinetic_energy(&model, d, &q, &qd).unwrap();
@@ -119,8 +128,11 @@ fn the_floating_base_engine_does_not_allocate() {
     }
 }
 
-/// Every method of the `Robot` trait on `r`, once.
-fn every_function<const N: usize, R: articulate::runtime::Robot<N, Scalar = f64>>(
+/// Every method of the `Robot` and `Derivatives` traits on `r`, once.
+fn every_function<
+    const N: usize,
+    R: articulate::runtime::Derivatives<N> + articulate::runtime::Robot<N, Scalar = f64>,
+>(
     r: &R,
     frames: &mut [articulate::runtime::spatial::Transform<f64>],
 ) {
@@ -137,6 +149,12 @@ fn every_function<const N: usize, R: articulate::runtime::Robot<N, Scalar = f64>
         r.forward_dynamics(&q, &qd, &qd),
         r.kinetic_energy(&q, &qd),
         r.potential_energy(&q),
+    ));
+    std::hint::black_box((
+        r.rnea_derivatives(&q, &qd, &qd),
+        r.forward_dynamics_derivatives(&q, &qd, &qd),
+        r.gravity_derivatives(&q),
+        r.inverse_mass_matrix(&q),
     ));
     r.frame_poses(&q, frames);
 }

@@ -26,6 +26,13 @@ fn spec(a: &ExpandArgs, model_name: &str) -> Result<Spec, String> {
     if let Some(functions) = &a.functions {
         spec.functions.clone_from(functions);
     }
+    if a.derivatives {
+        for k in articulate_codegen::Kind::DERIVATIVES {
+            if !spec.functions.contains(&k) {
+                spec.functions.push(k);
+            }
+        }
+    }
     Ok(spec)
 }
 
@@ -36,7 +43,7 @@ pub fn run(a: &ExpandArgs) -> Result<Output, String> {
     let mut out = format!("// `robot!` expansion of {} ({} DoF)\n//\n", a.model.file.display(), model.dof());
     let _ = writeln!(
         out,
-        "// {:24} {:>7} {:>7} {:>5} {:>5} {:>8}  Newton–Euler",
+        "// {:28} {:>7} {:>7} {:>5} {:>5} {:>8}  Newton–Euler",
         "function", "mul", "add", "neg", "div", "sin/cos"
     );
     for f in &traced {
@@ -48,7 +55,7 @@ pub fn run(a: &ExpandArgs) -> Result<Output, String> {
         };
         let _ = writeln!(
             out,
-            "// {:24} {:>7} {:>7} {:>5} {:>5} {:>8}  {}",
+            "// {:28} {:>7} {:>7} {:>5} {:>5} {:>8}  {}",
             f.kind.name(),
             c.mul,
             c.add,
