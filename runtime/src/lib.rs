@@ -23,6 +23,7 @@ pub mod ik;
 pub mod linalg;
 pub mod manipulability;
 pub mod mobile;
+pub mod optimal;
 pub mod qp;
 mod robot;
 pub mod rotation;

@@ -4,6 +4,7 @@
 //! time in loop and view bookkeeping (a 6 × 6 factor and solve: 245 ns against
 //! 122 ns here, side by side in one timing loop on the 2-core VM).
 
+use core::cmp::Ordering;
 use nalgebra::{RealField, SMatrix, SVector};
 
 /// The factor `A = L D Lᵀ` of a symmetric positive-definite `A` (`L` unit lower
@@ -78,6 +79,43 @@ impl<T: RealField + Copy, const M: usize> Ldlt<T, M> {
     pub fn inverse(&self) -> SMatrix<T, M, M> {
         self.solve_columns(&SMatrix::identity())
     }
+}
+
+/// `X = A⁻¹ B` for a general square `A`, by Gaussian elimination with partial
+/// pivoting (no `ToTypenum` bounds, unlike nalgebra's `LU` at a generic size);
+/// `None` when a pivot is zero or the result is not finite.
+pub fn solve_general<T: RealField + Copy, const M: usize, const K: usize>(
+    a: &SMatrix<T, M, M>,
+    b: &SMatrix<T, M, K>,
+) -> Option<SMatrix<T, M, K>> {
+    let (mut a, mut x) = (*a, *b);
+    for j in 0..M {
+        let pivot = (j..M).max_by(|&r, &s| a[(r, j)].abs().partial_cmp(&a[(s, j)].abs()).unwrap_or(Ordering::Equal))?;
+        if a[(pivot, j)] == T::zero() {
+            return None;
+        }
+        a.swap_rows(j, pivot);
+        x.swap_rows(j, pivot);
+        for i in j + 1..M {
+            let factor = a[(i, j)] / a[(j, j)];
+            for c in j..M {
+                a[(i, c)] = a[(i, c)] - factor * a[(j, c)];
+            }
+            for c in 0..K {
+                x[(i, c)] = x[(i, c)] - factor * x[(j, c)];
+            }
+        }
+    }
+    for i in (0..M).rev() {
+        for c in 0..K {
+            let mut s = x[(i, c)];
+            for k in i + 1..M {
+                s -= a[(i, k)] * x[(k, c)];
+            }
+            x[(i, c)] = s / a[(i, i)];
+        }
+    }
+    Some(x).filter(|x| x.iter().all(|v| v.is_finite()))
 }
 
 /// The Gram matrix `J Jᵀ` (symmetric: each entry computed once).

@@ -157,7 +157,7 @@ impl<T: RealField + Copy, const N: usize> Mul<T> for Phase<T, N> {
 
 /// One classical RK4 step of `ẋ = f(t, x)`:
 /// `x + dt/6 (k₁ + 2k₂ + 2k₃ + k₄)`, `k₁ = f(t, x)`, `k₂ = f(t + dt/2, x + dt/2 k₁)`, ….
-fn rk4<T: RealField + Copy, X: Copy + Add<Output = X> + Mul<T, Output = X>>(
+pub(crate) fn rk4<T: RealField + Copy, X: Copy + Add<Output = X> + Mul<T, Output = X>>(
     t: T,
     dt: T,
     x: X,
