@@ -192,11 +192,13 @@ where
     }
 
     /// Iterates until the projected gradient or the expected improvement is below
-    /// its tolerance, or [`Options::iterations`]. `Err` as [`Ilqr::iterate`].
-    pub fn solve(&mut self) -> Result<Summary<T>, Error> {
+    /// its tolerance, or [`Options::iterations`], calling `observe` after each
+    /// iteration. `Err` as [`Ilqr::iterate`].
+    pub fn solve(&mut self, mut observe: impl FnMut(&Iteration<T>)) -> Result<Summary<T>, Error> {
         let mut iterations = 0;
         loop {
             let last = self.iterate()?;
+            observe(&last);
             iterations += 1;
             let converged = last.gradient <= self.options.gradient_tolerance
                 || last.expected_improvement <= self.options.improvement_tolerance * (T::one() + self.cost.abs());
