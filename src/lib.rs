@@ -44,6 +44,8 @@ mod guides {
     struct Mobile;
     #[doc = include_str!("../docs/safe-control.md")]
     struct SafeControl;
+    #[doc = include_str!("../docs/optimal-control.md")]
+    struct OptimalControl;
     #[doc = include_str!("../docs/benchmarks.md")]
     struct Benchmarks;
     #[doc = include_str!("../docs/conventions.md")]

@@ -212,6 +212,9 @@ fn the_double_pendulum_swings_up_and_lqr_holds_it_through_a_push() {
     assert!(miss < 0.03 && at_limit >= 3, "{miss}, {at_limit}");
     assert!(run.plan.controls.iter().chain(&run.simulated.controls).all(|u| limits.contains(u)));
     assert!(pushed > 0.5 && end < 1e-3, "pushed {pushed}, end {end}");
+    // holding the arm out level takes more than twice the shoulder's limit
+    let level = pendulum().gravity(&[0.0, 0.0])[0].abs();
+    assert!((level - 18.2).abs() < 0.1 && level > 2.0 * PENDULUM_LIMITS[0], "{level}");
 }
 
 /// iLQR moves the Panda's tip to its goal in 1 s under a quarter of its torque
@@ -229,5 +232,7 @@ fn the_panda_reaches_its_goal_pose_in_one_second() {
         run.plan.controls.iter().flat_map(|u| (0..7).filter(move |&i| u[i].abs() == PANDA_LIMITS[i])).count();
     assert!(monotone(&run.costs) && run.summary.converged, "{:?}", run.summary);
     assert!(p < 5e-4 && r < 1e-3 && rate < 0.05, "{p} m, {r} rad, {rate} rad/s");
-    assert!(run.plan.controls.iter().all(|u| limits.contains(u)) && at_limit >= 3, "{at_limit}");
+    assert!(run.plan.controls.iter().all(|u| limits.contains(u)) && at_limit >= 40, "{at_limit}");
+    let distance = tip_error(&robot, &run.plan.states[0], &run.goal).0;
+    assert!((0.3..0.4).contains(&distance), "the goal is {distance} m away");
 }

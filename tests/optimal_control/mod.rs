@@ -130,12 +130,17 @@ pub struct Reach {
     pub goal: Transform<f64>,
 }
 
-/// The Panda's tip from [`PANDA_START`] at rest to the tip pose of [`PANDA_GOAL`] in
-/// 1 s (RK4 at 10 ms, `|τ|` within [`PANDA_LIMITS`]): running cost
-/// `10⁻³ ‖τ − g(q_start)‖²/2 + 10⁻² ‖q̇‖²/2`, terminal [`TipPoseCost`] with
-/// `w_p = 10⁵`, `w_R = 10⁴`, `w_v = 10²`.
-pub fn reach<R: Derivatives<7, Scalar = f64>>(robot: &R) -> Reach {
-    let system = Discretised::new(robot, Integrator::Rk4, PANDA_DT).unwrap();
+/// The reach's costs: running `10⁻³ ‖τ − g(q_start)‖²/2 + 10⁻² ‖q̇‖²/2`, terminal
+/// [`TipPoseCost`] with `w_p = 10⁵`, `w_R = 10⁴`, `w_v = 10²` to the tip pose of
+/// [`PANDA_GOAL`]; and the initial controls, gravity at the start held.
+pub struct ReachCosts<'a, R> {
+    pub running: QuadraticCost<f64, 14, 7>,
+    pub terminal: TipPoseCost<'a, R, f64, 7>,
+    pub controls: Vec<SVector<f64, 7>>,
+    pub goal: Transform<f64>,
+}
+
+pub fn reach_costs<R: Robot<7, Scalar = f64>>(robot: &R) -> ReachCosts<'_, R> {
     let goal = robot.fk(&PANDA_GOAL);
     let rates = SMatrix::from_diagonal(&SVector::from_fn(|i, _| if i < 7 { 0.0 } else { 1e-2 }));
     let gravity = robot.gravity(&PANDA_START);
@@ -143,18 +148,23 @@ pub fn reach<R: Derivatives<7, Scalar = f64>>(robot: &R) -> Reach {
         QuadraticCost::new(StateCost::new(SVector::zeros(), rates).unwrap(), gravity, SMatrix::identity() * 1e-3)
             .unwrap();
     let terminal = TipPoseCost::new(robot, goal, [1e5, 1e4, 100.0]).unwrap();
+    ReachCosts { running, terminal, controls: vec![gravity; REACH_STEPS], goal }
+}
+
+/// The Panda's tip from [`PANDA_START`] at rest to the tip pose of [`PANDA_GOAL`] in
+/// 1 s (RK4 at 10 ms, `|τ|` within [`PANDA_LIMITS`], the costs of [`reach_costs`]),
+/// solved to convergence.
+pub fn reach<R: Derivatives<7, Scalar = f64>>(robot: &R) -> Reach {
+    let system = Discretised::new(robot, Integrator::Rk4, PANDA_DT).unwrap();
+    let costs = reach_costs(robot);
     let bounds = Bounds::symmetric(PANDA_LIMITS).unwrap();
-    let problem = Problem { dynamics: &system, running: &running, terminal: &terminal, bounds };
+    let problem = Problem { dynamics: &system, running: &costs.running, terminal: &costs.terminal, bounds };
     let start = state(&JointState::at_rest(PANDA_START));
-    let mut ilqr = Ilqr::new(problem, start, &[gravity; REACH_STEPS], Options::default()).unwrap();
-    let mut costs = vec![ilqr.cost()];
-    let summary = ilqr.solve(|it| costs.push(it.cost)).unwrap();
-    Reach {
-        summary,
-        costs,
-        plan: Trajectory { states: ilqr.states().to_vec(), controls: ilqr.controls().to_vec() },
-        goal,
-    }
+    let mut ilqr = Ilqr::new(problem, start, &costs.controls, Options::default()).unwrap();
+    let mut history = vec![ilqr.cost()];
+    let summary = ilqr.solve(|it| history.push(it.cost)).unwrap();
+    let plan = Trajectory { states: ilqr.states().to_vec(), controls: ilqr.controls().to_vec() };
+    Reach { summary, costs: history, plan, goal: costs.goal }
 }
 
 /// The tip's position and orientation errors (m, rad) at the state `x`.
