@@ -5,7 +5,7 @@
 //! for real measurements run `cargo bench`); then the same robots compiled by
 //! `robot!`, checked against the engine and timed beside it; then what the
 //! runtime does with them: inverse kinematics, control, mobile robots (steering and
-//! closed-loop pose stabilisation), CLF/CBF safe control, with the
+//! closed-loop pose stabilisation), CLF/CBF safe control, optimal control (LQR, iLQR), with the
 //! pictures of the examples it runs (into `target/plots/`).
 
 // The examples that draw, run from here too (each brings its own copy of
@@ -21,6 +21,8 @@ mod ik_convergence;
 mod manipulability_ellipses;
 #[path = "mobile_reach.rs"]
 mod mobile_reach;
+#[path = "optimal_control.rs"]
+mod optimal_demos;
 #[path = "stabilise.rs"]
 mod stabilise;
 #[path = "steering.rs"]
@@ -335,5 +337,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     cbf::main()?;
     println!("── a mobile PUMA 560 reaching past a sphere and a disc (one whole-body CLF-CBF QP per tick):");
     mobile_reach::main()?;
+    println!(
+        "── optimal control: the double pendulum swung up by iLQR and held by LQR, the Panda's tip to a pose in 1 s:"
+    );
+    optimal_demos::main()?;
     Ok(())
 }
