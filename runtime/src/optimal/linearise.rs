@@ -45,16 +45,6 @@ impl<'a, R, T: RealField + Copy> Discretised<'a, R, T> {
         }
         Ok(Discretised { robot, integrator, dt })
     }
-
-    /// The robot.
-    pub fn robot(&self) -> &'a R {
-        self.robot
-    }
-
-    /// The step `h`.
-    pub fn dt(&self) -> T {
-        self.dt
-    }
 }
 
 /// The state `x = (q, q̇)` of `joints`, `S = 2N` (checked at compile time).
