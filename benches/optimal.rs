@@ -1,7 +1,8 @@
 //! Optimal control on the Panda (the engine, `GenericRobot`): one linearisation
 //! of a simulator step, and one iLQR iteration of the 1 s reach of
 //! `tests/optimal_control/mod.rs` (100 RK4 steps of 10 ms: linearise, backward
-//! pass with its box QPs, line search), from its initial guess:
+//! pass with its box QPs, line search; and the same over Euler steps), from its
+//! initial guess:
 //! `cargo bench --bench optimal`.
 
 #[allow(dead_code)]
@@ -28,19 +29,24 @@ fn optimal(c: &mut Criterion) {
         let system = Discretised::new(&robot, method, PANDA_DT).unwrap();
         group.bench_function(name, |b| b.iter(|| system.linearise(black_box(&x), &u).unwrap()));
     }
-    let system = Discretised::new(&robot, Integrator::Rk4, PANDA_DT).unwrap();
     let costs = reach_costs(&robot);
     let bounds = Bounds::symmetric(PANDA_LIMITS).unwrap();
-    let problem = Problem { dynamics: &system, running: &costs.running, terminal: &costs.terminal, bounds };
     let start = state(&JointState::at_rest(PANDA_START));
     group.sample_size(20);
-    group.bench_function("iLQR iteration, 100 RK4 steps", |b| {
-        b.iter_batched(
-            || Ilqr::new(problem, start, &costs.controls, Options::default()).unwrap(),
-            |mut ilqr| ilqr.iterate().unwrap(),
-            BatchSize::LargeInput,
-        )
-    });
+    for (name, method) in [
+        ("iLQR iteration, 100 RK4 steps", Integrator::Rk4),
+        ("iLQR iteration, 100 Euler steps", Integrator::SemiImplicitEuler),
+    ] {
+        let system = Discretised::new(&robot, method, PANDA_DT).unwrap();
+        let problem = Problem { dynamics: &system, running: &costs.running, terminal: &costs.terminal, bounds };
+        group.bench_function(name, |b| {
+            b.iter_batched(
+                || Ilqr::new(problem, start, &costs.controls, Options::default()).unwrap(),
+                |mut ilqr| ilqr.iterate().unwrap(),
+                BatchSize::LargeInput,
+            )
+        });
+    }
     group.finish();
 }
 
