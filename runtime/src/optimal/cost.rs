@@ -187,34 +187,49 @@ mod tests {
         GenericRobot::new(crate::model::dh::load_str(text).unwrap()).unwrap()
     }
 
-    /// The gradient is exact: central differences (step 10⁻⁶, error ~10⁻¹⁰) agree to 10⁻⁷.
-    #[test]
-    fn the_tip_pose_cost_gradient_is_its_finite_difference() {
-        let arm = puma();
+    #[cfg(feature = "urdf")]
+    fn panda() -> GenericRobot<7> {
+        use crate::model::urdf::{load_str, UrdfOptions};
+        let options = UrdfOptions::chain("panda_link0", "panda_hand_tcp")
+            .lock("panda_finger_joint1", 0.0)
+            .lock("panda_finger_joint2", 0.0);
+        GenericRobot::new(load_str(include_str!("../../../robots/descriptions/panda.urdf"), &options).unwrap()).unwrap()
+    }
+
+    /// The gradient is exact: central differences (step 10⁻⁶, error ~10⁻¹⁰) agree to
+    /// 10⁻⁷; the Gauss–Newton Hessian is the exact one at the target.
+    fn check_tip_pose_cost<const N: usize, const S: usize>(arm: &GenericRobot<N>, at: [f64; N]) {
         let mut rng = Xorshift64::new(3);
-        let target = arm.fk(&[0.3, -0.5, 0.4, 0.2, 0.6, -0.1]);
-        let cost = TipPoseCost::new(&arm, target, [10.0, 3.0, 0.5]).unwrap();
+        let cost = TipPoseCost::new(arm, arm.fk(&at), [10.0, 3.0, 0.5]).unwrap();
+        let value = |x: &SVector<f64, S>| TerminalCost::<f64, S>::value(&cost, x);
+        let basis = |i: usize, eps: f64| SVector::<f64, S>::from_fn(|j, _| if i == j { eps } else { 0.0 });
         for _ in 0..20 {
-            let x = SVector::<f64, 12>::from_fn(|_, _| rng.range(-1.5, 1.5));
-            let (lx, lxx) = TerminalCost::<f64, 12>::expansion(&cost, &x);
+            let x = SVector::<f64, S>::from_fn(|_, _| rng.range(-1.5, 1.5));
+            let (lx, lxx) = TerminalCost::<f64, S>::expansion(&cost, &x);
             let eps = 1e-6;
-            let fd = SVector::<f64, 12>::from_fn(|i, _| {
-                let e = SVector::<f64, 12>::from_fn(|j, _| if i == j { eps } else { 0.0 });
-                (cost.value(&(x + e)) - cost.value(&(x - e))) / (2.0 * eps)
+            let fd = SVector::<f64, S>::from_fn(|i, _| {
+                (value(&(x + basis(i, eps))) - value(&(x - basis(i, eps)))) / (2.0 * eps)
             });
             assert!((lx - fd).norm() < 1e-7 * (1.0 + fd.norm()), "{lx} vs {fd}");
-            assert!(lxx.symmetric_eigenvalues().min() > -1e-9 && (lxx - lxx.transpose()).norm() == 0.0);
+            let eigenvalues = nalgebra::DMatrix::from_column_slice(S, S, lxx.as_slice()).symmetric_eigenvalues();
+            assert!((lxx - lxx.transpose()).norm() == 0.0 && eigenvalues.min() > -1e-9);
         }
         // zero at the target at rest, and its Gauss–Newton Hessian the exact one there
-        let at = state(&JointState::at_rest([0.3, -0.5, 0.4, 0.2, 0.6, -0.1]));
-        let (lx, lxx) = TerminalCost::<f64, 12>::expansion(&cost, &at);
-        assert!(TerminalCost::<f64, 12>::value(&cost, &at).abs() < 1e-14 && lx.norm() < 1e-12);
+        let at = state::<f64, N, S>(&JointState::at_rest(at));
+        let (lx, lxx) = TerminalCost::<f64, S>::expansion(&cost, &at);
+        assert!(value(&at).abs() < 1e-14 && lx.norm() < 1e-12);
         let eps = 1e-4;
-        for i in 0..6 {
-            let e = SVector::<f64, 12>::from_fn(|j, _| if i == j { eps } else { 0.0 });
-            let second = (cost.value(&(at + e)) - 2.0 * cost.value(&at) + cost.value(&(at - e))) / (eps * eps);
+        for i in 0..N {
+            let second = (value(&(at + basis(i, eps))) - 2.0 * value(&at) + value(&(at - basis(i, eps)))) / (eps * eps);
             assert!((second - lxx[(i, i)]).abs() < 1e-5 * (1.0 + lxx[(i, i)]), "{i}: {second} vs {}", lxx[(i, i)]);
         }
+    }
+
+    #[test]
+    fn the_tip_pose_cost_gradient_is_its_finite_difference() {
+        check_tip_pose_cost::<6, 12>(&puma(), [0.3, -0.5, 0.4, 0.2, 0.6, -0.1]);
+        #[cfg(feature = "urdf")]
+        check_tip_pose_cost::<7, 14>(&panda(), [0.8, -0.2, -0.4, -1.8, 0.5, 1.9, 0.2]);
     }
 
     #[test]
