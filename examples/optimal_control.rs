@@ -32,7 +32,7 @@ const COLOURS: [RGBColor; 7] = [
 pub fn main() -> Result<()> {
     let dir = plots::output_dir()?;
     let swing = swing_up();
-    let panda = panda();
+    let panda = articulate::robots::Panda;
     let reach = reach(&panda);
     let end = swing.simulated.states.last().unwrap();
     println!(

@@ -7,7 +7,7 @@
 
 mod optimal_control;
 
-use articulate::robots::models;
+use articulate::robots::Panda;
 use articulate::runtime::control::JointState;
 use articulate::runtime::ik::random::Xorshift64;
 use articulate::runtime::model::dh::{DhJoint, DhTable};
@@ -91,7 +91,7 @@ fn states<const N: usize, const S: usize>(
 
 #[test]
 fn the_linearisation_is_the_derivative_of_the_step_on_the_panda() {
-    let panda = GenericRobot::<7>::new(models::panda()).unwrap();
+    let panda = panda();
     for method in METHODS {
         for dt in [1e-3, 1e-2] {
             let system = Discretised::new(&panda, method, dt).unwrap();
@@ -110,6 +110,21 @@ fn the_linearisation_is_the_derivative_of_the_step_on_random_chains() {
             let system = Discretised::new(&chain, method, 5e-3).unwrap();
             let [a, b, next] = against_differences::<4, 8>(&system, states(&chain, 0..5));
             assert!(a < 1e-7 && b < 1e-7 && next < 1e-14, "{method:?}: A {a:e}, B {b:e}, x⁺ {next:e}");
+        }
+    }
+}
+
+/// The generated Panda's linearisation is the engine's (both integrators).
+#[test]
+fn the_generated_panda_linearises_as_the_engine() {
+    let engine = panda();
+    for method in METHODS {
+        let (compiled, interpreted) =
+            (Discretised::new(&Panda, method, 0.01).unwrap(), Discretised::new(&engine, method, 0.01).unwrap());
+        for (x, u) in states::<7, 14>(&engine, 0..10) {
+            let (a, b) = (compiled.linearise(&x, &u).unwrap(), interpreted.linearise(&x, &u).unwrap());
+            let error = [relative(&a.a, &b.a), relative(&a.b, &b.b), relative(&a.next, &b.next)];
+            assert!(error.iter().all(|e| *e < 1e-10), "{method:?}: {error:?}");
         }
     }
 }
@@ -141,7 +156,7 @@ fn on_a_linear_system_the_linearisation_is_exact() {
 
 #[test]
 fn a_bad_step_or_state_is_an_err() {
-    let panda = GenericRobot::<7>::new(models::panda()).unwrap();
+    let panda = panda();
     assert!(Discretised::new(&panda, Integrator::Rk4, 0.0).is_err());
     assert!(Discretised::new(&panda, Integrator::Rk4, f64::NAN).is_err());
     let system = Discretised::new(&panda, Integrator::Rk4, 0.01).unwrap();
@@ -163,7 +178,7 @@ fn spectral_radius<const S: usize>(m: &SMatrix<f64, S, S>) -> f64 {
 /// solved to a residual below 10⁻¹², a stable closed loop `A − BK`.
 #[test]
 fn the_lqr_stabilises_the_panda_and_the_upright_pendulum() {
-    let panda = GenericRobot::<7>::new(models::panda()).unwrap();
+    let panda = panda();
     let ready = [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785];
     let (q, r) = (SMatrix::<f64, 14, 14>::identity(), SMatrix::<f64, 7, 7>::identity() * 0.01);
     for method in METHODS {
@@ -223,7 +238,7 @@ fn the_double_pendulum_swings_up_and_lqr_holds_it_through_a_push() {
 /// iterations: the expected improvement below 10⁻¹⁰ J).
 #[test]
 fn the_panda_reaches_its_goal_pose_in_one_second() {
-    let robot = panda();
+    let robot = Panda;
     let run = reach(&robot);
     let (p, r) = tip_error(&robot, &run.plan.states[REACH_STEPS], &run.goal);
     let rate = run.plan.states[REACH_STEPS].fixed_rows::<7>(7).norm();
