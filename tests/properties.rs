@@ -458,6 +458,34 @@ proptest! {
     }
 
     #[test]
+    fn contact_dynamics_holds_the_contacts_under_its_forces((model, q, v, tau) in floating_model_and_state()) {
+        // on the base, and on the last joint's body: dependent only if that body cannot move from the base's
+        let frames = [model.frame_id("on_base").unwrap(), model.frames.len() - 1];
+        let mut data = fl::FloatingData::new(&model);
+        let mut contacts = fl::ContactData::new(&model, &frames).unwrap();
+        match fl::contact_dynamics(&model, &mut data, &mut contacts, &q, &v, &tau) {
+            Ok(_) => {
+                let (qdd, lambda) = (contacts.qdd.clone(), contacts.forces.clone());
+                let hold = &contacts.jacobian * &qdd + &contacts.drift;
+                prop_assert!(hold.amax() < 1e-9 * contacts.drift.amax().max(1.0), "{}", hold.amax());
+                let m = fl::crba(&model, &mut data, &q).unwrap().clone();
+                let nle = fl::nonlinear_effects(&model, &mut data, &q, &v).unwrap().clone();
+                let balance = m * qdd + nle - dv(&tau) - contacts.jacobian.transpose() * lambda;
+                prop_assert!(balance.amax() < 1e-9 * dv(&tau).amax().max(1.0), "{}", balance.amax());
+            }
+            Err(e) => {
+                let s = contacts.jacobian.clone().singular_values();
+                prop_assert!(matches!(e.problem, articulate::runtime::model::Problem::DependentContact { .. }), "{e}");
+                prop_assert!(s.min() < 1e-3 * s.max(), "{e}, yet Jc's singular values are {s:?}");
+            }
+        }
+        let mut none = fl::ContactData::new(&model, &[]).unwrap();
+        let free = fl::contact_dynamics(&model, &mut data, &mut none, &q, &v, &tau).unwrap().0.clone();
+        let aba = fl::aba(&model, &mut data, &q, &v, &tau).unwrap();
+        prop_assert!(close(&free, aba, 1e-9));
+    }
+
+    #[test]
     fn integrate_and_difference_are_inverse((model, q, v, _a) in floating_model_and_state()) {
         let mut back = vec![0.0; v.len()];
         let moved = moved(&model, &q, &v, 0.5);

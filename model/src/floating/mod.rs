@@ -28,6 +28,7 @@
 mod aba;
 mod centroidal;
 mod configuration;
+mod contact;
 mod crba;
 mod data;
 mod energy;
@@ -38,6 +39,7 @@ mod rnea;
 pub use aba::aba;
 pub use centroidal::{center_of_mass, center_of_mass_jacobian, centroidal_momentum, centroidal_momentum_matrix};
 pub use configuration::{difference, integrate, nq, nv, Configuration, Velocity, QUATERNION_TOLERANCE};
+pub use contact::{contact_dynamics, ContactData, CONTACT_RANK_TOLERANCE};
 pub use crba::crba;
 pub use data::FloatingData;
 pub use energy::{kinetic_energy, potential_energy};

@@ -159,6 +159,25 @@ pub enum Problem {
         /// The pivot's value.
         pivot: f64,
     },
+    /// A point contact whose constraint depends on the others' (a rank-deficient contact Jacobian).
+    DependentContact {
+        /// The contact's frame.
+        frame: String,
+        /// The world axis (0, 1, 2: x, y, z) of its dependent row.
+        axis: usize,
+        /// The pivot of `Jc M⁻¹ Jcᵀ` that vanished.
+        pivot: f64,
+    },
+    /// No contact forces produce the base's wrench (too few contacts, or all on a line).
+    UnreachableBaseWrench {
+        /// The least-squares residual of the base's rows.
+        residual: f64,
+    },
+    /// No contact forces meet the constraints (friction cones, torque limits).
+    InfeasibleContactForces {
+        /// What cannot be met.
+        reason: &'static str,
+    },
     /// A run-time argument of the wrong size.
     Dimension {
         /// Which argument (e.g. `q`, the model's joint list).
@@ -227,6 +246,18 @@ impl fmt::Display for Problem {
                 f,
                 "the mass matrix is singular at this state: a pivot of the floating base is {pivot:e} (the robot has no inertia in some direction)"
             ),
+            Problem::DependentContact { frame, axis, pivot } => write!(
+                f,
+                "the contacts are dependent: the {} row of contact `{frame}` is a combination of the others' \
+                 (pivot {pivot:e} of Jc M⁻¹ Jcᵀ; the contact Jacobian is rank-deficient)",
+                ["x", "y", "z"][*axis]
+            ),
+            Problem::UnreachableBaseWrench { residual } => write!(
+                f,
+                "no contact forces produce the base's wrench: the base's rows miss it by {residual:e} \
+                 (too few contacts, or all on a line, for the desired acceleration)"
+            ),
+            Problem::InfeasibleContactForces { reason } => write!(f, "infeasible contact forces: {reason}"),
             Problem::SingularMassMatrix { joint, pivot } => write!(
                 f,
                 "the mass matrix is singular at this state: the pivot of joint `{joint}` is {pivot:e} (nothing it moves has inertia about its axis)"
