@@ -18,6 +18,7 @@
 
 pub mod affine;
 pub mod cbf;
+pub mod contact;
 pub mod control;
 mod derivatives;
 mod floating_robot;
