@@ -8,9 +8,12 @@
 use articulate::runtime::contact::{self, ContactRows, FrictionCone};
 use articulate::runtime::floating::*;
 use articulate::runtime::model::{urdf::UrdfOptions, Problem};
-use articulate::runtime::{GenericFloating, Model};
+use articulate::runtime::Model;
 use nalgebra::{DVector, SVector, Vector3};
 use serde_json::Value;
+use stance::{robot, standing, ALL, CONE};
+
+mod stance;
 
 fn vector(v: &Value) -> Vec<f64> {
     v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
@@ -99,23 +102,6 @@ fn dependent_contacts_are_an_err() {
     assert!(matches!(e.problem, Problem::Dimension { what: "tau", .. }), "{e}");
 }
 
-type Anymal = GenericFloating<12, 19, 18>;
-
-fn robot() -> Anymal {
-    GenericFloating::new(anymal(), &FEET).unwrap()
-}
-
-const ALL: [usize; 4] = [0, 1, 2, 3];
-
-/// Standing on its four feet, the base 0.5 m up.
-fn standing() -> [f64; 19] {
-    let mut q = [0.0; 19];
-    q[2] = 0.5;
-    q[6] = 1.0;
-    q[7..].copy_from_slice(&[0.0, 0.6, -1.2, 0.0, -0.6, 1.2, 0.0, 0.6, -1.2, 0.0, -0.6, 1.2]);
-    q
-}
-
 /// `‖first 6 rows of M q̈ + C v + g − Jcᵀ λ‖∞`: the base unactuated.
 fn base_residual(rows: &ContactRows<18, 12>, lambda: &SVector<f64, 12>) -> f64 {
     (rows.bias - rows.jacobian.transpose() * lambda).fixed_rows::<6>(0).amax()
@@ -178,8 +164,6 @@ fn least_squares_forces_hold_the_base_and_forward_dynamics_agrees() {
     assert!(matches!(e.problem, Problem::UnreachableBaseWrench { .. }), "{e}");
 }
 
-const CONE: FrictionCone = FrictionCone { mu: 0.6, facets: 4 };
-
 #[test]
 fn the_qp_keeps_forces_in_their_cones_and_torques_in_their_limits() {
     let robot = robot();
@@ -218,4 +202,21 @@ fn infeasible_requests_are_errs() {
     let bad = FrictionCone { mu: 0.6, facets: 2 };
     let e = contact::contact_inverse_dynamics_qp::<18, 12, 12, 32>(&rows, &bad, &[80.0; 12]).unwrap_err();
     assert!(e.to_string().contains("3 facets"), "{e}");
+}
+
+#[test]
+fn the_quadruped_recovers_from_a_push() {
+    let run = stance::simulate(stance::PUSH, 2.0);
+    let distance: Vec<f64> = run.com_offset.iter().map(|d| d.norm()).collect();
+    let worst = distance.iter().copied().fold(0.0, f64::max);
+    let (before, end) = (distance[499], distance[distance.len() - 1]);
+    println!(
+        "balance: CoM off by {before:e} m at 0.5 s, at most {worst:e} m, {end:e} m at 2 s; \
+         cones violated by at most {:e} N, lowest normal force {} N",
+        run.outside, run.lowest
+    );
+    assert!(worst > 5e-3 && worst < 2e-2, "the push moves the CoM by about 1 cm: {worst:e}");
+    assert!(end < 1e-5, "back on target 1.4 s after the push: {end:e} m");
+    assert!(run.outside < 1e-9, "the simulated contact forces stay inside their cones: {:e}", run.outside);
+    assert!(run.lowest > 30.0, "no foot pulls, none lifts: {} N", run.lowest);
 }

@@ -78,8 +78,17 @@ impl<const NV: usize, const C: usize> ContactRows<NV, C> {
 
     /// The joint torques with the forces `λ`: `τ = b_joints − Jc,jointsᵀ λ`.
     pub fn torques<const N: usize>(&self, lambda: &SVector<f64, C>) -> SVector<f64, N> {
-        let jt_lambda = self.jacobian.transpose() * lambda;
-        SVector::from_fn(|i, _| self.bias[6 + i] - jt_lambda[6 + i])
+        self.joint_bias() - self.joint_map() * lambda
+    }
+
+    /// `b_joints`.
+    fn joint_bias<const N: usize>(&self) -> SVector<f64, N> {
+        SVector::from_fn(|i, _| self.bias[6 + i])
+    }
+
+    /// `Jc,jointsᵀ` (N × C).
+    fn joint_map<const N: usize>(&self) -> SMatrix<f64, N, C> {
+        SMatrix::from_fn(|i, c| self.jacobian[(c, 6 + i)])
     }
 }
 
@@ -168,10 +177,11 @@ fn minimum_norm<const NV: usize, const C: usize>(
 }
 
 /// The rows `G λ ≤ h` of the friction pyramids (`K k` rows, contact by contact)
-/// and the torque limits `|τᵢ| ≤ limitsᵢ` (`2N` rows: upper then lower, joint by
-/// joint), written into rows `0..K k + 2N` of `qp` for the variable `λ`.
-fn force_rows<const NV: usize, const C: usize, const N: usize, const M: usize>(
-    rows: &ContactRows<NV, C>,
+/// and the torque limits `|τᵢ| ≤ limitsᵢ` with the torques affine in the
+/// forces, `τ = τ₀ + T λ` (`2N` rows: upper then lower, joint by joint), into
+/// rows `0..K k + 2N` of `qp` for the variable `λ`.
+pub(crate) fn force_rows<const C: usize, const N: usize, const M: usize>(
+    torque: (&SVector<f64, N>, &SMatrix<f64, N, C>),
     cone: &FrictionCone,
     limits: &[f64; N],
     qp: &mut Qp<f64, C, M>,
@@ -195,12 +205,12 @@ fn force_rows<const NV: usize, const C: usize, const N: usize, const M: usize>(
             row(qp, c * cone.facets + i, a, 0.0);
         }
     }
-    // τⱼ = bⱼ − (Jcᵀ λ)ⱼ: τⱼ ≤ limit ⇔ −Jcⱼᵀ λ ≤ limit − bⱼ; τⱼ ≥ −limit ⇔ Jcⱼᵀ λ ≤ limit + bⱼ
+    // τⱼ ≤ limit ⇔ Tⱼ λ ≤ limit − τ₀ⱼ;  τⱼ ≥ −limit ⇔ −Tⱼ λ ≤ limit + τ₀ⱼ
+    let (tau0, t) = torque;
     for (j, limit) in limits.iter().enumerate() {
-        let column: SVector<f64, C> = rows.jacobian.column(6 + j).into_owned();
-        let b = rows.bias[6 + j];
-        row(qp, k * cone.facets + 2 * j, -column, limit - b);
-        row(qp, k * cone.facets + 2 * j + 1, column, limit + b);
+        let tj: SVector<f64, C> = t.row(j).transpose();
+        row(qp, k * cone.facets + 2 * j, tj, limit - tau0[j]);
+        row(qp, k * cone.facets + 2 * j + 1, -tj, limit + tau0[j]);
     }
     Ok(())
 }
@@ -218,7 +228,7 @@ pub fn contact_inverse_dynamics_qp<const NV: usize, const C: usize, const N: usi
 ) -> Result<(SVector<f64, N>, SVector<f64, C>), Error> {
     let (lambda0, p) = minimum_norm(rows)?;
     let mut qp = Qp::<f64, C, M>::new(SMatrix::identity(), SVector::zeros());
-    force_rows(rows, cone, limits, &mut qp)?;
+    force_rows((&rows.joint_bias(), &-rows.joint_map()), cone, limits, &mut qp)?;
     // G (λ₀ + P x) ≤ h  ⇔  (G P) x ≤ h − G λ₀
     qp.b -= qp.a * lambda0;
     qp.a *= p;

@@ -17,6 +17,7 @@
 #![warn(missing_docs)]
 
 pub mod affine;
+pub mod balance;
 pub mod cbf;
 pub mod contact;
 pub mod control;
