@@ -148,3 +148,45 @@ fn generated_code_does_not_allocate() {
     assert_eq!(allocations(|| every_function(&Panda, &mut frames)), 0, "Panda allocated");
     assert_eq!(allocations(|| every_function(&Puma560, &mut frames)), 0, "Puma560 allocated");
 }
+
+#[test]
+fn contacts_and_the_balance_controller_do_not_allocate() {
+    use articulate::runtime::balance::Balance;
+    use articulate::runtime::contact::{self, ContactRows, FrictionCone};
+    use articulate::runtime::floating::{contact_dynamics, ContactData, FloatingData};
+    use articulate::runtime::qp::ActiveSet;
+    use articulate::runtime::GenericFloating;
+    use nalgebra::{Rotation3, SVector, Vector3};
+    let path = format!("{}/tests/data/anymal_c.urdf", env!("CARGO_MANIFEST_DIR"));
+    let model = Model::from_urdf_file(path, &UrdfOptions::floating()).unwrap();
+    let feet = ["LF_FOOT", "RF_FOOT", "LH_FOOT", "RH_FOOT"];
+    let frames: Vec<usize> = feet.iter().map(|f| model.frame_id(f).unwrap()).collect();
+    let (mut data, mut contacts) = (FloatingData::new(&model), ContactData::new(&model, &frames).unwrap());
+    let robot = GenericFloating::<12, 19, 18>::new(model.clone(), &feet).unwrap();
+    let mut q = [0.0; 19];
+    q[2..7].copy_from_slice(&[0.5, 0.0, 0.0, 0.0, 1.0]);
+    q[7..].copy_from_slice(&[0.0, 0.6, -1.2, 0.0, -0.6, 1.2, 0.0, 0.6, -1.2, 0.0, -0.6, 1.2]);
+    let v: [f64; 18] = core::array::from_fn(|i| 0.01 * i as f64 - 0.08);
+    let all = [0, 1, 2, 3];
+    let cone = FrictionCone { mu: 0.6, facets: 4 };
+    let balance = Balance {
+        com_target: Vector3::new(0.0, 0.0, 0.5),
+        orientation_target: Rotation3::identity(),
+        com_gains: [100.0, 20.0],
+        orientation_gains: [100.0, 20.0],
+        cone,
+        limits: [80.0; 12],
+        regularisation: 1e-4,
+    };
+    let engine = allocations(|| {
+        contact_dynamics(&model, &mut data, &mut contacts, &q, &v, &[0.0; 18]).unwrap();
+    });
+    let over_the_trait = allocations(|| {
+        contact::contact_dynamics::<12, 19, 18, 4, 12>(&robot, &q, &v, &[0.0; 18], &all).unwrap();
+        let rows = ContactRows::<18, 12>::new(&robot, &q, &v, &[0.0; 18], &all).unwrap();
+        let _: (SVector<f64, 12>, _) = contact::contact_inverse_dynamics(&rows).unwrap();
+        contact::contact_inverse_dynamics_qp::<18, 12, 12, 40>(&rows, &cone, &[80.0; 12]).unwrap();
+        balance.command::<19, 18, 4, 12, 40>(&robot, &q, &v, &all, ActiveSet::EMPTY).unwrap();
+    });
+    assert_eq!((engine, over_the_trait), (0, 0), "contacts allocated");
+}
