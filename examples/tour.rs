@@ -21,6 +21,8 @@ mod ik_convergence;
 mod manipulability_ellipses;
 #[path = "mobile_reach.rs"]
 mod mobile_reach;
+#[path = "quadruped_balance.rs"]
+mod quadruped_balance;
 #[path = "stabilise.rs"]
 mod stabilise;
 #[path = "steering.rs"]
@@ -335,5 +337,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     cbf::main()?;
     println!("── a mobile PUMA 560 reaching past a sphere and a disc (one whole-body CLF-CBF QP per tick):");
     mobile_reach::main()?;
+    println!("── the ANYmal C balancing on four feet after a push (one contact-force QP per tick):");
+    quadruped_balance::main()?;
     Ok(())
 }
