@@ -23,6 +23,8 @@ mod manipulability_ellipses;
 mod mobile_reach;
 #[path = "optimal_control.rs"]
 mod optimal_demos;
+#[path = "quadruped_balance.rs"]
+mod quadruped_balance;
 #[path = "stabilise.rs"]
 mod stabilise;
 #[path = "steering.rs"]
@@ -341,5 +343,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "── optimal control: the double pendulum swung up by iLQR and held by LQR, the Panda's tip to a pose in 1 s:"
     );
     optimal_demos::main()?;
+    println!("── the ANYmal C balancing on four feet after a push (one contact-force QP per tick):");
+    quadruped_balance::main()?;
     Ok(())
 }

@@ -17,7 +17,9 @@
 #![warn(missing_docs)]
 
 pub mod affine;
+pub mod balance;
 pub mod cbf;
+pub mod contact;
 pub mod control;
 mod derivatives;
 mod floating_robot;
