@@ -98,3 +98,36 @@ fn generated_code_does_not_allocate() {
     assert_eq!(allocations(|| every_function(&Panda, &mut frames)), 0, "Panda allocated");
     assert_eq!(allocations(|| every_function(&Puma560, &mut frames)), 0, "Puma560 allocated");
 }
+
+/// Every batch function of `b` over 4k + 3 states, once.
+fn every_batch<B: articulate::runtime::batch::Batch<7>>(b: &B, states: &[[f64; 7]], out: &mut Outputs) {
+    b.fk_batch(states, &mut out.0).unwrap();
+    b.jacobian_batch(states, &mut out.1).unwrap();
+    b.mass_matrix_batch(states, &mut out.2).unwrap();
+    b.rnea_batch(states, states, states, &mut out.3).unwrap();
+    b.gravity_batch(states, &mut out.3).unwrap();
+    b.forward_dynamics_batch(states, states, states, &mut out.3).unwrap();
+}
+
+type Outputs = (
+    Vec<articulate::runtime::spatial::Transform<f64>>,
+    Vec<nalgebra::SMatrix<f64, 6, 7>>,
+    Vec<nalgebra::SMatrix<f64, 7, 7>>,
+    Vec<nalgebra::SVector<f64, 7>>,
+);
+
+#[test]
+fn batches_do_not_allocate() {
+    use articulate::robots::{models, Panda};
+    let states: Vec<[f64; 7]> = (0..103).map(|i| core::array::from_fn(|j| 0.01 * (i * 7 + j) as f64 - 1.0)).collect();
+    let n = states.len();
+    let mut out: Outputs = (
+        vec![articulate::runtime::spatial::Transform::identity(); n],
+        vec![nalgebra::SMatrix::zeros(); n],
+        vec![nalgebra::SMatrix::zeros(); n],
+        vec![nalgebra::SVector::zeros(); n],
+    );
+    assert_eq!(allocations(|| every_batch(&Panda, &states, &mut out)), 0, "the Panda's lanes allocated");
+    let engine = articulate::runtime::GenericRobot::<7>::new(models::panda()).unwrap();
+    assert_eq!(allocations(|| every_batch(&engine, &states, &mut out)), 0, "the engine's batch allocated");
+}

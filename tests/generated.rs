@@ -200,3 +200,112 @@ fn a_cad_export_compiles_to_its_own_physics() {
     same_as("cad_pendulum", &CadPendulum, &compiled, TOL);
     same_as("cad_pendulum", &CadPendulum, &written, TOL + SNAP_GAIN * compiled.snapping.largest);
 }
+
+/// The Panda's lane-parallel functions (`robot!(.., lanes = 4)`) as a
+/// one-state [`Robot`]: the state goes into lane `lane` (turning 0 → 3 call
+/// after call) among three other states, and that lane's result comes out,
+/// so the engine and oracle checks above hold every lane to the same bounds.
+struct PandaLanes {
+    lane: std::cell::Cell<usize>,
+}
+
+impl PandaLanes {
+    /// The state `x` in the next lane; the others hold `x` shifted by 0.3, 0.6, 0.9.
+    fn lanes(&self, x: &[f64; 7]) -> (usize, [[f64; 7]; 4]) {
+        let lane = self.lane.get();
+        self.lane.set((lane + 1) % 4);
+        (lane, core::array::from_fn(|l| if l == lane { *x } else { x.map(|v| v + 0.3 * (l + 1) as f64) }))
+    }
+
+    /// The lanes of the arguments, the same lane of each.
+    fn args<const K: usize>(&self, xs: [&[f64; 7]; K]) -> (usize, [[[f64; 7]; 4]; K]) {
+        let lane = self.lane.get();
+        let all = xs.map(|x| {
+            self.lane.set(lane);
+            self.lanes(x).1
+        });
+        (lane, all)
+    }
+}
+
+impl Robot<7> for PandaLanes {
+    type Scalar = f64;
+    fn joint_names(&self) -> [&str; 7] {
+        robots::Panda::JOINT_NAMES
+    }
+    fn fk(&self, q: &[f64; 7]) -> Transform<f64> {
+        let (l, [q]) = self.args([q]);
+        robots::Panda::fk_lanes(&q)[l]
+    }
+    fn frame_poses(&self, q: &[f64; 7], out: &mut [Transform<f64>]) {
+        let (l, [q]) = self.args([q]);
+        let mut all = [[Transform::identity(); robots::Panda::FRAME_NAMES.len()]; 4];
+        robots::Panda::frame_poses_lanes(&q, &mut all);
+        out.copy_from_slice(&all[l]);
+    }
+    fn jacobian(&self, q: &[f64; 7]) -> nalgebra::SMatrix<f64, 6, 7> {
+        let (l, [q]) = self.args([q]);
+        robots::Panda::jacobian_lanes(&q)[l]
+    }
+    fn jacobian_dot_times_qd(&self, q: &[f64; 7], qd: &[f64; 7]) -> nalgebra::SVector<f64, 6> {
+        let (l, [q, qd]) = self.args([q, qd]);
+        robots::Panda::jacobian_dot_times_qd_lanes(&q, &qd)[l]
+    }
+    fn mass_matrix(&self, q: &[f64; 7]) -> nalgebra::SMatrix<f64, 7, 7> {
+        let (l, [q]) = self.args([q]);
+        robots::Panda::mass_matrix_lanes(&q)[l]
+    }
+    fn rnea(&self, q: &[f64; 7], qd: &[f64; 7], qdd: &[f64; 7]) -> nalgebra::SVector<f64, 7> {
+        let (l, [q, qd, qdd]) = self.args([q, qd, qdd]);
+        robots::Panda::rnea_lanes(&q, &qd, &qdd)[l]
+    }
+    fn gravity(&self, q: &[f64; 7]) -> nalgebra::SVector<f64, 7> {
+        let (l, [q]) = self.args([q]);
+        robots::Panda::gravity_lanes(&q)[l]
+    }
+    fn coriolis(&self, q: &[f64; 7], qd: &[f64; 7]) -> nalgebra::SMatrix<f64, 7, 7> {
+        let (l, [q, qd]) = self.args([q, qd]);
+        robots::Panda::coriolis_lanes(&q, &qd)[l]
+    }
+    fn forward_dynamics(&self, q: &[f64; 7], qd: &[f64; 7], tau: &[f64; 7]) -> nalgebra::SVector<f64, 7> {
+        let (l, [q, qd, tau]) = self.args([q, qd, tau]);
+        robots::Panda::forward_dynamics_lanes(&q, &qd, &tau)[l]
+    }
+    fn kinetic_energy(&self, q: &[f64; 7], qd: &[f64; 7]) -> f64 {
+        let (l, [q, qd]) = self.args([q, qd]);
+        robots::Panda::kinetic_energy_lanes(&q, &qd)[l]
+    }
+    fn potential_energy(&self, q: &[f64; 7]) -> f64 {
+        let (l, [q]) = self.args([q]);
+        robots::Panda::potential_energy_lanes(&q)[l]
+    }
+}
+
+#[test]
+fn lanes_equal_engine_and_oracle() {
+    let lanes = PandaLanes { lane: std::cell::Cell::new(0) };
+    same_as_engine("panda lanes", &lanes, models::panda(), models::compiled::panda());
+    check("panda", &lanes, models::compiled::panda().snapping.largest);
+}
+
+/// Every lane of every lane-parallel function is the one-state function's
+/// value bit for bit (the same operations in the same order, and sines and
+/// cosines bit for bit those of the one-state call), on 200 groups of
+/// states, and on groups with an angle beyond the sine's fast reduction.
+#[test]
+fn lanes_equal_the_one_state_functions_bit_for_bit() {
+    let lanes = PandaLanes { lane: std::cell::Cell::new(0) };
+    let frames = robots::Panda::FRAME_NAMES.len();
+    for k in 0..800 {
+        let (mut q, qd, u) = (state::<7>(k, 1), state::<7>(k, 2), state::<7>(k, 3));
+        if k % 50 == 0 {
+            q[3] = 3e5;
+        }
+        for ((what, got), (_, one)) in
+            outputs(&lanes, frames, &q, &qd, &u).into_iter().zip(outputs(&robots::Panda, frames, &q, &qd, &u))
+        {
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&got), bits(&one), "{what} at state {k}");
+        }
+    }
+}

@@ -1,6 +1,8 @@
 //! Emission: a [`Function`] becomes straight-line Rust — one `let` per node in
 //! dependency order, constants inline, the sines and cosines of all joints in
-//! one call, the outputs packed into nalgebra types.
+//! one call, the outputs packed into nalgebra types. The same statements over
+//! `f64x4` give the lane-parallel version: [`LANES`] states per call, one per
+//! SIMD lane, every operation in the same order as the one-state function's.
 
 use crate::expr::{Expr, Node};
 use crate::function::{Function, Shape};
@@ -53,6 +55,19 @@ impl Scalar {
     }
 }
 
+/// How many states a lane-parallel function evaluates per call: the lanes of
+/// `f64x4` (one AVX register, or two SSE2 ones).
+pub const LANES: usize = 4;
+
+/// How many states one generated call evaluates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Width {
+    /// One state, in the scalar.
+    One,
+    /// [`LANES`] states, one per lane of `f64x4` (`V` in the function body).
+    Lanes,
+}
+
 /// What the emitted code refers to: the scalar and the runtime crate's path.
 pub struct Target {
     /// The scalar of every value.
@@ -69,9 +84,13 @@ fn var(e: Expr) -> Ident {
 }
 
 impl Target {
-    fn operand(&self, f: &Function, e: Expr) -> TokenStream {
-        match f.graph.node(e) {
-            Node::Const(bits) => self.scalar.literal(f64::from_bits(bits)),
+    fn operand(&self, f: &Function, e: Expr, w: Width) -> TokenStream {
+        match (f.graph.node(e), w) {
+            (Node::Const(bits), Width::One) => self.scalar.literal(f64::from_bits(bits)),
+            (Node::Const(bits), Width::Lanes) => {
+                let c = self.scalar.literal(f64::from_bits(bits));
+                quote!(V::splat(#c))
+            }
             _ => {
                 let v = var(e);
                 quote!(#v)
@@ -81,15 +100,21 @@ impl Target {
 
     /// The value of node `i` and the name that binds it (`None`: a constant,
     /// inline, or a sine or cosine, bound by [`Target::trig_statement`]).
-    fn binding(&self, f: &Function, i: usize) -> Option<(TokenStream, TokenStream)> {
+    fn binding(&self, f: &Function, i: usize, w: Width) -> Option<(TokenStream, TokenStream)> {
         let (t, krate) = (self.scalar.tokens(), &self.krate);
         let v = var(Expr(i as u32));
-        let o = |e: &Expr| self.operand(f, *e);
+        let o = |e: &Expr| self.operand(f, *e, w);
         let value = match f.graph.nodes()[i] {
             Node::Const(_) => return None,
             Node::Input { arg, index } => {
                 let (a, k) = (format_ident!("{}", f.kind.args()[arg as usize]), index as usize);
-                quote!(#a[#k])
+                match w {
+                    Width::One => quote!(#a[#k]),
+                    Width::Lanes => {
+                        let lanes = (0..LANES).map(|l| quote!(#a[#l][#k]));
+                        quote!(V::new([#(#lanes),*]))
+                    }
+                }
             }
             Node::Add(a, b) => {
                 let (a, b) = (o(&a), o(&b));
@@ -113,7 +138,10 @@ impl Target {
             }
             Node::Sqrt(a) => {
                 let a = o(&a);
-                quote!(<#t as #krate::Real>::sqrt(#a))
+                match w {
+                    Width::One => quote!(<#t as #krate::Real>::sqrt(#a)),
+                    Width::Lanes => quote!(V::sqrt(#a)),
+                }
             }
             Node::Sin(_) | Node::Cos(_) => return None, // bound together by `trig_statements`
         };
@@ -121,8 +149,9 @@ impl Target {
     }
 
     /// One call for the sines and cosines of `args`:
-    /// `let ([s…], [c…]) = Real::sin_cos_all([a…]);` (`_` for an unused one).
-    fn trig_statement(&self, f: &Function, args: &[TrigPair]) -> TokenStream {
+    /// `let ([s…], [c…]) = Real::sin_cos_all([a…]);` (`_` for an unused one;
+    /// across lanes, `lanes::sin_cos`).
+    fn trig_statement(&self, f: &Function, args: &[TrigPair], w: Width) -> TokenStream {
         let (t, krate) = (self.scalar.tokens(), &self.krate);
         let name = |e: &Option<Expr>| match e {
             Some(e) => {
@@ -131,10 +160,14 @@ impl Target {
             }
             None => quote!(_),
         };
-        let a = args.iter().map(|(a, _, _)| self.operand(f, *a));
+        let a = args.iter().map(|(a, _, _)| self.operand(f, *a, w));
         let s = args.iter().map(|(_, s, _)| name(s));
         let c = args.iter().map(|(_, _, c)| name(c));
-        quote!(let ([#(#s),*], [#(#c),*]) = <#t as #krate::Real>::sin_cos_all([#(#a),*]);)
+        let call = match w {
+            Width::One => quote!(<#t as #krate::Real>::sin_cos_all),
+            Width::Lanes => quote!(#krate::lanes::sin_cos),
+        };
+        quote!(let ([#(#s),*], [#(#c),*]) = #call([#(#a),*]);)
     }
 
     /// The statements of `f`'s graph: nodes grouped by depth (a node's depth is
@@ -142,7 +175,7 @@ impl Target {
     /// number of nested scopes is the graph's depth, not its size (thousands of
     /// sequential `let`s overflow rustc's stack); and per depth one call for
     /// all the sines and cosines there (in practice: every joint's, at once).
-    fn statements(&self, f: &Function) -> TokenStream {
+    fn statements(&self, f: &Function, w: Width) -> TokenStream {
         let nodes = f.graph.nodes();
         let mut depth = vec![0usize; nodes.len()];
         let mut trig: BTreeMap<Expr, (Option<Expr>, Option<Expr>)> = BTreeMap::new();
@@ -160,7 +193,7 @@ impl Target {
         let levels = depth.iter().copied().max().unwrap_or(0);
         let mut groups: Vec<Vec<(TokenStream, TokenStream)>> = vec![vec![]; levels + 1];
         for (i, d) in depth.iter().enumerate() {
-            if let Some(b) = self.binding(f, i) {
+            if let Some(b) = self.binding(f, i, w) {
                 groups[*d].push(b);
             }
         }
@@ -171,7 +204,7 @@ impl Target {
         let mut out = TokenStream::new();
         for (group, trig) in groups.into_iter().zip(trig_groups) {
             if !trig.is_empty() {
-                out.extend(self.trig_statement(f, &trig));
+                out.extend(self.trig_statement(f, &trig, w));
             }
             let stmt = match group.len() {
                 0 => continue,
@@ -189,10 +222,10 @@ impl Target {
         out
     }
 
-    /// The expression that packs the outputs.
-    fn result(&self, f: &Function) -> TokenStream {
+    /// The expression that packs the outputs `outs` (for frame poses: the
+    /// statements that store them into `out`).
+    fn pack(&self, f: &Function, outs: &[TokenStream], out: TokenStream) -> TokenStream {
         let (t, krate) = (self.scalar.tokens(), &self.krate);
-        let outs: Vec<TokenStream> = f.outputs.iter().map(|e| self.operand(f, *e)).collect();
         match f.shape {
             Shape::Scalar => outs[0].clone(),
             Shape::Vector(n) => quote!(#krate::nalgebra::SVector::<#t, #n>::from_column_slice(&[#(#outs),*])),
@@ -219,11 +252,32 @@ impl Target {
                     // each frame stored straight into the caller's array
                     _ => {
                         let i = 0..poses.len();
-                        quote!(#(out[#i] = #poses;)*)
+                        quote!(#(#out[#i] = #poses;)*)
                     }
                 }
             }
         }
+    }
+
+    /// The expression that packs the outputs: across lanes, the outputs'
+    /// lanes `o[k][l]` packed per lane, into an array of the results.
+    fn result(&self, f: &Function, w: Width) -> TokenStream {
+        let outs: Vec<TokenStream> = f.outputs.iter().map(|e| self.operand(f, *e, w)).collect();
+        if w == Width::One {
+            return self.pack(f, &outs, quote!(out));
+        }
+        let per_lane = (0..LANES).map(|l| {
+            let entries: Vec<TokenStream> = (0..outs.len()).map(|k| quote!(o[#k][#l])).collect();
+            self.pack(f, &entries, quote!(out[#l]))
+        });
+        let packed = match f.shape {
+            Shape::Poses(_) => quote!(#(#per_lane)*),
+            _ => quote!([#(#per_lane),*]),
+        };
+        quote!({
+            let o = [#(V::to_array(#outs)),*];
+            #packed
+        })
     }
 
     /// The return type of `f`.
@@ -241,28 +295,56 @@ impl Target {
 
     /// `pub fn name(q: &[T; N], ...) -> R { ... }` with its doc comment.
     pub fn function(&self, f: &Function) -> TokenStream {
+        self.emit(f, Width::One)
+    }
+
+    /// `pub fn name_lanes(q: &[[f64; N]; LANES], ...) -> [R; LANES]`: `f` for
+    /// [`LANES`] states at once, state `l` in lane `l` (for `f64` only).
+    pub fn lane_function(&self, f: &Function) -> TokenStream {
+        self.emit(f, Width::Lanes)
+    }
+
+    fn emit(&self, f: &Function, w: Width) -> TokenStream {
         let (t, n) = (self.scalar.tokens(), f.dof);
-        let name = Ident::new(f.kind.name(), Span::call_site());
+        let (name, state, ret, prelude) = match w {
+            Width::One => (f.kind.name().to_string(), quote!([#t; #n]), self.return_type(f), None),
+            Width::Lanes => {
+                let (krate, ret) = (&self.krate, self.return_type(f));
+                let ret = if matches!(f.shape, Shape::Poses(_)) { ret } else { quote!([#ret; #LANES]) };
+                let prelude = quote!(type V = #krate::lanes::f64x4;);
+                (format!("{}_lanes", f.kind.name()), quote!([[#t; #n]; #LANES]), ret, Some(prelude))
+            }
+        };
+        let name = Ident::new(&name, Span::call_site());
         let args = f.kind.args().iter().map(|a| {
             let a = format_ident!("{}", a);
-            quote!(#a: &[#t; #n])
+            quote!(#a: &#state)
         });
         let c = f.counts();
         let doc = format!(
-            " {}\n\n Generated: {} multiplications, {} additions/subtractions, {} negations, {} divisions, {} sin/cos pairs{}.",
+            " {}{}\n\n Generated: {} multiplications, {} additions/subtractions, {} negations, {} divisions, {} sin/cos pairs{}{}.",
             f.kind.doc(),
+            match w {
+                Width::One => "",
+                Width::Lanes => " For four states at once: state `l` is entry `l` of each argument and of the result, computed in lane `l` of `f64x4` by the same operations, in the same order, as the one-state function's.",
+            },
             c.mul,
             c.add,
             c.neg,
             c.div,
             c.sin_cos,
-            if c.sqrt > 0 { format!(", {} square roots", c.sqrt) } else { String::new() }
+            if c.sqrt > 0 { format!(", {} square roots", c.sqrt) } else { String::new() },
+            if w == Width::Lanes { ", each on four lanes" } else { "" },
         );
-        let (body, result, ret) = (self.statements(f), self.result(f), self.return_type(f));
-        let out = match f.shape {
-            Shape::Poses(k) => {
+        let (body, result) = (self.statements(f, w), self.result(f, w));
+        let out = match (f.shape, w) {
+            (Shape::Poses(k), Width::One) => {
                 let krate = &self.krate;
                 Some(quote!(out: &mut [#krate::spatial::Transform<#t>; #k]))
+            }
+            (Shape::Poses(k), Width::Lanes) => {
+                let krate = &self.krate;
+                Some(quote!(out: &mut [[#krate::spatial::Transform<#t>; #k]; #LANES]))
             }
             _ => None,
         };
@@ -271,6 +353,7 @@ impl Target {
             #[doc = #doc]
             #[allow(unused_variables, clippy::all)]
             pub fn #name(#(#args),*) -> #ret {
+                #prelude
                 #body
                 #result
             }

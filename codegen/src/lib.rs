@@ -38,6 +38,9 @@ pub struct Spec {
     /// The functions to emit ([`Kind::DEFAULT`] by default); the `Robot` trait
     /// is implemented when the default ones are all among them.
     pub functions: Vec<Kind>,
+    /// Whether to emit, besides each function, its lane-parallel version
+    /// (`rnea_lanes`, ...: [`emit::LANES`] states per call in SIMD lanes; `f64` only).
+    pub lanes: bool,
     /// The path of the runtime crate in the generated code.
     pub krate: TokenStream,
     /// Description files: the expansion includes them so that editing one recompiles.
@@ -51,6 +54,7 @@ impl Spec {
             name: name.into(),
             scalar: Scalar::F64,
             functions: Kind::DEFAULT.to_vec(),
+            lanes: false,
             krate: quote!(::articulate::runtime),
             tracked: vec![],
         }
@@ -75,6 +79,8 @@ pub enum Error {
         /// The joint whose pivot vanishes.
         joint: String,
     },
+    /// Lane-parallel functions asked for in a scalar other than `f64`.
+    LanesNeedF64,
     /// The engine failed while being traced.
     Engine(articulate_model::Error),
 }
@@ -93,6 +99,9 @@ impl std::fmt::Display for Error {
                  `{joint}` moves has inertia about its axis; give its links mass and inertia, or leave \
                  `forward_dynamics` out of `functions`"
             ),
+            Error::LanesNeedF64 => {
+                write!(f, "`lanes = 4` computes four `f64` states per call (f64x4): leave out `scalar = f32`")
+            }
             Error::Engine(e) => write!(f, "{e}"),
         }
     }
@@ -104,6 +113,9 @@ impl std::error::Error for Error {}
 pub fn functions(model: &Model, spec: &Spec) -> Result<Vec<Function>, Error> {
     if model.dof() > MAX_DOF {
         return Err(Error::TooManyJoints { dof: model.dof() });
+    }
+    if spec.lanes && spec.scalar != Scalar::F64 {
+        return Err(Error::LanesNeedF64);
     }
     if spec.functions.contains(&Kind::ForwardDynamics) {
         for w in &model.warnings {
@@ -136,6 +148,7 @@ pub fn expand_functions(model: &Model, spec: &Spec, functions: &[Function]) -> T
     });
     let gravity = model.gravity.iter().map(|g| spec.scalar.literal(*g));
     let bodies = functions.iter().map(|f| target.function(f));
+    let lane_bodies = functions.iter().filter(|_| spec.lanes).map(|f| target.lane_function(f));
     let tracked = spec.tracked.iter().map(|p| {
         let p = p.display().to_string();
         quote!(
@@ -144,6 +157,7 @@ pub fn expand_functions(model: &Model, spec: &Spec, functions: &[Function]) -> T
     });
     let all = Kind::DEFAULT.iter().all(|k| spec.functions.contains(k));
     let robot_impl = all.then(|| robot_impl(&name, n, model.frames.len(), &t, krate));
+    let lanes_impl = (all && spec.lanes).then(|| lanes_impl(&name, n, krate));
     let doc = format!(
         " The robot `{}` ({} DoF, tip frame `{}`), compiled by `robot!`: every function is straight-line code for this model alone.",
         model.name,
@@ -173,9 +187,42 @@ pub fn expand_functions(model: &Model, spec: &Spec, functions: &[Function]) -> T
             pub const GRAVITY: [#t; 3] = [#(#gravity),*];
 
             #(#bodies)*
+
+            #(#lane_bodies)*
         }
 
         #robot_impl
+
+        #lanes_impl
+    }
+}
+
+/// `impl Lanes<N>`: the lane-parallel functions a batch evaluates.
+fn lanes_impl(name: &Ident, n: usize, krate: &TokenStream) -> TokenStream {
+    let lanes = emit::LANES;
+    let v = quote!(&[[f64; #n]; #lanes]);
+    let na = quote!(#krate::nalgebra);
+    quote! {
+        impl #krate::batch::Lanes<#n> for #name {
+            fn fk_lanes(&self, q: #v) -> [#krate::spatial::Transform<f64>; #lanes] {
+                Self::fk_lanes(q)
+            }
+            fn jacobian_lanes(&self, q: #v) -> [#na::SMatrix<f64, 6, #n>; #lanes] {
+                Self::jacobian_lanes(q)
+            }
+            fn mass_matrix_lanes(&self, q: #v) -> [#na::SMatrix<f64, #n, #n>; #lanes] {
+                Self::mass_matrix_lanes(q)
+            }
+            fn rnea_lanes(&self, q: #v, qd: #v, qdd: #v) -> [#na::SVector<f64, #n>; #lanes] {
+                Self::rnea_lanes(q, qd, qdd)
+            }
+            fn gravity_lanes(&self, q: #v) -> [#na::SVector<f64, #n>; #lanes] {
+                Self::gravity_lanes(q)
+            }
+            fn forward_dynamics_lanes(&self, q: #v, qd: #v, tau: #v) -> [#na::SVector<f64, #n>; #lanes] {
+                Self::forward_dynamics_lanes(q, qd, tau)
+            }
+        }
     }
 }
 

@@ -55,9 +55,11 @@ pub struct Call {
     pub functions: Option<At<Vec<Kind>>>,
     pub snap: Option<At<f64>>,
     pub runtime: Option<syn::Path>,
+    /// `lanes = 4`: the lane-parallel functions too.
+    pub lanes: Option<Span>,
 }
 
-const OPTIONS: &str = "urdf, dh, poe, root, tip, lock, gravity, tool, scalar, functions, snap, runtime";
+const OPTIONS: &str = "urdf, dh, poe, root, tip, lock, gravity, tool, scalar, functions, snap, runtime, lanes";
 
 const STARTS_WITH_NAME: &str =
     "robot! starts with the name of the type to generate, then the options: `robot!(Panda, urdf = \"panda.urdf\")`";
@@ -338,6 +340,7 @@ impl Parse for Call {
             functions: None,
             snap: None,
             runtime: None,
+            lanes: None,
         };
         while !input.is_empty() {
             input.parse::<Token![,]>()?;
@@ -379,6 +382,13 @@ impl Parse for Call {
                     set(&mut call.snap, At { value: x, span }, &key)?
                 }
                 "runtime" => set(&mut call.runtime, input.parse()?, &key)?,
+                "lanes" => {
+                    let l: syn::LitInt = input.parse()?;
+                    if l.base10_digits() != "4" {
+                        return error(l.span(), "`lanes` takes 4: four f64 states per call, in the lanes of f64x4");
+                    }
+                    set(&mut call.lanes, span, &key)?
+                }
                 _ => return error(key.span(), format!("unknown option `{key}`: expected one of {OPTIONS}")),
             }
         }

@@ -243,10 +243,16 @@ fn snap(call: &Call) -> f64 {
     call.snap.as_ref().map_or(SNAP_TOLERANCE, |s| s.value)
 }
 
-/// The options of the generated code: `scalar`, `functions`, `runtime`.
+/// The options of the generated code: `scalar`, `functions`, `runtime`, `lanes`.
 fn options(call: &Call, spec: &mut Spec) -> syn::Result<()> {
     if let Some(s) = &call.scalar {
         spec.scalar = s.value;
+    }
+    if let Some(span) = call.lanes {
+        if spec.scalar != Scalar::F64 {
+            return Err(error(span, articulate_codegen::Error::LanesNeedF64));
+        }
+        spec.lanes = true;
     }
     if let Some(f) = &call.functions {
         if f.value.is_empty() {

@@ -19,7 +19,7 @@
 pub mod random;
 pub mod scalar;
 pub mod spatial;
-mod trig;
+pub mod trig;
 
 #[cfg(feature = "std")]
 pub mod algorithms;

@@ -89,11 +89,16 @@ fn reduced(x: Lanes) -> (Lanes, Lanes) {
     (sin, cos)
 }
 
+/// Whether the reduction takes all of `x` (NaN does not stop it, as `max` skips NaN).
+fn reducible(x: impl Iterator<Item = f64>) -> bool {
+    x.fold(0.0f64, |m, x| m.max(x.abs())) <= REDUCTION_LIMIT
+}
+
 /// `(sin xᵢ, cos xᵢ)` for every `xᵢ`.
 pub fn sin_cos_f64<const N: usize>(x: [f64; N], scalar: impl Fn(f64) -> (f64, f64)) -> ([f64; N], [f64; N]) {
     let mut s = [0.0; N];
     let mut c = [0.0; N];
-    if x.iter().fold(0.0f64, |m, x| m.max(x.abs())) <= REDUCTION_LIMIT {
+    if reducible(x.iter().copied()) {
         for start in (0..N).step_by(LANES) {
             let lanes: Lanes = core::array::from_fn(|i| x.get(start + i).copied().unwrap_or(0.0));
             let (ls, lc) = reduced(lanes);
@@ -104,6 +109,29 @@ pub fn sin_cos_f64<const N: usize>(x: [f64; N], scalar: impl Fn(f64) -> (f64, f6
     } else {
         for i in 0..N {
             (s[i], c[i]) = scalar(x[i]);
+        }
+    }
+    (s, c)
+}
+
+/// `(sin xⱼ, cos xⱼ)` of `N` angles in each of four lanes (`x[j][l]`: angle `j`
+/// of state `l`), vectorised across lanes: lane `l` is bit for bit
+/// [`sin_cos_f64`] of state `l`'s angles (the same reduction per angle, and
+/// `scalar` for a state with an angle beyond [`REDUCTION_LIMIT`]).
+pub fn sin_cos_lanes<const N: usize>(
+    x: [[f64; LANES]; N],
+    scalar: impl Fn(f64) -> (f64, f64),
+) -> ([[f64; LANES]; N], [[f64; LANES]; N]) {
+    let mut s = [[0.0; LANES]; N];
+    let mut c = [[0.0; LANES]; N];
+    for j in 0..N {
+        (s[j], c[j]) = reduced(x[j]);
+    }
+    for l in 0..LANES {
+        if !reducible(x.iter().map(|a| a[l])) {
+            for j in 0..N {
+                (s[j][l], c[j][l]) = scalar(x[j][l]);
+            }
         }
     }
     (s, c)
@@ -247,6 +275,31 @@ mod tests {
         }
         // both parts of the bound are needed
         assert!(worst_ulps > 2.0 && worst_beyond > 2e-27, "{worst_ulps} ulp, {worst_beyond:e}");
+    }
+
+    #[test]
+    fn lanes_equal_one_state_bit_for_bit() {
+        let mut rng = crate::random::Xorshift64::new(16);
+        for k in 0..1000 {
+            // seven angles per state; state 3 of every tenth group has one beyond the reduction
+            let mut x: [[f64; LANES]; 7] = core::array::from_fn(|_| {
+                core::array::from_fn(|_| (2.0 * rng.uniform() - 1.0) * if k % 3 == 0 { 1e4 } else { 4.0 })
+            });
+            if k % 10 == 0 {
+                x[2][3] = 2e5;
+            }
+            let (s, c) = sin_cos_lanes(x, f64::sin_cos);
+            for l in 0..LANES {
+                let (s1, c1) = sin_cos_f64(core::array::from_fn::<f64, 7, _>(|j| x[j][l]), f64::sin_cos);
+                for j in 0..7 {
+                    assert_eq!(
+                        (s[j][l].to_bits(), c[j][l].to_bits()),
+                        (s1[j].to_bits(), c1[j].to_bits()),
+                        "{k} {l} {j}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]

@@ -12,7 +12,8 @@
 //! a doc comment fails this crate's build (and would warn in a user's crate).
 #![deny(missing_docs)]
 
-/// The bundled robots compiled by `robot!`: straight-line code for each.
+/// The bundled robots compiled by `robot!`: straight-line code for each (the
+/// Panda's also four states at a time: `lanes = 4`, for batches).
 #[cfg(feature = "compiled")]
 pub mod generated {
     use articulate_macros::robot;
@@ -30,6 +31,7 @@ pub mod generated {
         root = "panda_link0",
         tip = "panda_hand_tcp",
         lock = { panda_finger_joint1: 0.0, panda_finger_joint2: 0.0 },
+        lanes = 4,
         runtime = ::articulate_runtime
     );
 }

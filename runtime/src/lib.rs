@@ -10,16 +10,20 @@
 //!
 //! Features (all default here; opt-in through the `articulate` facade):
 //! `std`; `urdf` and `toml` (loaders); `clarabel` (the clarabel QP backend);
-//! `lie` (exact Lie derivatives by dual numbers). Guides in `docs/` of the
+//! `lie` (exact Lie derivatives by dual numbers); not default: `lanes` (the
+//! SIMD type of `robot!(.., lanes = 4)`'s code), `rayon` ([`batch::Parallel`]). Guides in `docs/` of the
 //! repository: `manipulators.md`, `mobile.md`, `safe-control.md`.
 #![cfg_attr(not(feature = "std"), no_std)]
 #![warn(missing_docs)]
 
 pub mod affine;
+pub mod batch;
 pub mod cbf;
 pub mod control;
 mod derivatives;
 pub mod ik;
+#[cfg(feature = "lanes")]
+pub mod lanes;
 pub mod linalg;
 pub mod manipulability;
 pub mod mobile;

@@ -1,0 +1,16 @@
+//! What the code `robot!(.., lanes = 4)` generates computes in: four `f64`
+//! states side by side in one SIMD value, `wide`'s [`f64x4`] (one AVX register
+//! when the build targets AVX, e.g. `-C target-cpu=native`; two SSE2 registers
+//! otherwise), and the joints' sines and cosines across those lanes.
+
+use crate::Real;
+pub use wide::f64x4;
+
+/// `(sin xⱼ, cos xⱼ)` of every angle, vectorised across lanes: lane `l` is
+/// bit for bit [`Real::sin_cos_all`] of state `l`'s angles, what the one-state
+/// functions compute.
+#[inline]
+pub fn sin_cos<const N: usize>(x: [f64x4; N]) -> ([f64x4; N], [f64x4; N]) {
+    let (s, c) = articulate_model::trig::sin_cos_lanes(x.map(f64x4::to_array), <f64 as Real>::sin_cos);
+    (s.map(f64x4::new), c.map(f64x4::new))
+}
