@@ -39,6 +39,8 @@ pub enum Command {
     /// --frame) in the base frame, its geometric Jacobian (6 x n, rows linear
     /// then angular velocity, base frame), the mass matrix M(q), the inverse
     /// dynamics tau = M qdd + C qd + g (RNEA) and the gravity torques g(q).
+    /// With --batch STATES.csv: one --function at every state of a CSV file,
+    /// one row of results per state, as CSV.
     #[command(verbatim_doc_comment)]
     Eval(EvalArgs),
     /// Print the code `robot!` generates for the model
@@ -96,7 +98,8 @@ pub struct EvalArgs {
     /// Joint positions, one per degree of freedom, in joint order
     /// (rad for revolute joints, m for prismatic ones)
     #[arg(long, value_name = "Q1,Q2,...", value_parser = numbers, allow_hyphen_values = true, verbatim_doc_comment)]
-    pub q: ::std::vec::Vec<f64>,
+    #[arg(required_unless_present = "batch")]
+    pub q: Option<::std::vec::Vec<f64>>,
     /// Joint velocities (default: zeros)
     #[arg(long, value_name = "QD1,...", value_parser = numbers, allow_hyphen_values = true)]
     pub qd: Option<::std::vec::Vec<f64>>,
@@ -111,6 +114,20 @@ pub struct EvalArgs {
     /// (matrices as lists of rows, like tests/oracle/*.json)
     #[arg(long, verbatim_doc_comment)]
     pub json: bool,
+    /// Evaluate --function at every state of this CSV file instead: a header
+    /// row naming the columns, then one state per row (the columns: the
+    /// function's arguments, one per joint, e.g. q_JOINT, qd_JOINT, qdd_JOINT
+    /// for rnea; a wrong header is an error that lists them)
+    #[arg(long, value_name = "STATES.csv", conflicts_with_all = ["q", "qd", "qdd", "json"], verbatim_doc_comment)]
+    pub batch: Option<PathBuf>,
+    /// What --batch computes: fk, jacobian (of --frame, or the tip), mass_matrix,
+    /// rnea, gravity or forward_dynamics
+    #[arg(long, value_name = "NAME", value_parser = batch_function, default_value = "rnea", requires = "batch")]
+    #[arg(verbatim_doc_comment)]
+    pub function: Kind,
+    /// Where --batch writes its CSV (default: standard output)
+    #[arg(long, value_name = "FILE", requires = "batch")]
+    pub output: Option<PathBuf>,
     #[command(flatten)]
     pub model: ModelArgs,
 }
@@ -186,6 +203,19 @@ fn function(name: &str) -> Result<Kind, String> {
     })
 }
 
+/// The functions `eval --batch` computes.
+pub const BATCH_FUNCTIONS: [Kind; 6] =
+    [Kind::Fk, Kind::Jacobian, Kind::MassMatrix, Kind::Rnea, Kind::Gravity, Kind::ForwardDynamics];
+
+fn batch_function(name: &str) -> Result<Kind, String> {
+    let kind = function(name)?;
+    if BATCH_FUNCTIONS.contains(&kind) {
+        return Ok(kind);
+    }
+    let names: Vec<&str> = BATCH_FUNCTIONS.iter().map(|k| k.name()).collect();
+    Err(format!("`--batch` computes one of {}, not `{name}`", names.join(", ")))
+}
+
 /// A tolerance [`Snapping::new`] accepts.
 fn snap(text: &str) -> Result<f64, String> {
     let tolerance = text.trim().parse::<f64>().map_err(|_| format!("`{text}` is not a number"))?;
@@ -215,13 +245,25 @@ mod tests {
         else {
             panic!("not eval")
         };
-        assert_eq!(e.q, [-1.0, 0.25]);
+        assert_eq!(e.q, Some(vec![-1.0, 0.25]));
         assert_eq!(e.qd, Some(vec![-0.5, 1.0]));
         assert_eq!(e.qdd, None);
         assert!(e.json);
         assert_eq!(e.model.file, PathBuf::from("r.urdf"));
         assert_eq!(e.model.tip.as_deref(), Some("t"));
         assert_eq!(e.model.lock, [("a".to_string(), 1.0), ("b".to_string(), -2.0)]);
+    }
+
+    #[test]
+    fn eval_batch_arguments() {
+        let Ok(Some(Command::Eval(e))) = parse("eval r.urdf --batch s.csv --function mass_matrix --output m.csv")
+        else {
+            panic!("not eval")
+        };
+        assert_eq!((e.q, e.batch, e.function), (None, Some(PathBuf::from("s.csv")), Kind::MassMatrix));
+        assert_eq!(e.output, Some(PathBuf::from("m.csv")));
+        let Ok(Some(Command::Eval(e))) = parse("eval r.urdf --batch s.csv") else { panic!("not eval") };
+        assert_eq!(e.function, Kind::Rnea);
     }
 
     #[test]
@@ -257,5 +299,9 @@ mod tests {
         assert!(err("expand x --snap nan").contains("must be ≥ 0"));
         assert!(err("expand x --snap -1").contains("must be ≥ 0"));
         assert!(err("expand x --snap 1e-3").contains("too large"));
+        assert!(err("eval x --batch s.csv --q 1").contains("cannot be used with"));
+        assert!(err("eval x --function fk").contains("--batch"));
+        assert!(err("eval x --batch s.csv --function coriolis").contains("computes one of fk, jacobian"));
+        assert!(err("eval x --batch s.csv --function fly").contains("unknown function `fly`"));
     }
 }

@@ -29,6 +29,9 @@ const MAX_DOF: usize = 2000;
 
 pub fn run(args: &EvalArgs) -> Result<Output, String> {
     let model = args.model.load(0.0)?;
+    if let Some(states) = &args.batch {
+        return crate::batch::run(&model, args, states);
+    }
     if model.dof() > MAX_DOF {
         return Err(format!(
             "the robot has {} degrees of freedom: `eval` prints n × n matrices for at most {MAX_DOF} \
@@ -40,6 +43,17 @@ pub fn run(args: &EvalArgs) -> Result<Output, String> {
     let stdout = if args.json { json(&model, &results) } else { text(&model, &results) };
     let notes = model.warnings.iter().map(|w| format!("warning: {w}")).collect();
     Ok(Output { stdout, notes })
+}
+
+/// The frame `--frame` names (default: the tip).
+pub fn frame(model: &Model, args: &EvalArgs) -> Result<usize, String> {
+    match &args.frame {
+        None => Ok(model.tip),
+        Some(name) => model.frame_id(name).ok_or_else(|| {
+            let names: Vec<&str> = model.frames.iter().map(|f| f.name.as_str()).collect();
+            format!("unknown frame `{name}`; the frames are: {}", names.join(", "))
+        }),
+    }
 }
 
 /// `values` (from `flag`, `None`: zeros), checked to have one entry per DoF.
@@ -61,16 +75,10 @@ fn state(model: &Model, flag: &str, values: Option<&Vec<f64>>) -> Result<Vec<f64
 }
 
 fn compute(model: &Model, args: &EvalArgs) -> Result<Results, String> {
-    let q = state(model, "--q", Some(&args.q))?;
+    let q = state(model, "--q", args.q.as_ref())?;
     let qd = state(model, "--qd", args.qd.as_ref())?;
     let qdd = state(model, "--qdd", args.qdd.as_ref())?;
-    let frame = match &args.frame {
-        None => model.tip,
-        Some(name) => model.frame_id(name).ok_or_else(|| {
-            let names: Vec<&str> = model.frames.iter().map(|f| f.name.as_str()).collect();
-            format!("unknown frame `{name}`; the frames are: {}", names.join(", "))
-        })?,
-    };
+    let frame = frame(model, args)?;
     let n = model.dof();
     let e = |e: articulate_runtime::Error| e.to_string();
     let mut data = model.data();

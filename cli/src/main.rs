@@ -9,6 +9,7 @@
 //! of the wrong size, an unknown frame).
 
 mod args;
+mod batch;
 mod eval;
 mod expand;
 mod format;

@@ -401,3 +401,113 @@ fn poe_writes_a_table_the_commands_read_back() {
     assert!(err.contains("is not on the chain from the base to the tip"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A CSV of the Panda oracle's samples: the header, then `args` of each sample.
+fn oracle_csv(name: &str, o: &Value, args: &[(&str, &str)]) -> String {
+    let joints = names(&o["joint_names"]);
+    let header: Vec<String> = args.iter().flat_map(|(a, _)| joints.iter().map(move |j| format!("{a}_{j}"))).collect();
+    let mut text = header.join(",") + "\n";
+    for s in o["samples"].as_array().unwrap() {
+        let row: Vec<String> = args.iter().map(|(_, key)| arg(&s[*key])).collect();
+        text += &(row.join(",") + "\n");
+    }
+    let path = format!("{}/{name}", env!("CARGO_TARGET_TMPDIR"));
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// The rows of a CSV after its header, as numbers.
+fn rows(csv: &str) -> Vec<Vec<f64>> {
+    csv.lines().skip(1).map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect()
+}
+
+#[test]
+fn eval_batch_matches_the_oracle() {
+    let o = oracle("panda");
+    let file = root("robots/descriptions/panda.urdf");
+    let samples = o["samples"].as_array().unwrap();
+    let rnea_csv = oracle_csv("panda_rnea.csv", &o, &[("q", "q"), ("qd", "qd"), ("qdd", "qdd")]);
+    let fd_csv = oracle_csv("panda_fd.csv", &o, &[("q", "q"), ("qd", "qd"), ("tau", "aba_tau")]);
+    let q_csv = oracle_csv("panda_q.csv", &o, &[("q", "q")]);
+    for (function, csv, key) in [
+        ("rnea", &rnea_csv, "rnea_tau"),
+        ("forward_dynamics", &fd_csv, "aba_qdd"),
+        ("mass_matrix", &q_csv, "mass_matrix"),
+        ("jacobian", &q_csv, "jacobian"),
+        ("gravity", &q_csv, "gravity_tau"),
+    ] {
+        let mut args = vec!["eval", &file, "--batch", csv, "--function", function];
+        args.extend(PANDA_OPTIONS);
+        let out = ok(&args);
+        let got = rows(&out);
+        assert_eq!(got.len(), samples.len(), "{function}: one row per state");
+        for (row, s) in got.iter().zip(samples) {
+            let want = flat(&s[key]);
+            assert_eq!(row.len(), want.len(), "{function}: columns");
+            let err = row.iter().zip(&want).map(|(g, e)| (g - e).abs() / e.abs().max(1.0)).fold(0.0, f64::max);
+            assert!(err <= TOL, "{function} off by {err:e}");
+        }
+    }
+    // the tip pose: position, then the rotation row by row; into a file with --output
+    let output = format!("{}/panda_fk_out.csv", env!("CARGO_TARGET_TMPDIR"));
+    let mut args = vec!["eval", &file, "--batch", &q_csv, "--function", "fk", "--output", &output];
+    args.extend(PANDA_OPTIONS);
+    let out = articulate(&args);
+    assert!(out.stdout.is_empty() && stderr(&out).contains("fk at 20 states written to"), "{}", stderr(&out));
+    let written = std::fs::read_to_string(&output).unwrap();
+    assert!(written.starts_with("x,y,z,r11,r12,r13,r21"), "{written}");
+    for (row, s) in rows(&written).iter().zip(samples) {
+        let p = flat(&s["tip_pose"]);
+        let want = [p[3], p[7], p[11], p[0], p[1], p[2], p[4], p[5], p[6], p[8], p[9], p[10]];
+        let err = row.iter().zip(&want).map(|(g, e)| (g - e).abs()).fold(0.0, f64::max);
+        assert!(err <= TOL, "fk off by {err:e}");
+    }
+}
+
+#[test]
+fn eval_batch_rejects_bad_csv_with_a_clear_error() {
+    let file = root("robots/descriptions/puma560.toml");
+    let csv = |name: &str, text: &str| {
+        let path = format!("{}/{name}", env!("CARGO_TARGET_TMPDIR"));
+        std::fs::write(&path, text).unwrap();
+        path
+    };
+    let header = "q_joint1,q_joint2,q_joint3,q_joint4,q_joint5,q_joint6";
+    let run = |path: &str| fails(&["eval", &file, "--batch", path, "--function", "gravity"]);
+    let err = run(&csv("wrong_header.csv", "q1,q2\n0,0\n"));
+    assert!(
+        err.contains("the header is `q1,q2`; expected one column per joint and argument:") && err.contains(header),
+        "{err}"
+    );
+    let err = run(&csv("not_a_number.csv", &format!("{header}\n0,0,0,0,0,0\n0,0,x,0,0,0\n")));
+    assert!(err.contains("line 3, column `q_joint3`: `x` is not a finite number"), "{err}");
+    let err = run(&csv("short_row.csv", &format!("{header}\n0,0,0\n")));
+    assert!(err.contains("short_row.csv") && err.contains("found record with 3 fields"), "{err}");
+    let err = run(&csv("empty.csv", ""));
+    assert!(err.contains("the header is ``"), "{err}");
+    let err = run("/nonexistent/states.csv");
+    assert!(err.contains("cannot read `/nonexistent/states.csv`"), "{err}");
+    // rnea needs q, qd and qdd
+    let err = fails(&["eval", &file, "--batch", &csv("q_only.csv", &format!("{header}\n0,0,0,0,0,0\n"))]);
+    assert!(err.contains("qd_joint1") && err.contains("qdd_joint6"), "{err}");
+}
+
+/// A long run (100 000 states: the progress bar's threshold) writes every row,
+/// and its progress bar stays off a stderr that is not a terminal.
+#[test]
+fn eval_batch_of_many_states() {
+    let file = root("robots/descriptions/planar2r.toml");
+    let mut text = String::from("q_joint1,q_joint2\n");
+    for i in 0..100_000 {
+        text += &format!("{},{}\n", (i % 628) as f64 * 0.01, 0.5);
+    }
+    let path = format!("{}/planar_many.csv", env!("CARGO_TARGET_TMPDIR"));
+    std::fs::write(&path, text).unwrap();
+    let out = articulate(&["eval", &file, "--batch", &path, "--function", "gravity"]);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert!(out.stderr.is_empty(), "{}", stderr(&out));
+    let rows = rows(&stdout(&out));
+    assert_eq!(rows.len(), 100_000);
+    assert_eq!(rows[628], rows[0], "the same state, the same torques");
+    assert_ne!(rows[1], rows[0]);
+}
