@@ -19,7 +19,9 @@
 //! Features (the default is what `robot!` and the runtime's core need):
 //! `urdf`, `toml` (models read from files at run time), `clarabel` (the
 //! clarabel QP backend), `lie` (exact Lie derivatives by dual numbers),
-//! `robots` (the bundled robots, compiled and as models), `full` (all).
+//! `robots` (the bundled robots, compiled and as models), `lanes`
+//! (`robot!(.., lanes = 4)`: four states per call in SIMD lanes), `rayon`
+//! (batches over threads, `runtime::batch::Parallel`), `full` (all).
 //!
 //! Guides, in `docs/` of the repository: the model and its formats
 //! (`model.md`), the compiler (`compiler.md`), manipulators (`manipulators.md`),

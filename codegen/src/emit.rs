@@ -259,15 +259,25 @@ impl Target {
         }
     }
 
-    /// The expression that packs the outputs: across lanes, the outputs'
-    /// lanes `o[k][l]` packed per lane, into an array of the results.
+    /// The expression that packs the outputs: across lanes, the outputs in
+    /// groups of four transposed (`o[g][l]`: outputs `4g … 4g + 3` of lane
+    /// `l`, whole vectors that store as such), then packed per lane.
     fn result(&self, f: &Function, w: Width) -> TokenStream {
         let outs: Vec<TokenStream> = f.outputs.iter().map(|e| self.operand(f, *e, w)).collect();
         if w == Width::One {
             return self.pack(f, &outs, quote!(out));
         }
+        let groups = outs.chunks(LANES).map(|g| {
+            let padding = (g.len()..LANES).map(|_| quote!(V::ZERO));
+            quote!(V::transpose([#(#g,)* #(#padding),*]))
+        });
         let per_lane = (0..LANES).map(|l| {
-            let entries: Vec<TokenStream> = (0..outs.len()).map(|k| quote!(o[#k][#l])).collect();
+            let entries: Vec<TokenStream> = (0..outs.len())
+                .map(|k| {
+                    let (g, i) = (k / LANES, k % LANES);
+                    quote!(o[#g][#l].as_array()[#i])
+                })
+                .collect();
             self.pack(f, &entries, quote!(out[#l]))
         });
         let packed = match f.shape {
@@ -275,7 +285,7 @@ impl Target {
             _ => quote!([#(#per_lane),*]),
         };
         quote!({
-            let o = [#(V::to_array(#outs)),*];
+            let o = [#(#groups),*];
             #packed
         })
     }
