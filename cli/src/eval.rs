@@ -30,6 +30,9 @@ const MAX_DOF: usize = 2000;
 
 pub fn run(args: &EvalArgs) -> Result<Output, String> {
     let model = args.model.load(0.0)?;
+    if let Some(states) = &args.batch {
+        return crate::batch::run(&model, args, states);
+    }
     if model.dof() > MAX_DOF {
         return Err(format!(
             "the robot has {} degrees of freedom: `eval` prints n × n matrices for at most {MAX_DOF} \
@@ -41,6 +44,17 @@ pub fn run(args: &EvalArgs) -> Result<Output, String> {
     let stdout = if args.json { json(&model, &results) } else { text(&model, &results, args.model.floating) };
     let notes = model.warnings.iter().map(|w| format!("warning: {w}")).collect();
     Ok(Output { stdout, notes })
+}
+
+/// The frame `--frame` names (default: the tip).
+pub fn frame(model: &Model, args: &EvalArgs) -> Result<usize, String> {
+    match &args.frame {
+        None => Ok(model.tip),
+        Some(name) => model.frame_id(name).ok_or_else(|| {
+            let names: Vec<&str> = model.frames.iter().map(|f| f.name.as_str()).collect();
+            format!("unknown frame `{name}`; the frames are: {}", names.join(", "))
+        }),
+    }
 }
 
 /// `values` (from `flag`, `None`: zeros), checked to have one entry per
@@ -82,18 +96,11 @@ type State = (usize, Vec<f64>, Vec<f64>, Vec<f64>);
 fn read_state(model: &Model, args: &EvalArgs) -> Result<State, String> {
     let floating = args.model.floating;
     let of = if floating { "configuration entries" } else { "degrees of freedom" };
-    let q = state("--q", Some(&args.q), &q_names(model, floating), of)?;
+    let q = state("--q", args.q.as_ref(), &q_names(model, floating), of)?;
     let of = if floating { "velocity entries" } else { "degrees of freedom" };
     let qd = state("--qd", args.qd.as_ref(), &v_names(model, floating), of)?;
     let qdd = state("--qdd", args.qdd.as_ref(), &v_names(model, floating), of)?;
-    let frame = match &args.frame {
-        None => model.tip,
-        Some(name) => model.frame_id(name).ok_or_else(|| {
-            let names: Vec<&str> = model.frames.iter().map(|f| f.name.as_str()).collect();
-            format!("unknown frame `{name}`; the frames are: {}", names.join(", "))
-        })?,
-    };
-    Ok((frame, q, qd, qdd))
+    Ok((frame(model, args)?, q, qd, qdd))
 }
 
 fn compute(model: &Model, args: &EvalArgs) -> Result<Results, String> {

@@ -57,9 +57,12 @@ pub struct Call {
     pub derivatives: Option<At<bool>>,
     pub snap: Option<At<f64>>,
     pub runtime: Option<syn::Path>,
+    /// `lanes = 4`: the lane-parallel functions too.
+    pub lanes: Option<Span>,
 }
 
-const OPTIONS: &str = "urdf, dh, poe, root, tip, lock, gravity, tool, scalar, functions, derivatives, snap, runtime";
+const OPTIONS: &str =
+    "urdf, dh, poe, root, tip, lock, gravity, tool, scalar, functions, derivatives, snap, runtime, lanes";
 
 const STARTS_WITH_NAME: &str =
     "robot! starts with the name of the type to generate, then the options: `robot!(Panda, urdf = \"panda.urdf\")`";
@@ -341,6 +344,7 @@ impl Parse for Call {
             derivatives: None,
             snap: None,
             runtime: None,
+            lanes: None,
         };
         while !input.is_empty() {
             input.parse::<Token![,]>()?;
@@ -388,6 +392,13 @@ impl Parse for Call {
                     set(&mut call.snap, At { value: x, span }, &key)?
                 }
                 "runtime" => set(&mut call.runtime, input.parse()?, &key)?,
+                "lanes" => {
+                    let l: syn::LitInt = input.parse()?;
+                    if l.base10_digits() != "4" {
+                        return error(l.span(), "`lanes` takes 4: four f64 states per call, in the lanes of f64x4");
+                    }
+                    set(&mut call.lanes, span, &key)?
+                }
                 _ => return error(key.span(), format!("unknown option `{key}`: expected one of {OPTIONS}")),
             }
         }

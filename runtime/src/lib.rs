@@ -11,19 +11,23 @@
 //!
 //! Features (all default here; opt-in through the `articulate` facade):
 //! `std`; `urdf` and `toml` (loaders); `clarabel` (the clarabel QP backend);
-//! `lie` (exact Lie derivatives by dual numbers). Guides in `docs/` of the
+//! `lie` (exact Lie derivatives by dual numbers); not default: `lanes` (the
+//! SIMD type of `robot!(.., lanes = 4)`'s code), `rayon` ([`batch::Parallel`]). Guides in `docs/` of the
 //! repository: `manipulators.md`, `mobile.md`, `safe-control.md`.
 #![cfg_attr(not(feature = "std"), no_std)]
 #![warn(missing_docs)]
 
 pub mod affine;
 pub mod balance;
+pub mod batch;
 pub mod cbf;
 pub mod contact;
 pub mod control;
 mod derivatives;
 mod floating_robot;
 pub mod ik;
+#[cfg(feature = "lanes")]
+pub mod lanes;
 pub mod linalg;
 pub mod manipulability;
 pub mod mobile;
