@@ -18,9 +18,11 @@
 #![warn(missing_docs)]
 
 pub mod affine;
+#[cfg(feature = "std")]
 pub mod balance;
 pub mod batch;
 pub mod cbf;
+#[cfg(feature = "std")]
 pub mod contact;
 pub mod control;
 mod derivatives;
