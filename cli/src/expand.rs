@@ -48,10 +48,12 @@ pub fn run(a: &ExpandArgs) -> Result<Output, String> {
     );
     for f in &traced {
         let c = f.counts();
-        let formulation = match f.formulation {
-            Some(Formulation::Classical) => "classical",
-            Some(Formulation::Spatial) => "spatial",
-            None => "",
+        let formulation = match (f.forward_mode, f.formulation) {
+            (true, Some(Formulation::Classical)) => "forward mode of classical",
+            (true, _) => "forward mode of spatial",
+            (false, Some(Formulation::Classical)) => "classical",
+            (false, Some(Formulation::Spatial)) => "spatial",
+            (false, None) => "",
         };
         let _ = writeln!(
             out,

@@ -367,10 +367,11 @@ impl Target {
             c.sin_cos,
             if c.sqrt > 0 { format!(", {} square roots", c.sqrt) } else { String::new() },
             if w == Width::Lanes { ", each on four lanes" } else { "" },
-            match f.formulation {
-                Some(Formulation::Classical) => "; classical Newton–Euler (Luh, Walker & Paul), the cheaper here",
-                Some(Formulation::Spatial) => "; spatial Newton–Euler (Featherstone), the cheaper here",
-                None => "",
+            match (f.forward_mode, f.formulation) {
+                (true, _) => "; forward-mode derivatives of the traced function, the cheaper here",
+                (false, Some(Formulation::Classical)) => "; classical Newton–Euler (Luh, Walker & Paul), the cheaper here",
+                (false, Some(Formulation::Spatial)) => "; spatial Newton–Euler (Featherstone), the cheaper here",
+                (false, None) => "",
             },
         );
         let (body, result) = (self.statements(f, w), self.result(f, w));

@@ -143,6 +143,10 @@ impl Kind {
                 | Kind::ForwardDynamics
                 | Kind::KineticEnergy
                 | Kind::Christoffel
+                | Kind::RneaDerivatives
+                | Kind::ForwardDynamicsDerivatives
+                | Kind::GravityDerivatives
+                | Kind::InverseMassMatrix
         )
     }
 
@@ -217,6 +221,9 @@ pub struct Function {
     /// The Newton–Euler formulation traced, for the functions built on RNEA:
     /// the cheaper of the two ([`trace`]).
     pub formulation: Option<Formulation>,
+    /// Derivatives by [`forward_mode`] differentiation of the traced function
+    /// (else by the engine's analytical recursions): the cheaper ([`trace`]).
+    pub forward_mode: bool,
 }
 
 fn pose_entries(x: &Transform<Expr>, out: &mut Vec<Expr>) {
@@ -229,24 +236,35 @@ fn pose_entries(x: &Transform<Expr>, out: &mut Vec<Expr>) {
 }
 
 /// Traces `kind` on `model` (the joint-space dynamics on its regrouped
-/// inertial parameters, see [`Kind::joint_space_dynamics`]; RNEA, gravity and
-/// forward dynamics in both Newton–Euler formulations, keeping the one of
-/// fewer operations); an `Err` where the engine finds the model singular (a
+/// inertial parameters, see [`Kind::joint_space_dynamics`]), keeping the
+/// alternative of fewer operations where there are two: RNEA, gravity and
+/// forward dynamics in either Newton–Euler formulation; the derivatives of
+/// RNEA and gravity by the analytical recursions or by [`forward_mode`] over
+/// the traced function. An `Err` where the engine finds the model singular (a
 /// pivot of `M` that is the constant 0).
 pub fn trace(model: &Model, kind: Kind) -> Result<Function, Error> {
-    let regrouped;
-    let model = if kind.joint_space_dynamics() {
-        regrouped = model.regrouped();
-        &regrouped
+    if kind.joint_space_dynamics() {
+        cheapest(&model.regrouped(), kind)
     } else {
-        model
-    };
-    if !matches!(kind, Kind::Rnea | Kind::Gravity | Kind::ForwardDynamics) {
-        return trace_in(model, kind, None);
+        trace_in(model, kind, None)
     }
-    let spatial = trace_in(model, kind, Some(Formulation::Spatial))?;
-    let classical = trace_in(model, kind, Some(Formulation::Classical))?;
-    Ok(if classical.counts().operations() < spatial.counts().operations() { classical } else { spatial })
+}
+
+/// [`trace`]'s choice among the alternatives of `kind`.
+fn cheapest(model: &Model, kind: Kind) -> Result<Function, Error> {
+    let cheaper = |a: Function, b: Function| if b.counts().operations() < a.counts().operations() { b } else { a };
+    let differentiated = |of: Kind, args: &[usize]| -> Result<Function, Error> {
+        Ok(Function { kind, forward_mode: true, ..forward_mode(&cheapest(model, of)?, args) })
+    };
+    Ok(match kind {
+        Kind::Rnea | Kind::Gravity | Kind::ForwardDynamics => cheaper(
+            trace_in(model, kind, Some(Formulation::Spatial))?,
+            trace_in(model, kind, Some(Formulation::Classical))?,
+        ),
+        Kind::RneaDerivatives => cheaper(trace_in(model, kind, None)?, differentiated(Kind::Rnea, &[0, 1])?),
+        Kind::GravityDerivatives => cheaper(trace_in(model, kind, None)?, differentiated(Kind::Gravity, &[0])?),
+        _ => trace_in(model, kind, None)?,
+    })
 }
 
 /// Traces `kind`, by RNEA in `formulation` where it reads RNEA.
@@ -259,7 +277,7 @@ fn trace_in(model: &Model, kind: Kind, formulation: Option<Formulation>) -> Resu
         evaluate(model, kind, formulation.unwrap_or(Formulation::Spatial), &mut data, &args)
     });
     let (outputs, shape) = result?;
-    let mut f = Function { kind, dof: n, graph, outputs, shape, formulation };
+    let mut f = Function { kind, dof: n, graph, outputs, shape, formulation, forward_mode: false };
     f.graph = live(&f.graph, &mut f.outputs);
     Ok(f)
 }
@@ -406,9 +424,9 @@ fn live(graph: &Graph, outputs: &mut [Expr]) -> Graph {
 /// order of `args` (for RNEA and `args = [0, 1]`: `∂τ/∂q`, then `∂τ/∂q̇`, as
 /// [`Kind::RneaDerivatives`] lays them out); the result keeps `f`'s kind.
 ///
-/// The alternative to tracing the analytical recursions, kept to measure it
-/// against them (`codegen/tests/interpreter.rs`): on the bundled robots it
-/// costs more operations.
+/// The alternative to tracing the analytical recursions: [`trace`] keeps the
+/// cheaper (on the regrouped RNEA of the bundled robots, forward mode but on
+/// the Panda; `codegen/tests/interpreter.rs`).
 pub fn forward_mode(f: &Function, args: &[usize]) -> Function {
     use articulate_model::Real;
     let nodes = f.graph.nodes();
@@ -474,7 +492,7 @@ pub fn forward_mode(f: &Function, args: &[usize]) -> Function {
         _ => Shape::Matrix(f.outputs.len(), f.dof * args.len()),
     };
     let graph = live(&graph, &mut outputs);
-    Function { kind: f.kind, dof: f.dof, graph, outputs, shape, formulation: f.formulation }
+    Function { kind: f.kind, dof: f.dof, graph, outputs, shape, formulation: f.formulation, forward_mode: true }
 }
 
 /// Operation counts of a function, as emitted.

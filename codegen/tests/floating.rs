@@ -22,7 +22,15 @@ fn traced(model: &Model, kind: Kind, f: impl FnOnce(&mut FloatingData<Expr>, &[V
             lengths.iter().enumerate().map(|(a, &n)| (0..n).map(|i| Expr::input(a, i)).collect()).collect();
         f(&mut FloatingData::new(model), &args)
     });
-    Function { kind, dof: model.dof(), graph, shape: Shape::Vector(outputs.len()), outputs, formulation: None }
+    Function {
+        kind,
+        dof: model.dof(),
+        graph,
+        shape: Shape::Vector(outputs.len()),
+        outputs,
+        formulation: None,
+        forward_mode: false,
+    }
 }
 
 fn close(got: &[f64], expected: &[f64]) -> bool {

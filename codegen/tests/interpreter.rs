@@ -425,14 +425,14 @@ fn the_expansion_is_deterministic() {
 /// `gravity_derivatives`, `inverse_mass_matrix`.
 #[rustfmt::skip]
 const DERIVATIVE_COUNTS: [(&str, [[usize; 5]; 4]); 8] = [
-    ("panda", [[2628, 2576, 24, 0, 7], [4274, 3951, 29, 7, 7], [389, 258, 8, 0, 7], [441, 369, 4, 7, 6]]),
-    ("ur5", [[1824, 1817, 9, 0, 6], [2804, 2598, 30, 6, 6], [202, 123, 2, 0, 5], [243, 203, 8, 6, 5]]),
-    ("iiwa", [[2565, 2509, 23, 0, 7], [4084, 3745, 28, 7, 7], [346, 225, 10, 0, 6], [391, 306, 9, 7, 5]]),
-    ("puma560", [[1774, 1733, 13, 0, 6], [2760, 2508, 28, 6, 6], [225, 139, 3, 0, 5], [240, 186, 6, 6, 4]]),
-    ("puma560_notes", [[1774, 1733, 15, 0, 6], [2760, 2512, 24, 6, 6], [225, 139, 3, 0, 5], [240, 190, 5, 6, 4]]),
-    ("planar2r", [[47, 38, 0, 0, 2], [96, 68, 4, 2, 2], [9, 5, 0, 0, 2], [6, 7, 1, 2, 1]]),
-    ("planar3r", [[108, 107, 3, 0, 3], [245, 204, 6, 3, 3], [20, 12, 0, 0, 3], [25, 25, 2, 3, 2]]),
-    ("panda_mdh", [[2628, 2576, 24, 0, 7], [4274, 3950, 32, 7, 7], [387, 256, 9, 0, 7], [441, 368, 6, 7, 6]]),
+    ("panda", [[2440, 2402, 26, 0, 7], [4003, 3669, 33, 7, 7], [270, 158, 7, 0, 7], [440, 344, 4, 7, 6]]),
+    ("ur5", [[747, 595, 16, 0, 5], [2107, 1914, 22, 6, 6], [12, 5, 0, 0, 3], [243, 179, 5, 6, 5]]),
+    ("iiwa", [[2303, 1750, 15, 0, 6], [3488, 3150, 26, 7, 7], [179, 105, 4, 0, 5], [391, 282, 12, 7, 5]]),
+    ("puma560", [[1004, 790, 19, 0, 5], [2245, 1994, 25, 6, 6], [77, 40, 4, 0, 4], [240, 173, 7, 6, 4]]),
+    ("puma560_notes", [[1001, 789, 20, 0, 5], [2245, 1998, 23, 6, 6], [78, 40, 6, 0, 4], [240, 177, 5, 6, 4]]),
+    ("planar2r", [[20, 12, 3, 0, 2], [71, 46, 1, 2, 2], [6, 2, 0, 0, 2], [6, 6, 1, 2, 1]]),
+    ("planar3r", [[58, 43, 5, 0, 3], [196, 155, 6, 3, 3], [12, 5, 0, 0, 3], [25, 22, 2, 3, 2]]),
+    ("panda_mdh", [[2440, 2402, 27, 0, 7], [4003, 3668, 32, 7, 7], [270, 158, 7, 0, 7], [440, 343, 6, 7, 6]]),
 ];
 
 #[test]
@@ -454,18 +454,20 @@ fn operation_counts_of_the_derivatives() {
 
 /// Forward-mode differentiation of the traced RNEA (`forward_mode`, one
 /// tangent pass per entry of `q` and `q̇`), the alternative to tracing the
-/// analytical recursions, against them: the same values, and the operations
-/// (mul + add + neg) of each, `(robot, forward mode, analytical)`. On the
-/// regrouped classical RNEA, forward mode wins on all but the Panda.
+/// analytical recursions, against what `rnea_derivatives` compiles to (the
+/// cheaper of the two, both on the regrouped model): the same values, and the
+/// operations (mul + add + neg) of each, `(robot, forward mode, compiled)`.
+/// Forward mode is compiled but for the Panda, where the analytical
+/// recursions are cheaper.
 const FORWARD_MODE_COUNTS: [(&str, usize, usize); 8] = [
-    ("panda", 6488, 5228),
-    ("ur5", 1358, 3650),
-    ("iiwa", 4068, 5097),
-    ("puma560", 1813, 3520),
-    ("puma560_notes", 1810, 3522),
-    ("planar2r", 35, 85),
-    ("planar3r", 106, 218),
-    ("panda_mdh", 6489, 5228),
+    ("panda", 6488, 4868),
+    ("ur5", 1358, 1358),
+    ("iiwa", 4068, 4068),
+    ("puma560", 1813, 1813),
+    ("puma560_notes", 1810, 1810),
+    ("planar2r", 35, 35),
+    ("planar3r", 106, 106),
+    ("panda_mdh", 6489, 4869),
 ];
 
 #[test]
@@ -484,6 +486,7 @@ fn forward_mode_of_rnea_against_the_analytical_derivatives() {
             let scale = b.norm().max(natural_scale(&model, Kind::Rnea, &s));
             assert!((&a - &b).norm() <= TOL * scale, "{name}: forward mode ≠ analytical");
         }
+        assert!(total(analytical.counts()) <= total(forward.counts()), "{name}: the cheaper is compiled");
         assert_eq!((total(forward.counts()), total(analytical.counts())), (forward_ops, analytical_ops), "{name}");
     }
 }
