@@ -1,5 +1,5 @@
 //! Generated code (`robot!`) against the generic engine, side by side, on the
-//! same robots and inputs: `cargo bench --bench generated`.
+//! same robots and inputs, the derivatives of the dynamics included: `cargo bench --bench generated`.
 //! `cargo run --release --example bench_table` prints the README's table.
 //!
 //! Each call takes the next of 512 random states (q within the joint limits,
@@ -51,7 +51,9 @@ fn robot<const N: usize, R: Derivatives<N> + Robot<N, Scalar = f64>>(
         aba_derivatives(m, &mut d, q, qd, u).unwrap().dqdd_dq[(0, 0)]
     });
     bench(&mut g, "gravity_derivatives/generated", &s, |q, _, _| generated.gravity_derivatives(q));
+    bench(&mut g, "gravity_derivatives/engine", &s, |q, _, _| gravity_derivatives(m, &mut d, q).unwrap()[(0, 0)]);
     bench(&mut g, "inverse_mass_matrix/generated", &s, |q, _, _| generated.inverse_mass_matrix(q));
+    bench(&mut g, "inverse_mass_matrix/engine", &s, |q, _, _| mass_matrix_inverse(m, &mut d, q).unwrap()[(0, 0)]);
     g.finish();
 }
 

@@ -17,8 +17,18 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 const ROBOTS: [&str; 4] = ["panda", "ur5", "iiwa", "puma560"];
-const OPS: [&str; 8] =
-    ["fk_tip", "fk_all", "jacobian", "mass_matrix", "rnea", "gravity", "forward_dynamics", "coriolis"];
+const OPS: [&str; 10] = [
+    "fk_tip",
+    "fk_all",
+    "jacobian",
+    "mass_matrix",
+    "rnea",
+    "gravity",
+    "forward_dynamics",
+    "coriolis",
+    "rnea_derivatives",
+    "forward_dynamics_derivatives",
+];
 
 /// Pinocchio's functions (full names of `pin_bench`'s TSV, short names of its
 /// RESULTS.md) → our operations.
@@ -32,6 +42,8 @@ fn pinocchio_op(function: &str) -> Option<&'static str> {
         "computeGeneralizedGravity" | "gravity" => "gravity",
         "aba" => "forward_dynamics",
         "computeCoriolisMatrix" | "coriolisMatrix" => "coriolis",
+        "computeRNEADerivatives" | "rneaDerivatives" => "rnea_derivatives",
+        "computeABADerivatives" | "abaDerivatives" => "forward_dynamics_derivatives",
         _ => return None,
     })
 }

@@ -3,7 +3,7 @@
 //! one call, the outputs packed into nalgebra types.
 
 use crate::expr::{Expr, Node};
-use crate::function::{Function, Shape};
+use crate::function::{Function, Kind, Shape};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 use std::collections::BTreeMap;
@@ -189,6 +189,26 @@ impl Target {
         out
     }
 
+    /// The body of a function that calls others ([`Kind::calls`]), binding `fd`.
+    fn composed_statements(&self, f: &Function) -> TokenStream {
+        let (t, n, krate) = (self.scalar.tokens(), f.dof, &self.krate);
+        match f.kind {
+            Kind::ForwardDynamicsDerivatives => quote! {
+                let qdd = Self::forward_dynamics(q, qd, tau);
+                let q_ddot: [#t; #n] = qdd.into();
+                let r = Self::rnea_derivatives(q, qd, &q_ddot);
+                let minv = Self::inverse_mass_matrix(q);
+                let fd = #krate::ForwardDynamicsDerivatives {
+                    qdd,
+                    dqdd_dq: -(minv * r.dtau_dq),
+                    dqdd_dqd: -(minv * r.dtau_dqd),
+                    minv,
+                };
+            },
+            _ => unreachable!("{:?} calls no function", f.kind),
+        }
+    }
+
     /// The expression that packs the outputs.
     fn result(&self, f: &Function) -> TokenStream {
         let (t, krate) = (self.scalar.tokens(), &self.krate);
@@ -280,7 +300,10 @@ impl Target {
             c.sin_cos,
             if c.sqrt > 0 { format!(", {} square roots", c.sqrt) } else { String::new() }
         );
-        let (body, result, ret) = (self.statements(f), self.result(f), self.return_type(f));
+        let (body, result, ret) = match f.kind {
+            Kind::ForwardDynamicsDerivatives => (self.composed_statements(f), quote!(fd), self.return_type(f)),
+            _ => (self.statements(f), self.result(f), self.return_type(f)),
+        };
         let out = match f.shape {
             Shape::Poses(k) => {
                 let krate = &self.krate;

@@ -112,6 +112,20 @@ impl Kind {
         Kind::ALL.into_iter().find(|k| k.name() == name)
     }
 
+    /// The generated functions this one calls instead of unrolling them again
+    /// (they are generated with it): forward dynamics' derivatives are
+    /// `forward_dynamics`, RNEA's derivatives at its `q̈` and `M⁻¹`, multiplied;
+    /// one straight-line function of all of it would cost as much to run and
+    /// twice as much to compile.
+    pub fn calls(self) -> &'static [Kind] {
+        match self {
+            Kind::ForwardDynamicsDerivatives => {
+                &[Kind::ForwardDynamics, Kind::RneaDerivatives, Kind::InverseMassMatrix]
+            }
+            _ => &[],
+        }
+    }
+
     /// The joint-space arguments, in order.
     pub fn args(self) -> &'static [&'static str] {
         match self {
@@ -155,7 +169,7 @@ impl Kind {
                 "`∂τ/∂q` and `∂τ/∂q̇` of inverse dynamics `τ = RNEA(q, q̇, q̈)` (`∂τ/∂q̈ = M(q)`; analytical, Carpentier & Mansard 2018)."
             }
             Kind::ForwardDynamicsDerivatives => {
-                "Forward dynamics `q̈` and its derivatives `∂q̈/∂q = −M⁻¹ ∂τ/∂q`, `∂q̈/∂q̇ = −M⁻¹ ∂τ/∂q̇` (RNEA's at `q̈`), `∂q̈/∂τ = M⁻¹`."
+                "Forward dynamics `q̈` and its derivatives `∂q̈/∂q = −M⁻¹ ∂τ/∂q`, `∂q̈/∂q̇ = −M⁻¹ ∂τ/∂q̇` (RNEA's at `q̈`), `∂q̈/∂τ = M⁻¹`: `forward_dynamics`, `rnea_derivatives` and `inverse_mass_matrix`, and the two products."
             }
             Kind::GravityDerivatives => "`∂g/∂q` of the gravity torques.",
             Kind::InverseMassMatrix => "The inverse of the joint-space inertia matrix, `M(q)⁻¹` (an unrolled `L D Lᵀ`).",
@@ -198,6 +212,9 @@ pub struct Function {
     pub outputs: Vec<Expr>,
     /// How the outputs form the return value.
     pub shape: Shape,
+    /// What the emitted function costs when it is not the graph itself but
+    /// calls other generated functions ([`Kind::calls`]): their counts and its own.
+    pub composed: Option<Counts>,
 }
 
 fn pose_entries(x: &Transform<Expr>, out: &mut Vec<Expr>) {
@@ -220,7 +237,7 @@ pub fn trace(model: &Model, kind: Kind) -> Result<Function, Error> {
         evaluate(model, kind, &mut data, &args)
     });
     let (outputs, shape) = result?;
-    let mut f = Function { kind, dof: n, graph, outputs, shape };
+    let mut f = Function { kind, dof: n, graph, outputs, shape, composed: None };
     f.graph = live(&f.graph, &mut f.outputs);
     Ok(f)
 }
@@ -428,7 +445,7 @@ pub fn forward_mode(f: &Function, args: &[usize]) -> Function {
         _ => Shape::Matrix(f.outputs.len(), f.dof * args.len()),
     };
     let graph = live(&graph, &mut outputs);
-    Function { kind: f.kind, dof: f.dof, graph, outputs, shape }
+    Function { kind: f.kind, dof: f.dof, graph, outputs, shape, composed: None }
 }
 
 /// Operation counts of a function, as emitted.
@@ -449,8 +466,15 @@ pub struct Counts {
 }
 
 impl Function {
-    /// Its operations, counted over the graph's nodes.
+    /// Its operations as emitted: counted over the graph's nodes, or, for a
+    /// function that calls others, theirs and its own ([`Function::composed`]).
     pub fn counts(&self) -> Counts {
+        self.composed.unwrap_or_else(|| self.graph_counts())
+    }
+
+    /// The operations of its graph (for a function that calls others: of the
+    /// whole computation, inlined).
+    pub fn graph_counts(&self) -> Counts {
         let mut c = Counts::default();
         let mut trig = std::collections::HashSet::new();
         for node in self.graph.nodes() {

@@ -122,7 +122,43 @@ pub fn functions(model: &Model, spec: &Spec) -> Result<Vec<Function>, Error> {
             }
         }
     }
-    spec.functions.iter().map(|&k| trace(model, k).map_err(Error::Engine)).collect()
+    // what the functions asked for call, generated with them
+    let mut kinds = spec.functions.clone();
+    for k in spec.functions.iter().flat_map(|k| k.calls()) {
+        if !kinds.contains(k) {
+            kinds.push(*k);
+        }
+    }
+    let mut traced: Vec<Function> =
+        kinds.iter().map(|&k| trace(model, k).map_err(Error::Engine)).collect::<Result<_, _>>()?;
+    let counts: Vec<(Kind, Counts)> = traced.iter().map(|f| (f.kind, f.counts())).collect();
+    for f in traced.iter_mut().filter(|f| !f.kind.calls().is_empty()) {
+        let mut c = products(f.kind, f.dof);
+        for called in f.kind.calls() {
+            let (_, d) = counts.iter().find(|(k, _)| k == called).expect("called functions are traced");
+            c = Counts {
+                add: c.add + d.add,
+                mul: c.mul + d.mul,
+                div: c.div + d.div,
+                neg: c.neg + d.neg,
+                sin_cos: c.sin_cos + d.sin_cos,
+                sqrt: c.sqrt + d.sqrt,
+            };
+        }
+        f.composed = Some(c);
+    }
+    Ok(traced)
+}
+
+/// The operations a composed function adds to those it calls: for forward
+/// dynamics' derivatives, `−(M⁻¹ ∂τ/∂q)` and `−(M⁻¹ ∂τ/∂q̇)`, `n × n` times `n × n`.
+fn products(kind: Kind, n: usize) -> Counts {
+    match kind {
+        Kind::ForwardDynamicsDerivatives => {
+            Counts { mul: 2 * n * n * n, add: 2 * n * n * (n - 1), neg: 2 * n * n, ..Counts::default() }
+        }
+        _ => Counts::default(),
+    }
 }
 
 /// The whole expansion: the type, its constants, its functions, the trait impl.

@@ -164,7 +164,8 @@ fn traced(model: &Model) -> Vec<Function> {
     functions(model, &Spec::new("R")).unwrap()
 }
 
-/// What `derivatives = true` adds.
+/// What `derivatives = true` adds (and `forward_dynamics`, which
+/// `forward_dynamics_derivatives` calls).
 fn derivatives_only(model: &Model) -> Vec<Function> {
     functions(model, &Spec { functions: Kind::DERIVATIVES.to_vec(), ..Spec::new("R") }).unwrap()
 }
@@ -421,18 +422,19 @@ fn the_expansion_is_deterministic() {
 }
 
 /// The derivatives' operation counts (mul, add, neg, div, sin/cos) in
-/// `Kind::DERIVATIVES` order: `rnea_derivatives`, `forward_dynamics_derivatives`,
-/// `gravity_derivatives`, `inverse_mass_matrix`.
+/// `Kind::DERIVATIVES` order: `rnea_derivatives`, `forward_dynamics_derivatives`
+/// (`forward_dynamics`, `rnea_derivatives` and `inverse_mass_matrix`, which it
+/// calls, and its two `n × n` products), `gravity_derivatives`, `inverse_mass_matrix`.
 #[rustfmt::skip]
 const DERIVATIVE_COUNTS: [(&str, [[usize; 5]; 4]); 8] = [
-    ("panda", [[2628, 2576, 24, 0, 7], [4274, 3951, 29, 7, 7], [389, 258, 8, 0, 7], [441, 369, 4, 7, 6]]),
-    ("ur5", [[1824, 1817, 9, 0, 6], [2804, 2598, 30, 6, 6], [202, 123, 2, 0, 5], [243, 203, 8, 6, 5]]),
-    ("iiwa", [[2565, 2509, 23, 0, 7], [4084, 3745, 28, 7, 7], [346, 225, 10, 0, 6], [391, 306, 9, 7, 5]]),
-    ("puma560", [[1774, 1733, 13, 0, 6], [2760, 2508, 28, 6, 6], [225, 139, 3, 0, 5], [240, 186, 6, 6, 4]]),
-    ("puma560_notes", [[1774, 1733, 15, 0, 6], [2760, 2512, 24, 6, 6], [225, 139, 3, 0, 5], [240, 190, 5, 6, 4]]),
-    ("planar2r", [[47, 38, 0, 0, 2], [96, 68, 4, 2, 2], [9, 5, 0, 0, 2], [6, 7, 1, 2, 1]]),
-    ("planar3r", [[108, 107, 3, 0, 3], [245, 204, 6, 3, 3], [20, 12, 0, 0, 3], [25, 25, 2, 3, 2]]),
-    ("panda_mdh", [[2628, 2576, 24, 0, 7], [4274, 3950, 32, 7, 7], [387, 256, 9, 0, 7], [441, 368, 6, 7, 6]]),
+    ("panda", [[2628, 2576, 24, 0, 7], [4652, 4270, 126, 14, 19], [389, 258, 8, 0, 7], [441, 369, 4, 7, 6]]),
+    ("ur5", [[1824, 1817, 9, 0, 6], [3013, 2771, 89, 12, 16], [202, 123, 2, 0, 5], [243, 203, 8, 6, 5]]),
+    ("iiwa", [[2565, 2509, 23, 0, 7], [4412, 4004, 130, 14, 18], [346, 225, 10, 0, 6], [391, 306, 9, 7, 5]]),
+    ("puma560", [[1774, 1733, 13, 0, 6], [2966, 2673, 91, 12, 15], [225, 139, 3, 0, 5], [240, 186, 6, 6, 4]]),
+    ("puma560_notes", [[1774, 1733, 15, 0, 6], [2966, 2677, 92, 12, 15], [225, 139, 3, 0, 5], [240, 190, 5, 6, 4]]),
+    ("planar2r", [[47, 38, 0, 0, 2], [100, 76, 9, 4, 5], [9, 5, 0, 0, 2], [6, 7, 1, 2, 1]]),
+    ("planar3r", [[108, 107, 3, 0, 3], [262, 228, 23, 6, 8], [20, 12, 0, 0, 3], [25, 25, 2, 3, 2]]),
+    ("panda_mdh", [[2628, 2576, 24, 0, 7], [4652, 4269, 128, 14, 19], [387, 256, 9, 0, 7], [441, 368, 6, 7, 6]]),
 ];
 
 #[test]
@@ -441,6 +443,7 @@ fn operation_counts_of_the_derivatives() {
     for (name, model, expected) in with_counts(&DERIVATIVE_COUNTS) {
         let counts: Vec<[usize; 5]> = derivatives_only(&model)
             .iter()
+            .filter(|f| Kind::DERIVATIVES.contains(&f.kind))
             .map(|f| {
                 let c = f.counts();
                 [c.mul, c.add, c.neg, c.div, c.sin_cos]

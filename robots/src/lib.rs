@@ -12,7 +12,8 @@
 //! a doc comment fails this crate's build (and would warn in a user's crate).
 #![deny(missing_docs)]
 
-/// The bundled robots compiled by `robot!`: straight-line code for each.
+/// The bundled robots compiled by `robot!`: straight-line code for each, with
+/// the derivatives of the dynamics (`derivatives = true`: the `Derivatives` trait).
 #[cfg(feature = "compiled")]
 pub mod generated {
     use articulate_macros::robot;
