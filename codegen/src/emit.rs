@@ -5,7 +5,7 @@
 //! SIMD lane, every operation in the same order as the one-state function's.
 
 use crate::expr::{Expr, Node};
-use crate::function::{Formulation, Function, Shape};
+use crate::function::{Formulation, Function, Kind, Shape};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 use std::collections::BTreeMap;
@@ -222,6 +222,40 @@ impl Target {
         out
     }
 
+    /// The body of a function that calls others ([`Kind::calls`]), binding `fd`
+    /// (for lanes: one per lane, from the lane-parallel functions it calls).
+    fn composed_statements(&self, f: &Function, w: Width) -> TokenStream {
+        let (t, n, krate) = (self.scalar.tokens(), f.dof, &self.krate);
+        match (f.kind, w) {
+            (Kind::ForwardDynamicsDerivatives, Width::One) => quote! {
+                let qdd = Self::forward_dynamics(q, qd, tau);
+                let q_ddot: [#t; #n] = qdd.into();
+                let r = Self::rnea_derivatives(q, qd, &q_ddot);
+                let minv = Self::inverse_mass_matrix(q);
+                let fd = #krate::ForwardDynamicsDerivatives {
+                    qdd,
+                    dqdd_dq: -(minv * r.dtau_dq),
+                    dqdd_dqd: -(minv * r.dtau_dqd),
+                    minv,
+                };
+            },
+            (Kind::ForwardDynamicsDerivatives, Width::Lanes) => quote! {
+                let qdd = Self::forward_dynamics_lanes(q, qd, tau);
+                let q_ddot: [[#t; #n]; #LANES] = core::array::from_fn(|l| qdd[l].into());
+                let r = Self::rnea_derivatives_lanes(q, qd, &q_ddot);
+                let minv = Self::inverse_mass_matrix_lanes(q);
+                let fd: [#krate::ForwardDynamicsDerivatives<#t, #n>; #LANES] =
+                    core::array::from_fn(|l| #krate::ForwardDynamicsDerivatives {
+                        qdd: qdd[l],
+                        dqdd_dq: -(minv[l] * r[l].dtau_dq),
+                        dqdd_dqd: -(minv[l] * r[l].dtau_dqd),
+                        minv: minv[l],
+                    });
+            },
+            _ => unreachable!("{:?} calls no function", f.kind),
+        }
+    }
+
     /// The expression that packs the outputs `outs` (for frame poses: the
     /// statements that store them into `out`).
     fn pack(&self, f: &Function, outs: &[TokenStream], out: TokenStream) -> TokenStream {
@@ -374,7 +408,10 @@ impl Target {
                 (false, None) => "",
             },
         );
-        let (body, result) = (self.statements(f, w), self.result(f, w));
+        let (body, result) = match f.kind {
+            Kind::ForwardDynamicsDerivatives => (self.composed_statements(f, w), quote!(fd)),
+            _ => (self.statements(f, w), self.result(f, w)),
+        };
         let out = match (f.shape, w) {
             (Shape::Poses(k), Width::One) => {
                 let krate = &self.krate;

@@ -164,7 +164,8 @@ fn traced(model: &Model) -> Vec<Function> {
     functions(model, &Spec::new("R")).unwrap()
 }
 
-/// What `derivatives = true` adds.
+/// What `derivatives = true` adds (and `forward_dynamics`, which
+/// `forward_dynamics_derivatives` calls).
 fn derivatives_only(model: &Model) -> Vec<Function> {
     functions(model, &Spec { functions: Kind::DERIVATIVES.to_vec(), ..Spec::new("R") }).unwrap()
 }
@@ -421,8 +422,9 @@ fn the_expansion_is_deterministic() {
 }
 
 /// The derivatives' operation counts (mul, add, neg, div, sin/cos) in
-/// `Kind::DERIVATIVES` order: `rnea_derivatives`, `forward_dynamics_derivatives`,
-/// `gravity_derivatives`, `inverse_mass_matrix`.
+/// `Kind::DERIVATIVES` order: `rnea_derivatives`, `forward_dynamics_derivatives`
+/// (`forward_dynamics`, `rnea_derivatives` and `inverse_mass_matrix`, which it
+/// calls, and its two `n × n` products), `gravity_derivatives`, `inverse_mass_matrix`.
 #[rustfmt::skip]
 const DERIVATIVE_COUNTS: [(&str, [[usize; 5]; 4]); 8] = [
     ("panda", [[2440, 2402, 26, 0, 7], [4003, 3669, 33, 7, 7], [270, 158, 7, 0, 7], [440, 344, 4, 7, 6]]),
@@ -441,6 +443,7 @@ fn operation_counts_of_the_derivatives() {
     for (name, model, expected) in with_counts(&DERIVATIVE_COUNTS) {
         let counts: Vec<[usize; 5]> = derivatives_only(&model)
             .iter()
+            .filter(|f| Kind::DERIVATIVES.contains(&f.kind))
             .map(|f| {
                 let c = f.counts();
                 [c.mul, c.add, c.neg, c.div, c.sin_cos]

@@ -12,8 +12,9 @@
 //! a doc comment fails this crate's build (and would warn in a user's crate).
 #![deny(missing_docs)]
 
-/// The bundled robots compiled by `robot!`: straight-line code for each (the
-/// Panda's also four states at a time: `lanes = 4`, for batches).
+/// The bundled robots compiled by `robot!`: straight-line code for each, with
+/// the derivatives of the dynamics (`derivatives = true`: the `Derivatives` trait;
+/// the Panda's also four states at a time: `lanes = 4`, for batches).
 #[cfg(feature = "compiled")]
 pub mod generated {
     use articulate_macros::robot;
