@@ -30,6 +30,7 @@ fn traced(model: &Model, kind: Kind, f: impl FnOnce(&mut FloatingData<Expr>, &[V
         outputs,
         formulation: None,
         forward_mode: false,
+        composed: None,
     }
 }
 
