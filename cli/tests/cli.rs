@@ -376,8 +376,13 @@ fn expand_prints_the_generated_code_and_its_operation_counts() {
     let code = String::from_utf8(with_derivatives.stdout).unwrap();
     assert!(code.contains("impl ::articulate::runtime::Derivatives<2usize> for Planar2r"), "{code}");
     // the counts of every function, the derivatives' with them
-    assert!(code.contains("// rnea_derivatives                  47      38     0     0        2"), "{code}");
-    assert!(code.contains("// forward_dynamics_derivatives     100      76     9     4        5"), "{code}");
+    assert!(
+        code.contains(
+            "// rnea_derivatives                  20      12     3     0        2  forward mode of classical"
+        ),
+        "{code}"
+    );
+    assert!(code.contains("// forward_dynamics_derivatives      60      40    12     4        5"), "{code}");
     assert!(code.contains("pub fn inverse_mass_matrix(") && code.contains("pub fn gravity_derivatives("), "{code}");
     let bad = std::process::Command::new(env!("CARGO_BIN_EXE_articulate"))
         .args(["expand", &root("robots/descriptions/planar2r.toml"), "--functions", "fly"])
