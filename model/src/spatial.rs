@@ -385,6 +385,13 @@ impl<T: Real> core::ops::Add for Inertia<T> {
     }
 }
 
+impl<T: Real> core::ops::Sub for Inertia<T> {
+    type Output = Inertia<T>;
+    fn sub(self, o: Inertia<T>) -> Inertia<T> {
+        Inertia { mass: self.mass - o.mass, first_moment: self.first_moment - o.first_moment, rot: self.rot - o.rot }
+    }
+}
+
 impl<T: Real> core::ops::AddAssign for Inertia<T> {
     fn add_assign(&mut self, o: Inertia<T>) {
         self.mass += o.mass;

@@ -33,7 +33,7 @@ impl Model {
         for j in (0..model.dof()).rev() {
             let joint = &self.joints[j];
             let moved = movable_part(joint.kind.is_rotational(), &joint.axis, &model.joints[j].inertia);
-            let mut kept = difference(&model.joints[j].inertia, &moved);
+            let mut kept = model.joints[j].inertia - moved;
             let moved = moved.transformed(&joint.placement);
             match (joint.parent, &mut model.base) {
                 (Some(p), _) => model.joints[p].inertia += moved,
@@ -88,8 +88,4 @@ fn felt_from_the_base(
     } else {
         Inertia { mass: inertia.mass, first_moment: Vector3::zeros(), rot: Matrix3::zeros() }
     }
-}
-
-fn difference(a: &Inertia<f64>, b: &Inertia<f64>) -> Inertia<f64> {
-    Inertia { mass: a.mass - b.mass, first_moment: a.first_moment - b.first_moment, rot: a.rot - b.rot }
 }
