@@ -167,6 +167,48 @@ fn generated_code_does_not_allocate() {
     assert_eq!(allocations(|| every_function(&Puma560, &mut frames)), 0, "Puma560 allocated");
 }
 
+articulate::robot!(
+    AnymalC,
+    urdf = "tests/data/anymal_c.urdf",
+    floating = true,
+    frames = ["LF_FOOT", "RF_FOOT", "LH_FOOT", "RH_FOOT"]
+);
+
+/// Every method of the `FloatingRobot` trait on `r`, once per frame.
+fn every_floating_function<
+    const N: usize,
+    const NQ: usize,
+    const NV: usize,
+    R: articulate::runtime::FloatingRobot<N, NQ, NV, Scalar = f64>,
+>(
+    r: &R,
+) {
+    let mut q: [f64; NQ] = core::array::from_fn(|i| 0.1 * i as f64 - 0.3);
+    q[3..7].copy_from_slice(&[0.0, 0.0, 0.0, 1.0]);
+    let v: [f64; NV] = core::array::from_fn(|i| 0.2 - 0.05 * i as f64);
+    for k in 0..r.frame_count() {
+        std::hint::black_box((r.frame_pose(&q, k), r.frame_jacobian(&q, k), r.frame_jacobian_dot_times_v(&q, &v, k)));
+    }
+    std::hint::black_box((
+        r.mass_matrix(&q),
+        r.rnea(&q, &v, &v),
+        r.gravity(&q),
+        r.nonlinear_effects(&q, &v),
+        r.forward_dynamics(&q, &v, &v),
+        r.center_of_mass(&q),
+        r.center_of_mass_jacobian(&q),
+        r.centroidal_momentum_matrix(&q),
+        r.centroidal_momentum(&q, &v),
+        r.kinetic_energy(&q, &v),
+        r.potential_energy(&q),
+    ));
+}
+
+#[test]
+fn generated_floating_code_does_not_allocate() {
+    assert_eq!(allocations(|| every_floating_function(&AnymalC)), 0, "AnymalC allocated");
+}
+
 #[test]
 fn contacts_and_the_balance_controller_do_not_allocate() {
     use articulate::runtime::balance::Balance;

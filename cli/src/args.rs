@@ -83,7 +83,7 @@ pub struct ModelArgs {
     /// The root link flies free (a free-flyer root joint, Pinocchio's
     /// conventions): `eval`'s q is [base x y z, quaternion x y z w, joints],
     /// qd and qdd [base linear, angular (base axes), joints]; URDF files,
-    /// `inspect` and `eval` only
+    /// `inspect`, `eval` and `expand` only
     #[arg(long, verbatim_doc_comment)]
     pub floating: bool,
 }
@@ -92,9 +92,9 @@ impl ModelArgs {
     /// `Ok` unless `--floating` is given to `command`, which reads fixed-base models only.
     pub fn fixed_base(&self, command: &str) -> Result<(), String> {
         match self.floating {
-            true => {
-                Err(format!("`--floating` applies to `inspect` and `eval`; `{command}` reads fixed-base models only"))
-            }
+            true => Err(format!(
+                "`--floating` applies to `inspect`, `eval` and `expand`; `{command}` reads fixed-base models only"
+            )),
             false => Ok(()),
         }
     }
@@ -175,6 +175,10 @@ pub struct ExpandArgs {
     /// as `robot!(..., derivatives = true)`
     #[arg(long, verbatim_doc_comment)]
     pub derivatives: bool,
+    /// With --floating: the contact frames, as `robot!(..., floating = true,
+    /// frames = [..])` (links or joints of the URDF)
+    #[arg(long, value_name = "F1,F2,...", value_delimiter = ',', requires = "floating", verbatim_doc_comment)]
+    pub frames: Vec<String>,
     /// The angle-snapping tolerance: angles within TOL rad of a multiple of π/2
     /// are read as exact
     #[arg(long, value_name = "TOL", value_parser = snap, default_value_t = SNAP_TOLERANCE, allow_negative_numbers = true)]

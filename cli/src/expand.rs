@@ -23,6 +23,14 @@ fn spec(a: &ExpandArgs, model_name: &str) -> Result<Spec, String> {
     }
     let mut spec = Spec::new(&name);
     spec.scalar = a.scalar;
+    if a.model.floating {
+        if a.functions.is_some() || a.derivatives {
+            return Err("`--functions` and `--derivatives` apply to fixed-base models: `--floating` generates the \
+                        FloatingRobot trait's functions"
+                .into());
+        }
+        spec.floating = Some(a.frames.clone());
+    }
     if let Some(functions) = &a.functions {
         spec.functions.clone_from(functions);
     }
@@ -40,7 +48,13 @@ pub fn run(a: &ExpandArgs) -> Result<Output, String> {
     let model = a.model.load(a.snap)?;
     let spec = spec(a, &model.name)?;
     let traced = functions(&model, &spec).map_err(|e| e.to_string())?;
-    let mut out = format!("// `robot!` expansion of {} ({} DoF)\n//\n", a.model.file.display(), model.dof());
+    let dof = match a.model.floating {
+        true => {
+            format!("{} joints on a floating base, nq = {}, nv = {}", model.dof(), model.dof() + 7, model.dof() + 6)
+        }
+        false => format!("{} DoF", model.dof()),
+    };
+    let mut out = format!("// `robot!` expansion of {} ({dof})\n//\n", a.model.file.display());
     let _ = writeln!(
         out,
         "// {:28} {:>7} {:>7} {:>5} {:>5} {:>8}  Newton–Euler",

@@ -31,10 +31,7 @@ fn run(command: Option<Command>) -> Result<Output, String> {
         None => Ok(Output { stdout: Cli::command().render_long_help().to_string(), notes: vec![] }),
         Some(Command::Inspect(a)) => inspect::run(&a),
         Some(Command::Eval(a)) => eval::run(&a),
-        Some(Command::Expand(a)) => {
-            a.model.fixed_base("expand")?;
-            expand::run(&a)
-        }
+        Some(Command::Expand(a)) => expand::run(&a),
         Some(Command::Poe(a)) => {
             a.fixed_base("poe")?;
             let model = a.load(0.0)?;

@@ -454,7 +454,13 @@ fn floating_base() {
     bad[6] *= 2.0;
     let bad = bad.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(",");
     assert!(fails(&["eval", &file, "--floating", "--q", &bad]).contains("must be a unit quaternion"));
-    assert!(fails(&["expand", &file, "--floating"]).contains("`expand` reads fixed-base models only"));
+    assert!(fails(&["poe", &file, "--floating"]).contains("`poe` reads fixed-base models only"));
+    let text = ok(&["expand", &file, "--floating", "--frames", "LF_FOOT,RH_FOOT"]);
+    assert!(text.contains("12 joints on a floating base, nq = 19, nv = 18"), "{text}");
+    assert!(text.contains("impl ::articulate::runtime::FloatingRobot<12usize, 19usize, 18usize> for Anymal"), "{text}");
+    assert!(text.contains("FRAME_NAMES: [&'static str; 2usize] = [\"LF_FOOT\", \"RH_FOOT\"];"), "{text}");
+    assert!(fails(&["expand", &file, "--floating", "--frames", "LF_FOT"]).contains("no frame `LF_FOT`"));
+    assert!(fails(&["expand", &file, "--floating", "--derivatives"]).contains("apply to fixed-base models"));
     let dh = root("robots/descriptions/puma560.toml");
     assert!(fails(&["inspect", &dh, "--floating"]).contains("apply to URDF files only"));
 }

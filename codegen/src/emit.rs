@@ -107,7 +107,7 @@ impl Target {
         let value = match f.graph.nodes()[i] {
             Node::Const(_) => return None,
             Node::Input { arg, index } => {
-                let (a, k) = (format_ident!("{}", f.kind.args()[arg as usize]), index as usize);
+                let (a, k) = (format_ident!("{}", f.args[arg as usize].name), index as usize);
                 match w {
                     Width::One => quote!(#a[#k]),
                     Width::Lanes => {
@@ -344,6 +344,38 @@ impl Target {
         })
     }
 
+    /// For a floating-base function: every output NaN unless the quaternion
+    /// `q[3..7]` is a unit one within `QUATERNION_TOLERANCE` (`q` is read
+    /// normalised, as the engine reads it).
+    fn quaternion_check(&self, f: &Function) -> TokenStream {
+        let (t, krate) = (self.scalar.tokens(), &self.krate);
+        let na = quote!(#krate::nalgebra);
+        let tol = self.scalar.literal(articulate_model::floating::QUATERNION_TOLERANCE);
+        let one = self.scalar.literal(1.0);
+        let nan = quote!(#t::NAN);
+        let pose =
+            quote!(#krate::spatial::Transform::new(#na::Matrix3::from_element(#nan), #na::Vector3::from_element(#nan)));
+        let result = match f.shape {
+            Shape::Scalar => nan,
+            Shape::Vector(n) => quote!(#na::SVector::<#t, #n>::from_element(#nan)),
+            Shape::Matrix(r, c) => quote!(#na::SMatrix::<#t, #r, #c>::from_element(#nan)),
+            Shape::Matrices(k, r, c) => quote!([#na::SMatrix::<#t, #r, #c>::from_element(#nan); #k]),
+            Shape::Pose => pose,
+            Shape::Poses(_) => quote!({
+                for o in out.iter_mut() {
+                    *o = #pose;
+                }
+            }),
+            _ => unreachable!("no floating-base function has the shape {:?}", f.shape),
+        };
+        quote! {
+            let n2 = q[3] * q[3] + q[4] * q[4] + q[5] * q[5] + q[6] * q[6];
+            if !(n2 - #one <= #tol && #one - n2 <= #tol) {
+                return #result;
+            }
+        }
+    }
+
     /// The return type of `f`.
     pub fn return_type(&self, f: &Function) -> TokenStream {
         let (t, krate) = (self.scalar.tokens(), &self.krate);
@@ -371,25 +403,29 @@ impl Target {
     }
 
     fn emit(&self, f: &Function, w: Width) -> TokenStream {
-        let (t, n) = (self.scalar.tokens(), f.dof);
-        let (name, state, ret, prelude) = match w {
-            Width::One => (f.kind.name().to_string(), quote!([#t; #n]), self.return_type(f), None),
+        let t = self.scalar.tokens();
+        let (name, ret, prelude) = match w {
+            Width::One => (f.kind.name().to_string(), self.return_type(f), None),
             Width::Lanes => {
                 let (krate, ret) = (&self.krate, self.return_type(f));
                 let ret = if matches!(f.shape, Shape::Poses(_)) { ret } else { quote!([#ret; #LANES]) };
                 let prelude = quote!(type V = #krate::lanes::f64x4;);
-                (format!("{}_lanes", f.kind.name()), quote!([[#t; #n]; #LANES]), ret, Some(prelude))
+                (format!("{}_lanes", f.kind.name()), ret, Some(prelude))
             }
         };
         let name = Ident::new(&name, Span::call_site());
-        let args = f.kind.args().iter().map(|a| {
-            let a = format_ident!("{}", a);
-            quote!(#a: &#state)
+        let args = f.args.iter().map(|a| {
+            let (name, len) = (format_ident!("{}", a.name), a.len);
+            match w {
+                Width::One => quote!(#name: &[#t; #len]),
+                Width::Lanes => quote!(#name: &[[#t; #len]; #LANES]),
+            }
         });
+        let check = (f.floating && w == Width::One).then(|| self.quaternion_check(f));
         let c = f.counts();
         let doc = format!(
             " {}{}\n\n Generated: {} multiplications, {} additions/subtractions, {} negations, {} divisions, {} sin/cos pairs{}{}{}.",
-            f.kind.doc(),
+            if f.floating { f.kind.floating_doc() } else { f.kind.doc() },
             match w {
                 Width::One => "",
                 Width::Lanes => " For four states at once: state `l` is entry `l` of each argument and of the result, computed in lane `l` of `f64x4` by the same operations, in the same order, as the one-state function's.",
@@ -429,6 +465,7 @@ impl Target {
             #[allow(unused_variables, clippy::all)]
             pub fn #name(#(#args),*) -> #ret {
                 #prelude
+                #check
                 #body
                 #result
             }

@@ -5,9 +5,10 @@
 use crate::expr::{record, Expr, Graph, Node, Unnegated};
 use articulate_model::algorithms as alg;
 pub use articulate_model::algorithms::Formulation;
-use articulate_model::model::Model;
+use articulate_model::floating::{self as fl, FloatingData};
+use articulate_model::model::{Model, Problem};
 use articulate_model::spatial::Transform;
-use articulate_model::{Data, Error};
+use articulate_model::{Data, Error, Real};
 
 /// What a function computes; also its name in generated code.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -46,6 +47,20 @@ pub enum Kind {
     GravityDerivatives,
     /// `inverse_mass_matrix`: `M(q)⁻¹`.
     InverseMassMatrix,
+    /// `nonlinear_effects`: `C(q, v) v + g(q)` (floating base).
+    NonlinearEffects,
+    /// `frame_jacobians`: the Jacobians of the contact frames (floating base).
+    FrameJacobians,
+    /// `frame_jacobians_dot_times_v`: `J̇ v` of the contact frames (floating base).
+    FrameJacobiansDotTimesV,
+    /// `center_of_mass`: the centre of mass in the world (floating base).
+    CenterOfMass,
+    /// `center_of_mass_jacobian`: `ċ = J_c v` (floating base).
+    CenterOfMassJacobian,
+    /// `centroidal_momentum_matrix`: `A_g(q)` (floating base).
+    CentroidalMomentumMatrix,
+    /// `centroidal_momentum`: `h_g = A_g v` (floating base).
+    CentroidalMomentum,
 }
 
 impl Kind {
@@ -70,7 +85,26 @@ impl Kind {
     pub const DERIVATIVES: [Kind; 4] =
         [Kind::RneaDerivatives, Kind::ForwardDynamicsDerivatives, Kind::GravityDerivatives, Kind::InverseMassMatrix];
 
-    /// Every kind: the default ones, then those generated only when asked for.
+    /// What `robot!(.., floating = true)` generates: the runtime's
+    /// `FloatingRobot` trait, traced by [`trace_floating`].
+    pub const FLOATING: [Kind; 14] = [
+        Kind::FramePoses,
+        Kind::FrameJacobians,
+        Kind::FrameJacobiansDotTimesV,
+        Kind::MassMatrix,
+        Kind::Rnea,
+        Kind::Gravity,
+        Kind::NonlinearEffects,
+        Kind::ForwardDynamics,
+        Kind::CenterOfMass,
+        Kind::CenterOfMassJacobian,
+        Kind::CentroidalMomentumMatrix,
+        Kind::CentroidalMomentum,
+        Kind::KineticEnergy,
+        Kind::PotentialEnergy,
+    ];
+
+    /// Every fixed-base kind: the default ones, then those generated only when asked for.
     pub const ALL: [Kind; 16] = {
         let mut all = [Kind::Christoffel; 16];
         let mut i = 0;
@@ -105,10 +139,17 @@ impl Kind {
             Kind::ForwardDynamicsDerivatives => "forward_dynamics_derivatives",
             Kind::GravityDerivatives => "gravity_derivatives",
             Kind::InverseMassMatrix => "inverse_mass_matrix",
+            Kind::NonlinearEffects => "nonlinear_effects",
+            Kind::FrameJacobians => "frame_jacobians",
+            Kind::FrameJacobiansDotTimesV => "frame_jacobians_dot_times_v",
+            Kind::CenterOfMass => "center_of_mass",
+            Kind::CenterOfMassJacobian => "center_of_mass_jacobian",
+            Kind::CentroidalMomentumMatrix => "centroidal_momentum_matrix",
+            Kind::CentroidalMomentum => "centroidal_momentum",
         }
     }
 
-    /// The kind whose generated function is called `name`.
+    /// The fixed-base kind whose generated function is called `name`.
     pub fn from_name(name: &str) -> Option<Kind> {
         Kind::ALL.into_iter().find(|k| k.name() == name)
     }
@@ -127,9 +168,13 @@ impl Kind {
         }
     }
 
-    /// The joint-space arguments, in order.
+    /// The joint-space arguments of the fixed-base function, in order.
     pub fn args(self) -> &'static [&'static str] {
         match self {
+            Kind::CenterOfMass | Kind::CenterOfMassJacobian | Kind::CentroidalMomentumMatrix | Kind::FrameJacobians => {
+                &["q"]
+            }
+            Kind::NonlinearEffects | Kind::FrameJacobiansDotTimesV | Kind::CentroidalMomentum => &["q", "qd"],
             Kind::Fk
             | Kind::FramePoses
             | Kind::Jacobian
@@ -145,12 +190,31 @@ impl Kind {
         }
     }
 
+    /// The arguments of the function generated for `model`: `q`, `qd`, `qdd`
+    /// or `tau` of `dof` entries on a fixed base; on a floating one (Pinocchio's
+    /// layout) `q` of `nq`, then `v`, `a` or `tau` of `nv`.
+    pub fn arguments(self, model: &Model) -> Vec<Argument> {
+        let floating = model.is_floating();
+        let (n, nq, nv) = (model.dof(), model.dof() + 7, model.dof() + 6);
+        self.args()
+            .iter()
+            .map(|&name| match (floating, name) {
+                (false, _) => Argument { name, len: n },
+                (true, "q") => Argument { name, len: nq },
+                (true, "qd") => Argument { name: "v", len: nv },
+                (true, "qdd") => Argument { name: "a", len: nv },
+                (true, _) => Argument { name, len: nv },
+            })
+            .collect()
+    }
+
     /// Whether its outputs read the inertias only through the Lagrangian, so
     /// that it may be traced on the [regrouped](Model::regrouped) model.
     pub fn joint_space_dynamics(self) -> bool {
         matches!(
             self,
             Kind::MassMatrix
+                | Kind::NonlinearEffects
                 | Kind::Rnea
                 | Kind::Gravity
                 | Kind::Coriolis
@@ -193,8 +257,44 @@ impl Kind {
             }
             Kind::GravityDerivatives => "`∂g/∂q` of the gravity torques.",
             Kind::InverseMassMatrix => "The inverse of the joint-space inertia matrix, `M(q)⁻¹` (an unrolled `L D Lᵀ`).",
+            Kind::NonlinearEffects => "Nonlinear effects `C(q, v) v + g(q)`: RNEA at `a = 0`.",
+            Kind::FrameJacobians => {
+                "Jacobians of the contact frames, `[ṗ; ω] = J(q) v` (linear velocity of each frame's origin, then angular velocity, world axes), in `FRAME_NAMES` order."
+            }
+            Kind::FrameJacobiansDotTimesV => {
+                "`J̇(q, v) v` of each contact frame: its acceleration `[a; ω̇]` at `a = 0`, without gravity."
+            }
+            Kind::CenterOfMass => "Centre of mass in the world, `c = Σᵢ mᵢ cᵢ / Σᵢ mᵢ`.",
+            Kind::CenterOfMassJacobian => "Jacobian of the centre of mass, `ċ = J_c(q) v`.",
+            Kind::CentroidalMomentumMatrix => {
+                "Centroidal momentum matrix `A_g(q)`: `h_g = A_g v`, rows linear then angular momentum about the centre of mass, world axes."
+            }
+            Kind::CentroidalMomentum => "Centroidal momentum `h_g = A_g(q) v`.",
         }
     }
+
+    /// The equation on a floating base, where it differs from [`Kind::doc`].
+    pub fn floating_doc(self) -> &'static str {
+        match self {
+            Kind::FramePoses => "Poses of the contact frames in the world, in `FRAME_NAMES` order, stored into `out`.",
+            Kind::MassMatrix => "Mass matrix `M(q)`, `nv × nv`, the base's six rows and columns first (composite-rigid-body algorithm).",
+            Kind::Rnea => "Inverse dynamics `τ = M(q) a + C(q, v) v + g(q)`: the spatial force on the base (base axes), then the joint torques (recursive Newton–Euler).",
+            Kind::Gravity => "Gravity `g(q)`: the force on the base and the joint torques that hold the robot still.",
+            Kind::ForwardDynamics => "Forward dynamics `a = M(q)⁻¹ (τ − C(q, v) v − g(q))` (an unrolled `Lᵀ D L` solve of the mass matrix, eliminating from the leaves to the base).",
+            Kind::KineticEnergy => "Kinetic energy `½ vᵀ M(q) v`.",
+            Kind::PotentialEnergy => "Potential energy `−m gᵀ c(q)`.",
+            k => k.doc(),
+        }
+    }
+}
+
+/// An argument of a generated function.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Argument {
+    /// Its name in the generated code.
+    pub name: &'static str,
+    /// How many entries it has.
+    pub len: usize,
 }
 
 /// How the outputs are laid out.
@@ -224,8 +324,12 @@ pub enum Shape {
 pub struct Function {
     /// Which algorithm.
     pub kind: Kind,
-    /// The model's degrees of freedom: the length of each argument.
+    /// The model's degrees of freedom (its joints; a floating base adds six).
     pub dof: usize,
+    /// The arguments, in order ([`Kind::arguments`]).
+    pub args: Vec<Argument>,
+    /// Whether it is a floating-base function (traced by [`trace_floating`]).
+    pub floating: bool,
     /// The expression graph, only the nodes the outputs need.
     pub graph: Graph,
     /// The output nodes, laid out as `shape` says.
@@ -294,9 +398,130 @@ fn trace_in(model: &Model, kind: Kind, formulation: Option<Formulation>) -> Resu
         evaluate(model, kind, formulation.unwrap_or(Formulation::Spatial), &mut data, &args)
     });
     let (outputs, shape) = result?;
-    let mut f = Function { kind, dof: n, graph, outputs, shape, formulation, forward_mode: false, composed: None };
-    f.graph = live(&f.graph, &mut f.outputs);
-    Ok(f)
+    let args = (0..kind.args().len()).map(|a| Argument { name: kind.args()[a], len: n }).collect();
+    Ok(Function::new(kind, n, args, false, graph, outputs, shape, formulation))
+}
+
+impl Function {
+    /// A traced function, its graph cut down to what `outputs` need.
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        kind: Kind,
+        dof: usize,
+        args: Vec<Argument>,
+        floating: bool,
+        graph: Graph,
+        mut outputs: Vec<Expr>,
+        shape: Shape,
+        formulation: Option<Formulation>,
+    ) -> Self {
+        let graph = live(&graph, &mut outputs);
+        Function { kind, dof, args, floating, graph, outputs, shape, formulation, forward_mode: false, composed: None }
+    }
+}
+
+/// Traces `kind`, one of [`Kind::FLOATING`], on the floating-base `model`
+/// (Pinocchio's layout, [`articulate_model::floating`]), for the contact
+/// frames `frames` (indices into `model.frames`); the dynamics on its
+/// regrouped inertial parameters, as [`trace`] does. An `Err` for a fixed-base
+/// model, an unknown frame or a singular base.
+///
+/// # Panics
+/// For a kind not in [`Kind::FLOATING`].
+pub fn trace_floating(model: &Model, kind: Kind, frames: &[usize]) -> Result<Function, Error> {
+    assert!(Kind::FLOATING.contains(&kind), "{kind:?} has no floating-base form");
+    if !model.is_floating() {
+        return Err(Problem::FixedBase.into());
+    }
+    if let Some(&k) = frames.iter().find(|&&k| k >= model.frames.len()) {
+        return Err(Problem::UnknownFrameIndex { index: k, frames: model.frames.len() }.into());
+    }
+    let regrouped;
+    let traced_on = if kind.joint_space_dynamics() {
+        regrouped = model.regrouped();
+        &regrouped
+    } else {
+        model
+    };
+    let args = kind.arguments(model);
+    let (graph, result) = record(|| {
+        let inputs: Vec<Vec<Expr>> =
+            args.iter().enumerate().map(|(a, arg)| (0..arg.len).map(|i| Expr::input(a, i)).collect()).collect();
+        evaluate_floating(traced_on, kind, frames, &mut FloatingData::new(traced_on), &inputs)
+    });
+    let (outputs, shape) = result?;
+    Ok(Function::new(kind, model.dof(), args, true, graph, outputs, shape, None))
+}
+
+/// The outputs of the floating-base `kind`.
+fn evaluate_floating(
+    model: &Model,
+    kind: Kind,
+    frames: &[usize],
+    data: &mut FloatingData<Expr>,
+    args: &[Vec<Expr>],
+) -> Result<(Vec<Expr>, Shape), Error> {
+    let nv = fl::nv(model);
+    let mut out = vec![];
+    let shape = match kind {
+        Kind::FramePoses => {
+            fl::forward_kinematics(model, data, &args[0])?;
+            frames.iter().for_each(|&k| pose_entries(&data.frame_poses[k], &mut out));
+            Shape::Poses(frames.len())
+        }
+        Kind::FrameJacobians => {
+            for &k in frames {
+                out.extend(fl::frame_jacobian(model, data, &args[0], k)?.iter().copied());
+            }
+            Shape::Matrices(frames.len(), 6, nv)
+        }
+        Kind::FrameJacobiansDotTimesV => {
+            for &k in frames {
+                out.extend(fl::frame_jacobian_dot_times_v(model, data, &args[0], &args[1], k)?.iter().copied());
+            }
+            Shape::Matrices(frames.len(), 6, 1)
+        }
+        Kind::MassMatrix => {
+            out.extend(fl::crba(model, data, &args[0])?.iter().copied());
+            Shape::Matrix(nv, nv)
+        }
+        Kind::Rnea | Kind::Gravity | Kind::NonlinearEffects | Kind::ForwardDynamics => {
+            let r = match kind {
+                Kind::Rnea => fl::rnea(model, data, &args[0], &args[1], &args[2]),
+                Kind::Gravity => fl::gravity(model, data, &args[0]),
+                Kind::NonlinearEffects => fl::nonlinear_effects(model, data, &args[0], &args[1]),
+                _ => floating_forward_dynamics(model, data, args),
+            };
+            out.extend(r?.iter().copied());
+            Shape::Vector(nv)
+        }
+        Kind::CenterOfMass => {
+            out.extend(fl::center_of_mass(model, data, &args[0])?.iter().copied());
+            Shape::Vector(3)
+        }
+        Kind::CenterOfMassJacobian => {
+            out.extend(fl::center_of_mass_jacobian(model, data, &args[0])?.iter().copied());
+            Shape::Matrix(3, nv)
+        }
+        Kind::CentroidalMomentumMatrix => {
+            out.extend(fl::centroidal_momentum_matrix(model, data, &args[0])?.iter().copied());
+            Shape::Matrix(6, nv)
+        }
+        Kind::CentroidalMomentum => {
+            out.extend(fl::centroidal_momentum(model, data, &args[0], &args[1])?.iter().copied());
+            Shape::Vector(6)
+        }
+        Kind::KineticEnergy => {
+            out.push(fl::kinetic_energy(model, data, &args[0], &args[1])?);
+            Shape::Scalar
+        }
+        Kind::PotentialEnergy => {
+            out.push(fl::potential_energy(model, data, &args[0])?);
+            Shape::Scalar
+        }
+        _ => unreachable!("checked by trace_floating"),
+    };
+    Ok((out, shape))
 }
 
 /// The outputs of `kind` (arguments are sized from the model, so only a
@@ -380,8 +605,70 @@ fn evaluate(
             out.extend(alg::mass_matrix_inverse(model, data, &args[0])?.iter().copied());
             Shape::Matrix(n, n)
         }
+        Kind::NonlinearEffects => {
+            out.extend(alg::newton_euler(model, data, formulation, &args[0], Some(&args[1]), None)?.iter().copied());
+            Shape::Vector(n)
+        }
+        Kind::FrameJacobians
+        | Kind::FrameJacobiansDotTimesV
+        | Kind::CenterOfMass
+        | Kind::CenterOfMassJacobian
+        | Kind::CentroidalMomentumMatrix
+        | Kind::CentroidalMomentum => return Err(Problem::FixedBase.into()),
     };
     Ok((out, shape))
+}
+
+/// `a = M⁻¹ (τ − h)` on a floating base, `M` by CRBA and `h = C v + g` by
+/// RNEA, solved by Featherstone's `Lᵀ D L` factorisation (RBDA §6.5), which
+/// eliminates from the leaves to the base so that `M`'s zeros between
+/// branches stay zeros (they fold): one division per degree of freedom.
+/// Traced, it costs fewer operations than the articulated-body algorithm
+/// (`fl::aba`), mul + add: ANYmal C 2893 + 2493 against 4234 + 3543, G1
+/// 8206 + 6908 against 9210 + 7646 (counts in `codegen/tests/floating.rs`).
+fn floating_forward_dynamics<'d>(
+    model: &Model,
+    data: &'d mut FloatingData<Expr>,
+    args: &[Vec<Expr>],
+) -> Result<&'d nalgebra::DVector<Expr>, Error> {
+    let h = fl::nonlinear_effects(model, data, &args[0], &args[1])?.clone();
+    let mut m = fl::crba(model, data, &args[0])?.clone();
+    let n = m.nrows();
+    let mut inv_d = vec![Expr::constant(0.0); n];
+    for k in (0..n).rev() {
+        if m[(k, k)].value() == Some(0.0) {
+            return Err(Problem::SingularBase { pivot: 0.0 }.into());
+        }
+        inv_d[k] = Expr::constant(1.0) / m[(k, k)];
+        for i in (0..k).rev() {
+            let l = m[(k, i)] * inv_d[k];
+            for j in 0..=i {
+                let update = l * m[(k, j)];
+                m[(i, j)] -= update;
+            }
+            m[(k, i)] = l;
+        }
+    }
+    let x = data.qdd.as_mut_slice();
+    for (x, (t, h)) in x.iter_mut().zip(args[2].iter().zip(h.iter())) {
+        *x = *t - *h;
+    }
+    for k in (0..n).rev() {
+        for i in 0..k {
+            let lx = m[(k, i)] * x[k];
+            x[i] -= lx;
+        }
+    }
+    for k in 0..n {
+        x[k] *= inv_d[k];
+    }
+    for k in 0..n {
+        for i in 0..k {
+            let lx = m[(k, i)] * x[i];
+            x[k] -= lx;
+        }
+    }
+    Ok(&data.qdd)
 }
 
 /// `q̈ = M⁻¹ (τ − h)` by an unrolled `L D Lᵀ` of the generated `M` (CRBA) and
@@ -448,7 +735,7 @@ pub fn forward_mode(f: &Function, args: &[usize]) -> Function {
     use articulate_model::Real;
     let nodes = f.graph.nodes();
     let directions: Vec<(u16, u16)> =
-        args.iter().flat_map(|&a| (0..f.dof).map(move |i| (a as u16, i as u16))).collect();
+        args.iter().flat_map(|&a| (0..f.args[a].len).map(move |i| (a as u16, i as u16))).collect();
     let (graph, mut outputs) = record(|| {
         let mut value: Vec<Expr> = Vec::with_capacity(nodes.len());
         let mut tangent: Vec<Vec<Option<Expr>>> = vec![Vec::with_capacity(nodes.len()); directions.len()];
@@ -504,14 +791,16 @@ pub fn forward_mode(f: &Function, args: &[usize]) -> Function {
         }
         out
     });
-    let shape = match (f.kind, args) {
-        (Kind::Rnea, [0, 1]) => Shape::RneaDerivatives(f.dof),
-        _ => Shape::Matrix(f.outputs.len(), f.dof * args.len()),
+    let shape = match (f.kind, args, f.floating) {
+        (Kind::Rnea, [0, 1], false) => Shape::RneaDerivatives(f.dof),
+        _ => Shape::Matrix(f.outputs.len(), directions.len()),
     };
     let graph = live(&graph, &mut outputs);
     Function {
         kind: f.kind,
         dof: f.dof,
+        args: f.args.clone(),
+        floating: f.floating,
         graph,
         outputs,
         shape,

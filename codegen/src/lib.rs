@@ -19,11 +19,12 @@
 
 pub mod emit;
 pub mod expr;
+mod floating;
 pub mod function;
 
 use articulate_model::model::Model;
 pub use emit::{Scalar, Target};
-pub use function::{forward_mode, trace, Counts, Formulation, Function, Kind};
+pub use function::{forward_mode, trace, trace_floating, Argument, Counts, Formulation, Function, Kind};
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;
 use std::path::PathBuf;
@@ -41,6 +42,10 @@ pub struct Spec {
     /// Whether to emit, besides each function, its lane-parallel version
     /// (`rnea_lanes`, ...: [`emit::LANES`] states per call in SIMD lanes; `f64` only).
     pub lanes: bool,
+    /// A floating-base robot with these contact frames (by name), or `None`
+    /// for a fixed base: the functions of [`Kind::FLOATING`] and the runtime's
+    /// `FloatingRobot` trait instead of `functions`.
+    pub floating: Option<Vec<String>>,
     /// The path of the runtime crate in the generated code.
     pub krate: TokenStream,
     /// Description files: the expansion includes them so that editing one recompiles.
@@ -55,6 +60,7 @@ impl Spec {
             scalar: Scalar::F64,
             functions: Kind::DEFAULT.to_vec(),
             lanes: false,
+            floating: None,
             krate: quote!(::articulate::runtime),
             tracked: vec![],
         }
@@ -83,6 +89,13 @@ pub enum Error {
     },
     /// Lane-parallel functions asked for in a scalar other than `f64`.
     LanesNeedF64,
+    /// Lane-parallel functions asked for on a floating base.
+    LanesNeedFixedBase,
+    /// A contact frame the model does not have.
+    UnknownFrame {
+        /// The name asked for.
+        name: String,
+    },
     /// The engine failed while being traced.
     Engine(articulate_model::Error),
 }
@@ -111,6 +124,12 @@ impl std::fmt::Display for Error {
             Error::LanesNeedF64 => {
                 write!(f, "`lanes = 4` computes four `f64` states per call (f64x4): leave out `scalar = f32`")
             }
+            Error::LanesNeedFixedBase => {
+                write!(f, "`lanes = 4` is for fixed-base robots: a floating-base robot is generated one state per call")
+            }
+            Error::UnknownFrame { name } => {
+                write!(f, "no frame `{name}` in the model: contact frames are its links' and joints' names")
+            }
             Error::Engine(e) => write!(f, "{e}"),
         }
     }
@@ -125,6 +144,16 @@ pub fn functions(model: &Model, spec: &Spec) -> Result<Vec<Function>, Error> {
     }
     if spec.lanes && spec.scalar != Scalar::F64 {
         return Err(Error::LanesNeedF64);
+    }
+    if let Some(frames) = &spec.floating {
+        if spec.lanes {
+            return Err(Error::LanesNeedFixedBase);
+        }
+        let ids = frames
+            .iter()
+            .map(|name| model.frame_id(name).ok_or_else(|| Error::UnknownFrame { name: name.clone() }))
+            .collect::<Result<Vec<_>, _>>()?;
+        return Kind::FLOATING.iter().map(|&k| trace_floating(model, k, &ids).map_err(Error::Engine)).collect();
     }
     let inverts = [Kind::ForwardDynamics, Kind::ForwardDynamicsDerivatives, Kind::InverseMassMatrix];
     if let Some(kind) = spec.functions.iter().find(|k| inverts.contains(k)) {
@@ -180,27 +209,19 @@ pub fn expand(model: &Model, spec: &Spec) -> Result<TokenStream, Error> {
 
 /// The expansion of functions already traced from `model` by [`functions`].
 pub fn expand_functions(model: &Model, spec: &Spec, functions: &[Function]) -> TokenStream {
+    if let Some(frames) = &spec.floating {
+        return floating::expand(model, spec, frames, functions);
+    }
     let target = Target { scalar: spec.scalar, krate: spec.krate.clone() };
     let (name, t, krate) = (Ident::new(&spec.name, Span::call_site()), spec.scalar.tokens(), &spec.krate);
     let n = model.dof();
-    let joint_names = model.joints.iter().map(|j| j.name.as_str());
     let frame_names = model.frames.iter().map(|f| f.name.as_str());
     let frames = model.frames.len();
     let tip = model.tip;
-    let limits = model.joints.iter().map(|j| {
-        let (lo, hi) = j.limits.map_or((f64::NEG_INFINITY, f64::INFINITY), |l| (l.lower, l.upper));
-        let (lo, hi) = (spec.scalar.literal(lo), spec.scalar.literal(hi));
-        quote!([#lo, #hi])
-    });
-    let gravity = model.gravity.iter().map(|g| spec.scalar.literal(*g));
+    let joints = joint_constants(model, spec);
     let bodies = functions.iter().map(|f| target.function(f));
     let lane_bodies = functions.iter().filter(|_| spec.lanes).map(|f| target.lane_function(f));
-    let tracked = spec.tracked.iter().map(|p| {
-        let p = p.display().to_string();
-        quote!(
-            const _: &[u8] = include_bytes!(#p);
-        )
-    });
+    let tracked = tracked(spec);
     let all = Kind::DEFAULT.iter().all(|k| spec.functions.contains(k));
     let robot_impl = all.then(|| robot_impl(&name, n, model.frames.len(), &t, krate));
     let derivatives = all && Kind::DERIVATIVES.iter().all(|k| spec.functions.contains(k));
@@ -212,27 +233,19 @@ pub fn expand_functions(model: &Model, spec: &Spec, functions: &[Function]) -> T
         n,
         model.tip_frame().name
     );
+    let declaration = declaration(&name, &doc, tracked);
     quote! {
-        #[doc = #doc]
-        #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-        pub struct #name;
-
-        #(#tracked)*
+        #declaration
 
         #[allow(clippy::all)]
         impl #name {
             /// Degrees of freedom.
             pub const DOF: usize = #n;
-            /// Joint names, in joint order.
-            pub const JOINT_NAMES: [&'static str; #n] = [#(#joint_names),*];
-            /// Joint limits `[lower, upper]` (infinite for continuous joints).
-            pub const JOINT_LIMITS: [[#t; 2]; #n] = [#(#limits),*];
+            #joints
             /// Frame names, in the order of `frame_poses`.
             pub const FRAME_NAMES: [&'static str; #frames] = [#(#frame_names),*];
             /// Index of the tip frame in `FRAME_NAMES`.
             pub const TIP: usize = #tip;
-            /// Gravity in the base frame, m/s².
-            pub const GRAVITY: [#t; 3] = [#(#gravity),*];
 
             #(#bodies)*
 
@@ -244,6 +257,50 @@ pub fn expand_functions(model: &Model, spec: &Spec, functions: &[Function]) -> T
 
         #lanes_impl
     }
+}
+
+/// `JOINT_NAMES`, `JOINT_LIMITS` and `GRAVITY`.
+fn joint_constants(model: &Model, spec: &Spec) -> TokenStream {
+    let (n, t) = (model.dof(), spec.scalar.tokens());
+    let joint_names = model.joints.iter().map(|j| j.name.as_str());
+    let limits = model.joints.iter().map(|j| {
+        let (lo, hi) = j.limits.map_or((f64::NEG_INFINITY, f64::INFINITY), |l| (l.lower, l.upper));
+        let (lo, hi) = (spec.scalar.literal(lo), spec.scalar.literal(hi));
+        quote!([#lo, #hi])
+    });
+    let gravity = model.gravity.iter().map(|g| spec.scalar.literal(*g));
+    let frame = if model.is_floating() { "world" } else { "base" };
+    let gravity_doc = format!(" Gravity in the {frame} frame, m/s².");
+    quote! {
+        /// Joint names, in joint order.
+        pub const JOINT_NAMES: [&'static str; #n] = [#(#joint_names),*];
+        /// Joint limits `[lower, upper]` (infinite for continuous joints).
+        pub const JOINT_LIMITS: [[#t; 2]; #n] = [#(#limits),*];
+        #[doc = #gravity_doc]
+        pub const GRAVITY: [#t; 3] = [#(#gravity),*];
+    }
+}
+
+/// The generated type, its doc comment, and the `tracked` files.
+fn declaration(name: &Ident, doc: &str, tracked: TokenStream) -> TokenStream {
+    quote! {
+        #[doc = #doc]
+        #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+        pub struct #name;
+
+        #tracked
+    }
+}
+
+/// The description files, included so that editing one recompiles.
+fn tracked(spec: &Spec) -> TokenStream {
+    let files = spec.tracked.iter().map(|p| {
+        let p = p.display().to_string();
+        quote!(
+            const _: &[u8] = include_bytes!(#p);
+        )
+    });
+    quote!(#(#files)*)
 }
 
 fn derivatives_impl(name: &Ident, n: usize, t: &TokenStream, krate: &TokenStream) -> TokenStream {

@@ -1,87 +1,213 @@
-//! The floating-base algorithms trace over the symbolic scalar (the step
-//! before `robot!(..., floating = true)`): their graphs on the ANYmal C,
-//! interpreted, equal the `f64` engine.
+//! The floating-base functions (`robot!(.., floating = true)`), traced and
+//! interpreted, against the `f64` engine: on the ANYmal C and the G1 at random
+//! states (their operation counts asserted exactly), and on random floating trees.
 
-use articulate_codegen::expr::{record, Expr};
-use articulate_codegen::function::Shape;
-use articulate_codegen::{Function, Kind};
+use articulate_codegen::{trace_floating, Counts, Function, Kind};
 use articulate_model::floating::{self as fl, FloatingData};
 use articulate_model::model::urdf::UrdfOptions;
+use articulate_model::model::{JointKind, ModelBuilder};
+use articulate_model::random::Xorshift64;
+use articulate_model::spatial::Transform;
 use articulate_model::Model;
+use nalgebra::{Matrix3, Vector3};
+use proptest::prelude::*;
 
-fn anymal() -> Model {
-    let path = format!("{}/../tests/data/anymal_c.urdf", env!("CARGO_MANIFEST_DIR"));
+const TOL: f64 = 1e-12;
+
+fn robot(name: &str) -> Model {
+    let path = format!("{}/../tests/data/{name}.urdf", env!("CARGO_MANIFEST_DIR"));
     Model::from_urdf_file(path, &UrdfOptions::floating()).unwrap()
 }
 
-/// The graph of `f` on symbolic `q` (argument 0), `v` (1) and `a` or `τ` (2).
-fn traced(model: &Model, kind: Kind, f: impl FnOnce(&mut FloatingData<Expr>, &[Vec<Expr>]) -> Vec<Expr>) -> Function {
-    let (graph, outputs) = record(|| {
-        let lengths = [fl::nq(model), fl::nv(model), fl::nv(model)];
-        let args: Vec<Vec<Expr>> =
-            lengths.iter().enumerate().map(|(a, &n)| (0..n).map(|i| Expr::input(a, i)).collect()).collect();
-        f(&mut FloatingData::new(model), &args)
-    });
-    Function {
-        kind,
-        dof: model.dof(),
-        graph,
-        shape: Shape::Vector(outputs.len()),
-        outputs,
-        formulation: None,
-        forward_mode: false,
-        composed: None,
+/// A random state: `q` with a random unit quaternion, `v`, `a` (or `τ`).
+fn state(model: &Model, rng: &mut Xorshift64) -> [Vec<f64>; 3] {
+    let (n, nv) = (model.dof(), fl::nv(model));
+    let r: Vec<f64> = (0..4).map(|_| rng.range(-1.0, 1.0)).collect();
+    let norm = r.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let p: Vec<f64> = (0..3).map(|_| rng.range(-1.0, 1.0)).collect();
+    let joints: Vec<f64> = (0..n).map(|_| rng.range(-2.0, 2.0)).collect();
+    let q = [p, r.iter().map(|x| x / norm).collect(), joints].concat();
+    let mut v = || (0..nv).map(|_| rng.range(-2.0, 2.0)).collect::<Vec<f64>>();
+    [q, v(), v()]
+}
+
+/// What the engine computes for `kind` at `x`, laid out as the traced outputs.
+fn engine(model: &Model, kind: Kind, frames: &[usize], x: &[Vec<f64>; 3]) -> Vec<f64> {
+    let mut d = FloatingData::new(model);
+    let (q, v, a) = (&x[0][..], &x[1][..], &x[2][..]);
+    let copy = |m: &[f64]| m.to_vec();
+    match kind {
+        Kind::FramePoses => {
+            fl::forward_kinematics(model, &mut d, q).unwrap();
+            frames
+                .iter()
+                .flat_map(|&k| {
+                    let p = d.frame_poses[k];
+                    let rot: Vec<f64> = (0..3).flat_map(|r| (0..3).map(move |c| p.rot[(r, c)])).collect();
+                    [rot, p.trans.as_slice().to_vec()].concat()
+                })
+                .collect()
+        }
+        Kind::FrameJacobians => {
+            frames.iter().flat_map(|&k| copy(fl::frame_jacobian(model, &mut d, q, k).unwrap().as_slice())).collect()
+        }
+        Kind::FrameJacobiansDotTimesV => frames
+            .iter()
+            .flat_map(|&k| copy(fl::frame_jacobian_dot_times_v(model, &mut d, q, v, k).unwrap().as_slice()))
+            .collect(),
+        Kind::MassMatrix => copy(fl::crba(model, &mut d, q).unwrap().as_slice()),
+        Kind::Rnea => copy(fl::rnea(model, &mut d, q, v, a).unwrap().as_slice()),
+        Kind::Gravity => copy(fl::gravity(model, &mut d, q).unwrap().as_slice()),
+        Kind::NonlinearEffects => copy(fl::nonlinear_effects(model, &mut d, q, v).unwrap().as_slice()),
+        Kind::ForwardDynamics => copy(fl::aba(model, &mut d, q, v, a).unwrap().as_slice()),
+        Kind::CenterOfMass => copy(fl::center_of_mass(model, &mut d, q).unwrap().as_slice()),
+        Kind::CenterOfMassJacobian => copy(fl::center_of_mass_jacobian(model, &mut d, q).unwrap().as_slice()),
+        Kind::CentroidalMomentumMatrix => copy(fl::centroidal_momentum_matrix(model, &mut d, q).unwrap().as_slice()),
+        Kind::CentroidalMomentum => copy(fl::centroidal_momentum(model, &mut d, q, v).unwrap().as_slice()),
+        Kind::KineticEnergy => vec![fl::kinetic_energy(model, &mut d, q, v).unwrap()],
+        Kind::PotentialEnergy => vec![fl::potential_energy(model, &mut d, q).unwrap()],
+        _ => unreachable!(),
     }
 }
 
-fn close(got: &[f64], expected: &[f64]) -> bool {
+/// The largest difference of the traced `f` from the engine at `x`, relative
+/// to max(1, the largest entry).
+fn error(model: &Model, f: &Function, frames: &[usize], x: &[Vec<f64>; 3]) -> f64 {
+    let args: Vec<&[f64]> = x[..f.args.len()].iter().map(Vec::as_slice).collect();
+    let (got, expected) = (f.eval(&args), engine(model, f.kind, frames, x));
+    assert_eq!(got.len(), expected.len(), "{:?}: output count", f.kind);
     let scale = expected.iter().fold(1.0f64, |m, x| m.max(x.abs()));
-    got.len() == expected.len() && got.iter().zip(expected).all(|(g, e)| (g - e).abs() <= 1e-12 * scale)
+    got.iter().zip(&expected).map(|(g, e)| (g - e).abs() / scale).fold(0.0, f64::max)
+}
+
+fn traced(model: &Model, frames: &[usize]) -> Vec<Function> {
+    Kind::FLOATING.iter().map(|&k| trace_floating(model, k, frames).unwrap()).collect()
+}
+
+/// Multiplications and additions of every floating-base function, in
+/// [`Kind::FLOATING`] order, asserted exactly (regression tests of the compiler).
+const FLOATING_COUNTS: [(&str, [(usize, usize); 14]); 2] = [
+    (
+        "anymal_c",
+        [
+            (442, 337),
+            (526, 390),
+            (871, 642),
+            (946, 904),
+            (1397, 1150),
+            (278, 183),
+            (1317, 1052),
+            (2893, 2493),
+            (364, 306),
+            (573, 428),
+            (1263, 1254),
+            (1141, 970),
+            (553, 408),
+            (355, 292),
+        ],
+    ),
+    (
+        "g1",
+        [
+            (669, 455),
+            (1168, 812),
+            (1410, 963),
+            (2907, 2466),
+            (2701, 2201),
+            (435, 282),
+            (2654, 2125),
+            (8206, 6908),
+            (807, 639),
+            (1367, 956),
+            (2638, 2500),
+            (2507, 2070),
+            (1034, 745),
+            (798, 625),
+        ],
+    ),
+];
+
+const FRAMES: [(&str, [&str; 4]); 2] = [
+    ("anymal_c", ["LF_FOOT", "RF_FOOT", "LH_FOOT", "RH_FOOT"]),
+    ("g1", ["left_ankle_roll_link", "right_ankle_roll_link", "left_rubber_hand", "right_rubber_hand"]),
+];
+
+#[test]
+fn the_floating_functions_of_anymal_and_g1_equal_the_engine() {
+    for ((name, frames), (_, counts)) in FRAMES.iter().zip(&FLOATING_COUNTS) {
+        let model = robot(name);
+        let frames: Vec<usize> = frames.iter().map(|f| model.frame_id(f).unwrap()).collect();
+        let fs = traced(&model, &frames);
+        let mut rng = Xorshift64::new(7);
+        for _ in 0..3 {
+            let x = state(&model, &mut rng);
+            for f in &fs {
+                let e = error(&model, f, &frames, &x);
+                assert!(e <= TOL, "{name}: {:?} differs from the engine by {e:e}", f.kind);
+            }
+        }
+        let got: Vec<(usize, usize)> = fs.iter().map(|f| f.counts()).map(|c: Counts| (c.mul, c.add)).collect();
+        assert_eq!(&got[..], &counts[..], "{name}: operation counts (mul, add) in Kind::FLOATING order");
+    }
 }
 
 #[test]
-fn the_floating_base_algorithms_trace_and_their_graphs_equal_the_engine() {
-    let model = anymal();
-    let r = [0.1, -0.3, 0.2, 0.9];
-    let norm = r.iter().map(|x| x * x).sum::<f64>().sqrt();
-    let q: Vec<f64> =
-        [0.1, -0.2, 0.5].into_iter().chain(r.map(|x| x / norm)).chain((0..12).map(|i| 0.3 * i as f64 - 1.5)).collect();
-    let v: Vec<f64> = (0..18).map(|i| (0.7 * i as f64).sin()).collect();
-    let a: Vec<f64> = (0..18).map(|i| (0.3 * i as f64 + 1.0).cos()).collect();
-    let foot = model.frame_id("LF_FOOT").unwrap();
-    let mut data = FloatingData::new(&model);
-    let cases: Vec<(Function, Vec<f64>)> = vec![
-        (
-            traced(&model, Kind::Rnea, |d, x| {
-                fl::rnea(&model, d, &x[0], &x[1], &x[2]).unwrap().iter().copied().collect()
-            }),
-            fl::rnea(&model, &mut data, &q, &v, &a).unwrap().as_slice().to_vec(),
-        ),
-        (
-            traced(&model, Kind::MassMatrix, |d, x| fl::crba(&model, d, &x[0]).unwrap().iter().copied().collect()),
-            fl::crba(&model, &mut data, &q).unwrap().as_slice().to_vec(),
-        ),
-        (
-            traced(&model, Kind::ForwardDynamics, |d, x| {
-                fl::aba(&model, d, &x[0], &x[1], &x[2]).unwrap().iter().copied().collect()
-            }),
-            fl::aba(&model, &mut data, &q, &v, &a).unwrap().as_slice().to_vec(),
-        ),
-        (
-            traced(&model, Kind::Jacobian, |d, x| {
-                fl::frame_jacobian(&model, d, &x[0], foot).unwrap().iter().copied().collect()
-            }),
-            fl::frame_jacobian(&model, &mut data, &q, foot).unwrap().as_slice().to_vec(),
-        ),
-        (
-            traced(&model, Kind::Jacobian, |d, x| {
-                fl::centroidal_momentum_matrix(&model, d, &x[0]).unwrap().iter().copied().collect()
-            }),
-            fl::centroidal_momentum_matrix(&model, &mut data, &q).unwrap().as_slice().to_vec(),
-        ),
-    ];
-    for (f, expected) in cases {
-        let got = f.eval(&[&q, &v, &a]);
-        assert!(close(&got, &expected), "{:?}: the graph differs from the engine", f.kind);
+fn a_fixed_base_model_has_no_floating_functions() {
+    let model = Model::from_urdf_file(
+        format!("{}/../tests/data/anymal_c.urdf", env!("CARGO_MANIFEST_DIR")),
+        &UrdfOptions::default(),
+    )
+    .unwrap();
+    let e = trace_floating(&model, Kind::MassMatrix, &[]).unwrap_err();
+    assert!(e.to_string().contains("fixed"), "{e}");
+}
+
+/// A random tree of `n` joints on a floating base with a body of its own.
+fn floating_tree(n: usize, seed: u64) -> Model {
+    let mut rng = Xorshift64::new(seed);
+    let mut r = |lo: f64, hi: f64| rng.range(lo, hi);
+    let mut b = ModelBuilder::new("tree", "base", Vector3::new(0.3, -1.0, -9.81));
+    b.floating();
+    let inertia = |r: &mut dyn FnMut(f64, f64) -> f64| {
+        let d = Vector3::new(r(0.05, 1.0), r(0.05, 1.0), r(0.05, 1.0));
+        let rot = Transform::from_xyz_rpy([0.0; 3], [r(-3.0, 3.0), r(-3.0, 3.0), r(-3.0, 3.0)]).rot;
+        rot * Matrix3::from_diagonal(&d) * rot.transpose()
+    };
+    let base_inertia = inertia(&mut r);
+    b.add_body("base", None, &Transform::identity(), r(1.0, 5.0), Vector3::new(r(-0.2, 0.2), 0.0, 0.1), base_inertia)
+        .unwrap();
+    for i in 0..n {
+        // 0: on the base, else below joint p − 1
+        let parent = (r(0.0, i as f64 + 1.0) as usize).min(i).checked_sub(1);
+        let kind = [JointKind::Revolute, JointKind::Prismatic, JointKind::Continuous][(r(0.0, 3.0) as usize).min(2)];
+        let axis = match (r(0.0, 2.0) as usize).min(1) {
+            0 => Vector3::ith((r(0.0, 3.0) as usize).min(2), 1.0),
+            _ => Vector3::new(r(-1.0, 1.0), r(-1.0, 1.0), r(0.2, 1.0)),
+        };
+        let placement =
+            Transform::from_xyz_rpy([r(-0.5, 0.5), r(-0.5, 0.5), r(-0.5, 0.5)], [r(-3.0, 3.0), 0.0, r(-1.0, 1.0)]);
+        let j = b.add_joint(&format!("j{i}"), kind, axis, parent, placement, None).unwrap();
+        let com = Transform::from_xyz_rpy([r(-0.3, 0.3), r(-0.3, 0.3), r(-0.3, 0.3)], [0.0; 3]);
+        let link_inertia = inertia(&mut r);
+        b.add_body(&format!("l{i}"), Some(j), &com, r(0.1, 3.0), Vector3::zeros(), link_inertia).unwrap();
+        b.add_frame(&format!("f{i}"), Some(j), placement).unwrap();
+    }
+    b.build().unwrap()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 40, ..ProptestConfig::default() })]
+
+    #[test]
+    fn random_floating_trees(n in 1usize..=6, seed in 1u64..u64::MAX) {
+        let model = floating_tree(n, seed);
+        let frames: Vec<usize> = (0..model.frames.len()).filter(|k| model.frames[*k].name.starts_with('f')).collect();
+        let fs = traced(&model, &frames);
+        let mut rng = Xorshift64::new(seed ^ 0x5eed);
+        let x = state(&model, &mut rng);
+        for f in &fs {
+            let e = error(&model, f, &frames, &x);
+            prop_assert!(e <= TOL, "{:?} differs from the engine by {e:e}", f.kind);
+        }
     }
 }

@@ -93,6 +93,10 @@ fn engine(model: &Model, kind: Kind, args: &[Vec<f64>]) -> Vec<f64> {
         }
         Kind::GravityDerivatives => alg::gravity_derivatives(model, &mut d, &args[0]).unwrap().as_slice().to_vec(),
         Kind::InverseMassMatrix => alg::mass_matrix_inverse(model, &mut d, &args[0]).unwrap().as_slice().to_vec(),
+        Kind::NonlinearEffects => {
+            alg::nonlinear_effects(model, &mut d, &args[0], &args[1]).unwrap().as_slice().to_vec()
+        }
+        k => unreachable!("{k:?} is a floating-base function (codegen/tests/floating.rs)"),
     }
 }
 
@@ -128,6 +132,8 @@ fn natural_scale(model: &Model, kind: Kind, state: &[Vec<f64>]) -> f64 {
         Kind::ForwardDynamicsDerivatives | Kind::InverseMassMatrix => 0.0,
         Kind::KineticEnergy => m * qd * qd,
         Kind::ForwardDynamics => (tau + h) / m,
+        Kind::NonlinearEffects => m * qd * qd + weight,
+        k => unreachable!("{k:?} is a floating-base function (codegen/tests/floating.rs)"),
     }
 }
 

@@ -59,10 +59,14 @@ pub struct Call {
     pub runtime: Option<syn::Path>,
     /// `lanes = 4`: the lane-parallel functions too.
     pub lanes: Option<Span>,
+    /// `floating = true`: a free-flying base.
+    pub floating: Option<At<bool>>,
+    /// `frames = ["LF_FOOT", ...]`: the contact frames of a floating-base robot.
+    pub frames: Option<At<Vec<LitStr>>>,
 }
 
-const OPTIONS: &str =
-    "urdf, dh, poe, root, tip, lock, gravity, tool, scalar, functions, derivatives, snap, runtime, lanes";
+const OPTIONS: &str = "urdf, dh, poe, root, tip, lock, gravity, tool, scalar, functions, derivatives, snap, runtime, \
+                       lanes, floating, frames";
 
 const STARTS_WITH_NAME: &str =
     "robot! starts with the name of the type to generate, then the options: `robot!(Panda, urdf = \"panda.urdf\")`";
@@ -298,6 +302,30 @@ fn function(name: &Ident) -> syn::Result<Kind> {
     })
 }
 
+/// `["name", ...]`, each name once.
+fn frame_names(input: ParseStream) -> syn::Result<At<Vec<LitStr>>> {
+    let content;
+    let b = bracketed!(content in input);
+    let mut names: Vec<LitStr> = vec![];
+    for n in Punctuated::<LitStr, Token![,]>::parse_terminated(&content).map_err(|e| {
+        syn::Error::new(e.span(), "`frames` takes a list of frame names: `frames = [\"LF_FOOT\", \"RF_FOOT\"]`")
+    })? {
+        if names.iter().any(|m| m.value() == n.value()) {
+            return error(n.span(), format!("frame `{}` listed twice", n.value()));
+        }
+        names.push(n);
+    }
+    Ok(At { value: names, span: b.span.join() })
+}
+
+/// `true` or `false`, for option `key`.
+fn boolean(input: ParseStream, key: &Ident) -> syn::Result<bool> {
+    let b: syn::LitBool = input
+        .parse()
+        .map_err(|e| syn::Error::new(e.span(), format!("`{key}` takes `true` or `false`: `{key} = true`")))?;
+    Ok(b.value)
+}
+
 /// The string literal value of option `key`.
 fn string(input: ParseStream, key: &Ident) -> syn::Result<LitStr> {
     input.parse().map_err(|e| syn::Error::new(e.span(), format!("`{key}` takes a string literal: `{key} = \"...\"`")))
@@ -345,6 +373,8 @@ impl Parse for Call {
             snap: None,
             runtime: None,
             lanes: None,
+            floating: None,
+            frames: None,
         };
         while !input.is_empty() {
             input.parse::<Token![,]>()?;
@@ -378,12 +408,9 @@ impl Parse for Call {
                     set(&mut call.scalar, At { value: scalar, span }, &key)?
                 }
                 "functions" => set(&mut call.functions, functions(input)?, &key)?,
-                "derivatives" => {
-                    let b: syn::LitBool = input.parse().map_err(|e| {
-                        syn::Error::new(e.span(), "`derivatives` takes `true` or `false`: `derivatives = true`")
-                    })?;
-                    set(&mut call.derivatives, At { value: b.value, span }, &key)?
-                }
+                "derivatives" => set(&mut call.derivatives, At { value: boolean(input, &key)?, span }, &key)?,
+                "floating" => set(&mut call.floating, At { value: boolean(input, &key)?, span }, &key)?,
+                "frames" => set(&mut call.frames, frame_names(input)?, &key)?,
                 "snap" => {
                     let x = number(input)?;
                     if let Err(e) = Snapping::new(x) {

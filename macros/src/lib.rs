@@ -17,7 +17,9 @@
 //! (inline DH); `scalar = f32 | f64`; `functions = [fk, jacobian, ...]` (default: the
 //! `Robot` trait's eleven); `derivatives = true` (adds `rnea_derivatives`,
 //! `forward_dynamics_derivatives`, `gravity_derivatives`, `inverse_mass_matrix`: the
-//! `Derivatives` trait);
+//! `Derivatives` trait); `floating = true` with `frames = ["LF_FOOT", ...]` (URDF: the
+//! tree on a free-flying base, Pinocchio's state layout, the `FloatingRobot` trait over
+//! those contact frames);
 //! `snap = 1e-9` (the angle-snapping tolerance, at most 1e-6: angles closer than it
 //! to a multiple of π/2 are read as exact; lengths and inertias never move); `runtime = path` (the
 //! runtime crate's path in the generated code, default `::articulate::runtime`).

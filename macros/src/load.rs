@@ -95,20 +95,73 @@ fn urdf_span(call: &Call, path: &LitStr, problem: &Problem) -> Span {
 
 fn urdf(call: &Call, path: &LitStr, spec: &mut Spec) -> syn::Result<Model> {
     reject(span_of(&call.tool), "`tool` applies to inline DH tables only: in a URDF, name a link as `tip`")?;
+    let floating = floating(call)?;
     let options = UrdfOptions {
         root: call.root.as_ref().map(LitStr::value),
         tip: call.tip.as_ref().map(LitStr::value),
         lock: call.lock.as_ref().map(|l| l.value.iter().map(|a| a.value.clone()).collect()).unwrap_or_default(),
         snap: snap(call),
-        floating: false,
+        floating,
     };
     let file = resolve(path);
     let model = Model::from_urdf_file(&file, &options).map_err(|e| {
         let span = urdf_span(call, path, &e.problem);
         file_error(e, path, span, true)
     })?;
+    if floating {
+        let frames = call.frames.as_ref().map_or(&[][..], |f| &f.value[..]);
+        for f in frames {
+            if model.frame_id(&f.value()).is_none() {
+                return Err(error(f.span(), unknown_frame(&model, &path.value(), &f.value())));
+            }
+        }
+        spec.floating = Some(frames.iter().map(LitStr::value).collect());
+    }
     spec.tracked.push(file);
     Ok(model)
+}
+
+/// Whether the call asks for a floating base; an error for the options a
+/// floating-base robot does not take (and for `frames` without it).
+fn floating(call: &Call) -> syn::Result<bool> {
+    let floating = call.floating.as_ref().is_some_and(|f| f.value);
+    if !floating {
+        let message = "`frames` names the contact frames of a floating-base robot: add `floating = true`";
+        return reject(span_of(&call.frames), message).map(|_| false);
+    }
+    reject(
+        call.tip.as_ref().map(LitStr::span),
+        "a floating-base robot has no tip: name its contact frames in `frames = [..]`",
+    )?;
+    let generated = "a floating-base robot! generates the FloatingRobot trait's functions";
+    reject(span_of(&call.functions), &format!("`functions` applies to fixed-base robots: {generated}"))?;
+    reject(span_of(&call.derivatives), &format!("`derivatives` applies to fixed-base robots so far: {generated}"))?;
+    reject(call.lanes, &articulate_codegen::Error::LanesNeedFixedBase.to_string())?;
+    Ok(true)
+}
+
+/// A contact frame that the URDF does not have, with the names it has.
+fn unknown_frame(model: &Model, file: &str, name: &str) -> String {
+    let mut names: Vec<&str> = model.frames.iter().map(|f| f.name.as_str()).collect();
+    names.sort_by_key(|n| edit_distance(n, name));
+    let nearest: Vec<String> = names.iter().take(5).map(|n| format!("`{n}`")).collect();
+    format!("{file}: no frame `{name}` (a link or joint name); the nearest: {}", nearest.join(", "))
+}
+
+/// How many single-character edits turn `a` into `b` (Levenshtein).
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut diagonal = row[0];
+        row[0] = i + 1;
+        for (j, cb) in b.iter().enumerate() {
+            let next = (diagonal + usize::from(ca != *cb)).min(row[j] + 1).min(row[j + 1] + 1);
+            diagonal = row[j + 1];
+            row[j + 1] = next;
+        }
+    }
+    row[b.len()]
 }
 
 /// The model of an inline table; a problem of one row is reported at that row.
@@ -203,12 +256,14 @@ fn representable(model: &Model, scalar: Scalar, span: impl Fn(Option<usize>) -> 
     Ok(())
 }
 
-/// Rejects `root`, `tip` and `lock`, which only a URDF has.
+/// Rejects `root`, `tip`, `lock`, `floating` and `frames`, which only a URDF has.
 fn urdf_only(call: &Call) -> syn::Result<()> {
     for (span, key) in [
         (call.root.as_ref().map(LitStr::span), "root"),
         (call.tip.as_ref().map(LitStr::span), "tip"),
         (span_of(&call.lock), "lock"),
+        (span_of(&call.floating), "floating"),
+        (span_of(&call.frames), "frames"),
     ] {
         reject(span, &format!("`{key}` applies to URDF descriptions only"))?;
     }

@@ -1,6 +1,7 @@
-//! Proof that the code `robot!` generates is `no_std`-ready: two robots
+//! Proof that the code `robot!` generates is `no_std`-ready: three robots
 //! compiled to `f32` (the PUMA 560 from its DH file, a planar 2R arm from an
-//! inline DH table, with the derivatives of its dynamics), and the runtime's PD + gravity controller and simulation
+//! inline DH table, with the derivatives of its dynamics, the ANYmal C on a
+//! floating base), and the runtime's PD + gravity controller and simulation
 //! driving them through the [`Robot`] trait, built on `articulate-runtime` without its `std`
 //! feature (libm trigonometry, stack-only nalgebra types).
 //!
@@ -13,8 +14,9 @@
 use articulate_macros::robot;
 use articulate_runtime::control::{JointGains, JointReference, JointState, PdGravity};
 use articulate_runtime::nalgebra::RealField;
+use articulate_runtime::nalgebra::SVector;
 use articulate_runtime::sim::{self, simulate, Integrator};
-use articulate_runtime::{Derivatives, ForwardDynamicsDerivatives, Real, Robot};
+use articulate_runtime::{Derivatives, FloatingRobot, ForwardDynamicsDerivatives, Real, Robot};
 
 robot!(Puma560F32, dh = "../robots/descriptions/puma560.toml", scalar = f32, runtime = ::articulate_runtime);
 
@@ -29,6 +31,29 @@ robot!(
     derivatives = true,
     runtime = ::articulate_runtime
 );
+
+robot!(
+    AnymalF32,
+    urdf = "../tests/data/anymal_c.urdf",
+    floating = true,
+    frames = ["LF_FOOT", "RF_FOOT", "LH_FOOT", "RH_FOOT"],
+    scalar = f32,
+    runtime = ::articulate_runtime
+);
+
+/// What holds the ANYmal C still at `q` with its four feet on the ground:
+/// gravity's generalised force `g(q)` (base wrench, then joint torques).
+pub fn anymal_standing_load(q: &[f32; 19]) -> SVector<f32, 18> {
+    standing_load(&AnymalF32, q)
+}
+
+/// `g(q)` of any floating-base robot.
+pub fn standing_load<const N: usize, const NQ: usize, const NV: usize, R: FloatingRobot<N, NQ, NV>>(
+    robot: &R,
+    q: &[R::Scalar; NQ],
+) -> SVector<R::Scalar, NV> {
+    robot.gravity(q)
+}
 
 /// The PUMA 560 under [`PdGravity`] towards `target`: `steps` semi-implicit
 /// Euler steps of `dt` from `state` (`Err` where the simulation diverges).

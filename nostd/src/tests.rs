@@ -191,3 +191,48 @@ fn pd_gravity_regulates_to_the_set_point() {
         assert!((state.q[i] - target.q[i]).abs() < 1e-3 && state.qd[i].abs() < 1e-3, "puma560 joint {i}: {state:?}");
     }
 }
+
+robot!(
+    AnymalF64,
+    urdf = "../tests/data/anymal_c.urdf",
+    floating = true,
+    frames = ["LF_FOOT", "RF_FOOT", "LH_FOOT", "RH_FOOT"],
+    scalar = f64,
+    runtime = ::articulate_runtime
+);
+
+#[test]
+fn the_f32_floating_robot_agrees_with_f64() {
+    for k in 0..20 {
+        let mut q = state::<19>(k, 1);
+        let norm = q[3..7].iter().map(|x| x * x).sum::<f32>().sqrt();
+        q[3..7].iter_mut().for_each(|x| *x /= norm);
+        let (v, a) = (state::<18>(k, 2), state::<18>(k, 3));
+        let wide = |x: &[f32]| x.iter().map(|&x| f64::from(x)).collect::<Vec<f64>>();
+        let (q64, v64, a64): ([f64; 19], [f64; 18], [f64; 18]) =
+            (wide(&q).try_into().unwrap(), wide(&v).try_into().unwrap(), wide(&a).try_into().unwrap());
+        let pairs = [
+            ("gravity", wide(anymal_standing_load(&q).as_slice()), AnymalF64::gravity(&q64).as_slice().to_vec()),
+            (
+                "rnea",
+                wide(AnymalF32::rnea(&q, &v, &a).as_slice()),
+                AnymalF64::rnea(&q64, &v64, &a64).as_slice().to_vec(),
+            ),
+            (
+                "mass_matrix",
+                wide(AnymalF32::mass_matrix(&q).as_slice()),
+                AnymalF64::mass_matrix(&q64).as_slice().to_vec(),
+            ),
+            (
+                "frame_jacobian",
+                wide(AnymalF32.frame_jacobian(&q, 2).as_slice()),
+                AnymalF64.frame_jacobian(&q64, 2).as_slice().to_vec(),
+            ),
+        ];
+        for (what, got, expected) in pairs {
+            let scale = expected.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+            let err = got.iter().zip(&expected).map(|(g, e)| (g - e).abs() / scale).fold(0.0, f64::max);
+            assert!(err <= TOL, "anymal {what} at state {k}: {err:e} relative");
+        }
+    }
+}

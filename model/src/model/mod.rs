@@ -176,6 +176,11 @@ impl Model {
         self.joints.len()
     }
 
+    /// Whether the base flies free ([`Base::Floating`]).
+    pub fn is_floating(&self) -> bool {
+        matches!(self.base, Base::Floating(_))
+    }
+
     /// The base frame (the first frame, fixed to the world).
     pub fn base_frame(&self) -> &Frame {
         &self.frames[0]
