@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # What `robot!` costs at compile time: a crate with one 7-DoF URDF robot (the
 # Panda, all functions), release build, with and without the macro call, and
-# with the derivatives of the dynamics (`derivatives = true`).
-#   bash benches/compile_cost.sh        (from the repository root)
+# with the derivatives of the dynamics (`derivatives = true`); and the 35-DoF
+# humanoid G1 on a floating base (`floating = true`, four contact frames).
+#   bash benches/compile_cost.sh        (from the repository root; VARIANTS="g1-floating" for one)
 # Dependencies are built first; then each variant's crate alone is rebuilt
 # (touch + cargo build --release) three times and the median wall time printed.
 set -euo pipefail
@@ -10,6 +11,7 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 W="${TMPDIR:-/tmp}/articulate-compile-cost"
 rm -rf "$W" && mkdir -p "$W/src"
 cp "$ROOT/robots/descriptions/panda.urdf" "$W/panda.urdf"
+cp "$ROOT/tests/data/g1.urdf" "$W/g1.urdf"
 cat > "$W/Cargo.toml" <<TOML
 [package]
 name = "compile-cost"
@@ -20,7 +22,13 @@ articulate = { path = "$ROOT" }
 [workspace]
 TOML
 variant() {
-  if [ "$1" = with-derivatives ]; then
+  if [ "$1" = g1-floating ]; then
+    cat > "$W/src/lib.rs" <<'RS'
+articulate::robot!(G1, urdf = "g1.urdf", floating = true,
+    frames = ["left_ankle_roll_link", "right_ankle_roll_link", "left_rubber_hand", "right_rubber_hand"]);
+pub fn load(q: &[f64; 36]) -> f64 { G1::gravity(q)[0] }
+RS
+  elif [ "$1" = with-derivatives ]; then
     cat > "$W/src/lib.rs" <<'RS'
 articulate::robot!(Panda, urdf = "panda.urdf", root = "panda_link0", tip = "panda_hand_tcp",
     lock = { panda_finger_joint1: 0.0, panda_finger_joint2: 0.0 }, derivatives = true);
@@ -40,7 +48,7 @@ RS
 }
 cd "$W"
 variant with && cargo build --release -q 2>/dev/null   # dependencies, once
-for v in without with with-derivatives; do
+for v in ${VARIANTS:-without with with-derivatives g1-floating}; do
   variant "$v"
   times=()
   for _ in 1 2 3; do

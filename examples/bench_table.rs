@@ -33,6 +33,35 @@ const OPS: [&str; 10] = [
     "forward_dynamics_derivatives",
 ];
 
+const FLOATING_ROBOTS: [&str; 2] = ["anymal_c", "g1"];
+const FLOATING_OPS: [&str; 9] = [
+    "fk_frames",
+    "contact_jacobians",
+    "mass_matrix",
+    "rnea",
+    "gravity",
+    "nonlinear_effects",
+    "forward_dynamics",
+    "com_jacobian",
+    "centroidal",
+];
+
+/// Pinocchio's floating-base functions (`pin_bench_floating`'s TSV) → our operations.
+fn pinocchio_floating_op(function: &str) -> Option<&'static str> {
+    Some(match function {
+        "fk+updateFramePlacements" => "fk_frames",
+        "computeJointJacobians+getFrameJacobian(each contact frame)" => "contact_jacobians",
+        "crba" => "mass_matrix",
+        "rnea" => "rnea",
+        "computeGeneralizedGravity" => "gravity",
+        "nonLinearEffects" => "nonlinear_effects",
+        "aba" => "forward_dynamics",
+        "jacobianCenterOfMass" => "com_jacobian",
+        "ccrba" => "centroidal",
+        _ => return None,
+    })
+}
+
 /// Pinocchio's functions (full names of `pin_bench`'s TSV, short names of its
 /// RESULTS.md) → our operations.
 fn pinocchio_op(function: &str) -> Option<&'static str> {
@@ -110,8 +139,12 @@ fn criterion(dir: &Path, group: &str, op: &str, who: &str) -> Option<f64> {
     json["median"]["point_estimate"].as_f64()
 }
 
-/// Pinocchio's ns per call by (robot, op), and what they were read from.
-fn pinocchio(results: &Path) -> (HashMap<(String, &'static str), f64>, String) {
+/// Pinocchio's ns per call by (robot, op) from its `run<k>.tsv` in `results`
+/// (`robot nv function ns`), the median over the runs; and how many runs.
+fn pinocchio_runs(
+    results: &Path,
+    op: fn(&str) -> Option<&'static str>,
+) -> (HashMap<(String, &'static str), f64>, usize) {
     let runs = runs(results, "run");
     let mut all: HashMap<(String, &'static str), Vec<f64>> = HashMap::new();
     for run in &runs {
@@ -119,15 +152,20 @@ fn pinocchio(results: &Path) -> (HashMap<(String, &'static str), f64>, String) {
         for line in text.lines().skip(1) {
             let f: Vec<&str> = line.split('\t').collect();
             if let [robot, _nv, function, ns] = f[..] {
-                if let (Some(op), Ok(ns)) = (pinocchio_op(function), ns.parse::<f64>()) {
+                if let (Some(op), Ok(ns)) = (op(function), ns.parse::<f64>()) {
                     all.entry((robot.to_string(), op)).or_default().push(ns);
                 }
             }
         }
     }
+    (all.into_iter().map(|(k, v)| (k, median(v))).collect(), runs.len())
+}
+
+/// Pinocchio's ns per call by (robot, op), and what they were read from.
+fn pinocchio(results: &Path) -> (HashMap<(String, &'static str), f64>, String) {
+    let (all, runs) = pinocchio_runs(results, pinocchio_op);
     if !all.is_empty() {
-        let from = format!("median over {} run(s) (`{}/run*.tsv`)", runs.len(), results.display());
-        return (all.into_iter().map(|(k, v)| (k, median(v))).collect(), from);
+        return (all, format!("median over {runs} run(s) (`{}/run*.tsv`)", results.display()));
     }
     // No TSV: the table of RESULTS.md (`| robot | nv | fk+allFrames | ... |`).
     let md = results.join("RESULTS.md");
@@ -233,9 +271,39 @@ fn main() {
             println!("; off by more than 25 %: {} (ns there/here).", off.join(", "));
         }
     }
+    floating_table(&dir, &peers_dir.join("pinocchio/results/floating"));
     if missing > 0 {
         eprintln!(
             "{missing} generated cell(s) missing: run `cargo bench --bench generated` (and `--bench peers`) first"
         );
     }
+}
+
+/// The floating-base table: `benches/floating.rs` and Pinocchio's `pin_bench_floating`.
+fn floating_table(dir: &Path, pinocchio_results: &Path) {
+    let (pin, runs) = pinocchio_runs(pinocchio_results, pinocchio_floating_op);
+    println!();
+    println!("| robot | operation | generated | engine | Pinocchio | engine / generated | Pinocchio / generated |");
+    println!("|---|---|---:|---:|---:|---:|---:|");
+    for robot in FLOATING_ROBOTS {
+        let group = format!("floating_{robot}");
+        for op in FLOATING_OPS {
+            let generated = criterion(dir, &group, op, "generated");
+            let engine = criterion(dir, &group, op, "engine");
+            let pinocchio = pin.get(&(robot.to_string(), op)).copied();
+            println!(
+                "| {robot} | {op} | {} | {} | {} | {} | {} |",
+                ns(generated),
+                ns(engine),
+                ns(pinocchio),
+                ratio(engine, generated),
+                ratio(pinocchio, generated),
+            );
+        }
+    }
+    println!();
+    println!(
+        "Floating base: `benches/floating.rs`; Pinocchio: median over {runs} run(s) of `{}/run*.tsv`.",
+        pinocchio_results.display()
+    );
 }
