@@ -222,7 +222,7 @@ impl Target {
         out
     }
 
-    /// The body of a function that calls others ([`Kind::calls`]), binding `fd`
+    /// The body of a function that calls others ([`Function::calls`]), binding `fd`
     /// (for lanes: one per lane, from the lane-parallel functions it calls).
     fn composed_statements(&self, f: &Function, w: Width) -> TokenStream {
         let (t, n, krate) = (self.scalar.tokens(), f.dof, &self.krate);
@@ -252,6 +252,16 @@ impl Target {
                         minv: minv[l],
                     });
             },
+            (Kind::ForwardDynamics, Width::One) => {
+                let (nv, nn) = (f.args[1].len, f.args[1].len * f.args[1].len);
+                quote! {
+                    let m = Self::mass_matrix(q);
+                    let h = Self::nonlinear_effects(q, v);
+                    let m: [#t; #nn] = core::array::from_fn(|k| m[k]);
+                    let b: [#t; #nv] = core::array::from_fn(|i| tau[i] - h[i]);
+                    let fd = Self::solve_mass_matrix(&m, &b);
+                }
+            }
             _ => unreachable!("{:?} calls no function", f.kind),
         }
     }
@@ -421,7 +431,8 @@ impl Target {
                 Width::Lanes => quote!(#name: &[[#t; #len]; #LANES]),
             }
         });
-        let check = (f.floating && w == Width::One).then(|| self.quaternion_check(f));
+        let reads_q = f.args.first().is_some_and(|a| a.name == "q");
+        let check = (f.floating && reads_q && w == Width::One).then(|| self.quaternion_check(f));
         let c = f.counts();
         let doc = format!(
             " {}{}\n\n Generated: {} multiplications, {} additions/subtractions, {} negations, {} divisions, {} sin/cos pairs{}{}{}.",
@@ -444,9 +455,9 @@ impl Target {
                 (false, None) => "",
             },
         );
-        let (body, result) = match f.kind {
-            Kind::ForwardDynamicsDerivatives => (self.composed_statements(f, w), quote!(fd)),
-            _ => (self.statements(f, w), self.result(f, w)),
+        let (body, result) = match f.calls().is_empty() {
+            false => (self.composed_statements(f, w), quote!(fd)),
+            true => (self.statements(f, w), self.result(f, w)),
         };
         let out = match (f.shape, w) {
             (Shape::Poses(k), Width::One) => {

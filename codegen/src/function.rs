@@ -61,6 +61,8 @@ pub enum Kind {
     CentroidalMomentumMatrix,
     /// `centroidal_momentum`: `h_g = A_g v` (floating base).
     CentroidalMomentum,
+    /// `solve_mass_matrix`: `M⁻¹ b` for `M` as `mass_matrix` returns it (floating base).
+    SolveMassMatrix,
 }
 
 impl Kind {
@@ -87,7 +89,7 @@ impl Kind {
 
     /// What `robot!(.., floating = true)` generates: the runtime's
     /// `FloatingRobot` trait, traced by [`trace_floating`].
-    pub const FLOATING: [Kind; 14] = [
+    pub const FLOATING: [Kind; 15] = [
         Kind::FramePoses,
         Kind::FrameJacobians,
         Kind::FrameJacobiansDotTimesV,
@@ -102,6 +104,7 @@ impl Kind {
         Kind::CentroidalMomentum,
         Kind::KineticEnergy,
         Kind::PotentialEnergy,
+        Kind::SolveMassMatrix,
     ];
 
     /// Every fixed-base kind: the default ones, then those generated only when asked for.
@@ -146,6 +149,7 @@ impl Kind {
             Kind::CenterOfMassJacobian => "center_of_mass_jacobian",
             Kind::CentroidalMomentumMatrix => "centroidal_momentum_matrix",
             Kind::CentroidalMomentum => "centroidal_momentum",
+            Kind::SolveMassMatrix => "solve_mass_matrix",
         }
     }
 
@@ -175,6 +179,7 @@ impl Kind {
                 &["q"]
             }
             Kind::NonlinearEffects | Kind::FrameJacobiansDotTimesV | Kind::CentroidalMomentum => &["q", "qd"],
+            Kind::SolveMassMatrix => &["m", "b"],
             Kind::Fk
             | Kind::FramePoses
             | Kind::Jacobian
@@ -201,6 +206,7 @@ impl Kind {
             .map(|&name| match (floating, name) {
                 (false, _) => Argument { name, len: n },
                 (true, "q") => Argument { name, len: nq },
+                (true, "m") => Argument { name, len: nv * nv },
                 (true, "qd") => Argument { name: "v", len: nv },
                 (true, "qdd") => Argument { name: "a", len: nv },
                 (true, _) => Argument { name, len: nv },
@@ -270,6 +276,9 @@ impl Kind {
                 "Centroidal momentum matrix `A_g(q)`: `h_g = A_g v`, rows linear then angular momentum about the centre of mass, world axes."
             }
             Kind::CentroidalMomentum => "Centroidal momentum `h_g = A_g(q) v`.",
+            Kind::SolveMassMatrix => {
+                "`M⁻¹ b` for a mass matrix `m` of this robot (column-major, as `mass_matrix` returns it): an unrolled `Lᵀ D L` factorisation that eliminates from the leaves to the base, so that the zeros between branches stay zeros (the lower triangle is read)."
+            }
         }
     }
 
@@ -280,7 +289,7 @@ impl Kind {
             Kind::MassMatrix => "Mass matrix `M(q)`, `nv × nv`, the base's six rows and columns first (composite-rigid-body algorithm).",
             Kind::Rnea => "Inverse dynamics `τ = M(q) a + C(q, v) v + g(q)`: the spatial force on the base (base axes), then the joint torques (recursive Newton–Euler).",
             Kind::Gravity => "Gravity `g(q)`: the force on the base and the joint torques that hold the robot still.",
-            Kind::ForwardDynamics => "Forward dynamics `a = M(q)⁻¹ (τ − C(q, v) v − g(q))` (an unrolled `Lᵀ D L` solve of the mass matrix, eliminating from the leaves to the base).",
+            Kind::ForwardDynamics => "Forward dynamics `a = M(q)⁻¹ (τ − C(q, v) v − g(q))`: `mass_matrix`, `nonlinear_effects` and `solve_mass_matrix` (`Lᵀ D L`, from the leaves to the base).",
             Kind::KineticEnergy => "Kinetic energy `½ vᵀ M(q) v`.",
             Kind::PotentialEnergy => "Potential energy `−m gᵀ c(q)`.",
             k => k.doc(),
@@ -444,9 +453,25 @@ pub fn trace_floating(model: &Model, kind: Kind, frames: &[usize]) -> Result<Fun
         model
     };
     let args = kind.arguments(model);
+    // M's constant entries (its zeros between branches, the base's mass) as constants, for the solve
+    let constants: Vec<Option<f64>> = match kind {
+        Kind::SolveMassMatrix => {
+            let m = trace_floating(model, Kind::MassMatrix, frames)?;
+            m.outputs
+                .iter()
+                .map(|&o| if let Node::Const(c) = m.graph.node(o) { Some(f64::from_bits(c)) } else { None })
+                .collect()
+        }
+        _ => vec![],
+    };
     let (graph, result) = record(|| {
-        let inputs: Vec<Vec<Expr>> =
+        let mut inputs: Vec<Vec<Expr>> =
             args.iter().enumerate().map(|(a, arg)| (0..arg.len).map(|i| Expr::input(a, i)).collect()).collect();
+        for (m, c) in inputs[0].iter_mut().zip(&constants) {
+            if let Some(c) = c {
+                *m = Expr::constant(*c);
+            }
+        }
         evaluate_floating(traced_on, kind, frames, &mut FloatingData::new(traced_on), &inputs)
     });
     let (outputs, shape) = result?;
@@ -493,6 +518,11 @@ fn evaluate_floating(
                 _ => floating_forward_dynamics(model, data, args),
             };
             out.extend(r?.iter().copied());
+            Shape::Vector(nv)
+        }
+        Kind::SolveMassMatrix => {
+            let m = nalgebra::DMatrix::from_column_slice(nv, nv, &args[0]);
+            out.extend(solve_floating_mass_matrix(m, &args[1])?);
             Shape::Vector(nv)
         }
         Kind::CenterOfMass => {
@@ -614,7 +644,8 @@ fn evaluate(
         | Kind::CenterOfMass
         | Kind::CenterOfMassJacobian
         | Kind::CentroidalMomentumMatrix
-        | Kind::CentroidalMomentum => return Err(Problem::FixedBase.into()),
+        | Kind::CentroidalMomentum
+        | Kind::SolveMassMatrix => return Err(Problem::FixedBase.into()),
     };
     Ok((out, shape))
 }
@@ -632,7 +663,16 @@ fn floating_forward_dynamics<'d>(
     args: &[Vec<Expr>],
 ) -> Result<&'d nalgebra::DVector<Expr>, Error> {
     let h = fl::nonlinear_effects(model, data, &args[0], &args[1])?.clone();
-    let mut m = fl::crba(model, data, &args[0])?.clone();
+    let m = fl::crba(model, data, &args[0])?.clone();
+    let b: Vec<Expr> = args[2].iter().zip(h.iter()).map(|(t, h)| *t - *h).collect();
+    let x = solve_floating_mass_matrix(m, &b)?;
+    data.qdd.as_mut_slice().copy_from_slice(&x);
+    Ok(&data.qdd)
+}
+
+/// `M⁻¹ b` by `M = Lᵀ D L` (`L` unit lower triangular), eliminating from the
+/// last degree of freedom to the first: `M`'s lower triangle is read.
+fn solve_floating_mass_matrix(mut m: nalgebra::DMatrix<Expr>, b: &[Expr]) -> Result<Vec<Expr>, Error> {
     let n = m.nrows();
     let mut inv_d = vec![Expr::constant(0.0); n];
     for k in (0..n).rev() {
@@ -649,10 +689,7 @@ fn floating_forward_dynamics<'d>(
             m[(k, i)] = l;
         }
     }
-    let x = data.qdd.as_mut_slice();
-    for (x, (t, h)) in x.iter_mut().zip(args[2].iter().zip(h.iter())) {
-        *x = *t - *h;
-    }
+    let mut x = b.to_vec();
     for k in (0..n).rev() {
         for i in 0..k {
             let lx = m[(k, i)] * x[k];
@@ -668,7 +705,7 @@ fn floating_forward_dynamics<'d>(
             x[k] -= lx;
         }
     }
-    Ok(&data.qdd)
+    Ok(x)
 }
 
 /// `q̈ = M⁻¹ (τ − h)` by an unrolled `L D Lᵀ` of the generated `M` (CRBA) and
@@ -835,6 +872,18 @@ impl Counts {
 }
 
 impl Function {
+    /// The generated functions it calls instead of unrolling them again
+    /// ([`Kind::calls`]; on a floating base, forward dynamics calls
+    /// `mass_matrix`, `nonlinear_effects` and `solve_mass_matrix`: unrolled in
+    /// one function, the G1's took half the robot's compile time).
+    pub fn calls(&self) -> &'static [Kind] {
+        match (self.floating, self.kind) {
+            (true, Kind::ForwardDynamics) => &[Kind::MassMatrix, Kind::NonlinearEffects, Kind::SolveMassMatrix],
+            (true, _) => &[],
+            (false, k) => k.calls(),
+        }
+    }
+
     /// Its operations as emitted: counted over the graph's nodes, or, for a
     /// function that calls others, theirs and its own ([`Function::composed`]).
     pub fn counts(&self) -> Counts {

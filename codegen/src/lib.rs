@@ -153,7 +153,13 @@ pub fn functions(model: &Model, spec: &Spec) -> Result<Vec<Function>, Error> {
             .iter()
             .map(|name| model.frame_id(name).ok_or_else(|| Error::UnknownFrame { name: name.clone() }))
             .collect::<Result<Vec<_>, _>>()?;
-        return Kind::FLOATING.iter().map(|&k| trace_floating(model, k, &ids).map_err(Error::Engine)).collect();
+        let mut traced: Vec<Function> = Kind::FLOATING
+            .iter()
+            .map(|&k| trace_floating(model, k, &ids))
+            .collect::<Result<_, _>>()
+            .map_err(Error::Engine)?;
+        compose(&mut traced);
+        return Ok(traced);
     }
     let inverts = [Kind::ForwardDynamics, Kind::ForwardDynamicsDerivatives, Kind::InverseMassMatrix];
     if let Some(kind) = spec.functions.iter().find(|k| inverts.contains(k)) {
@@ -172,10 +178,17 @@ pub fn functions(model: &Model, spec: &Spec) -> Result<Vec<Function>, Error> {
     }
     let mut traced: Vec<Function> =
         kinds.iter().map(|&k| trace(model, k).map_err(Error::Engine)).collect::<Result<_, _>>()?;
+    compose(&mut traced);
+    Ok(traced)
+}
+
+/// Sets what each function that calls others costs: theirs and its own
+/// ([`Function::composed`]).
+fn compose(traced: &mut [Function]) {
     let counts: Vec<(Kind, Counts)> = traced.iter().map(|f| (f.kind, f.counts())).collect();
-    for f in traced.iter_mut().filter(|f| !f.kind.calls().is_empty()) {
-        let mut c = products(f.kind, f.dof);
-        for called in f.kind.calls() {
+    for f in traced.iter_mut().filter(|f| !f.calls().is_empty()) {
+        let mut c = products(f);
+        for called in f.calls() {
             let (_, d) = counts.iter().find(|(k, _)| k == called).expect("called functions are traced");
             c = Counts {
                 add: c.add + d.add,
@@ -188,16 +201,18 @@ pub fn functions(model: &Model, spec: &Spec) -> Result<Vec<Function>, Error> {
         }
         f.composed = Some(c);
     }
-    Ok(traced)
 }
 
 /// The operations a composed function adds to those it calls: for forward
-/// dynamics' derivatives, `−(M⁻¹ ∂τ/∂q)` and `−(M⁻¹ ∂τ/∂q̇)`, `n × n` times `n × n`.
-fn products(kind: Kind, n: usize) -> Counts {
-    match kind {
+/// dynamics' derivatives, `−(M⁻¹ ∂τ/∂q)` and `−(M⁻¹ ∂τ/∂q̇)`, `n × n` times
+/// `n × n`; for forward dynamics on a floating base, `τ − h`.
+fn products(f: &Function) -> Counts {
+    let n = f.dof;
+    match f.kind {
         Kind::ForwardDynamicsDerivatives => {
             Counts { mul: 2 * n * n * n, add: 2 * n * n * (n - 1), neg: 2 * n * n, ..Counts::default() }
         }
+        Kind::ForwardDynamics => Counts { add: n + 6, ..Counts::default() },
         _ => Counts::default(),
     }
 }

@@ -2,7 +2,7 @@
 //! interpreted, against the `f64` engine: on the ANYmal C and the G1 at random
 //! states (their operation counts asserted exactly), and on random floating trees.
 
-use articulate_codegen::{trace_floating, Counts, Function, Kind};
+use articulate_codegen::{functions, trace_floating, Counts, Function, Kind, Spec};
 use articulate_model::floating::{self as fl, FloatingData};
 use articulate_model::model::urdf::UrdfOptions;
 use articulate_model::model::{JointKind, ModelBuilder};
@@ -66,6 +66,10 @@ fn engine(model: &Model, kind: Kind, frames: &[usize], x: &[Vec<f64>; 3]) -> Vec
         Kind::CentroidalMomentum => copy(fl::centroidal_momentum(model, &mut d, q, v).unwrap().as_slice()),
         Kind::KineticEnergy => vec![fl::kinetic_energy(model, &mut d, q, v).unwrap()],
         Kind::PotentialEnergy => vec![fl::potential_energy(model, &mut d, q).unwrap()],
+        Kind::SolveMassMatrix => {
+            let m = fl::crba(model, &mut d, q).unwrap().clone();
+            copy(m.cholesky().unwrap().solve(&nalgebra::DVector::from_column_slice(a)).as_slice())
+        }
         _ => unreachable!(),
     }
 }
@@ -73,20 +77,29 @@ fn engine(model: &Model, kind: Kind, frames: &[usize], x: &[Vec<f64>; 3]) -> Vec
 /// The largest difference of the traced `f` from the engine at `x`, relative
 /// to max(1, the largest entry).
 fn error(model: &Model, f: &Function, frames: &[usize], x: &[Vec<f64>; 3]) -> f64 {
-    let args: Vec<&[f64]> = x[..f.args.len()].iter().map(Vec::as_slice).collect();
+    let m = fl::crba(model, &mut FloatingData::new(model), &x[0]).unwrap().as_slice().to_vec();
+    let args: Vec<&[f64]> = match f.kind {
+        Kind::SolveMassMatrix => vec![&m, &x[2]], // M(q) and a
+        _ => x[..f.args.len()].iter().map(Vec::as_slice).collect(),
+    };
     let (got, expected) = (f.eval(&args), engine(model, f.kind, frames, x));
     assert_eq!(got.len(), expected.len(), "{:?}: output count", f.kind);
     let scale = expected.iter().fold(1.0f64, |m, x| m.max(x.abs()));
     got.iter().zip(&expected).map(|(g, e)| (g - e).abs() / scale).fold(0.0, f64::max)
 }
 
+/// What `robot!(.., floating = true, frames = [..])` generates (forward
+/// dynamics composed of the functions it calls; its graph the whole computation).
 fn traced(model: &Model, frames: &[usize]) -> Vec<Function> {
-    Kind::FLOATING.iter().map(|&k| trace_floating(model, k, frames).unwrap()).collect()
+    let names = frames.iter().map(|&k| model.frames[k].name.clone()).collect();
+    functions(model, &Spec { floating: Some(names), ..Spec::new("R") }).unwrap()
 }
 
 /// Multiplications and additions of every floating-base function, in
-/// [`Kind::FLOATING`] order, asserted exactly (regression tests of the compiler).
-const FLOATING_COUNTS: [(&str, [(usize, usize); 14]); 2] = [
+/// [`Kind::FLOATING`] order, asserted exactly (regression tests of the
+/// compiler); forward dynamics' are those of the three functions it calls
+/// and its `τ − h`.
+const FLOATING_COUNTS: [(&str, [(usize, usize); 15]); 2] = [
     (
         "anymal_c",
         [
@@ -97,13 +110,14 @@ const FLOATING_COUNTS: [(&str, [(usize, usize); 14]); 2] = [
             (1397, 1150),
             (278, 183),
             (1317, 1052),
-            (2893, 2493),
+            (2953, 2539),
             (364, 306),
             (573, 428),
             (1263, 1254),
             (1141, 970),
             (553, 408),
             (355, 292),
+            (690, 565),
         ],
     ),
     (
@@ -116,13 +130,14 @@ const FLOATING_COUNTS: [(&str, [(usize, usize); 14]); 2] = [
             (2701, 2201),
             (435, 282),
             (2654, 2125),
-            (8206, 6908),
+            (8256, 6971),
             (807, 639),
             (1367, 956),
             (2638, 2500),
             (2507, 2070),
             (1034, 745),
             (798, 625),
+            (2695, 2345),
         ],
     ),
 ];

@@ -289,6 +289,7 @@ impl Error {
 }
 
 /// The text of the file at `path` (a problem naming it when it cannot be read).
+#[cfg(any(feature = "urdf", feature = "toml"))]
 pub(crate) fn read_text(path: &std::path::Path) -> Result<String, Error> {
     std::fs::read_to_string(path)
         .map_err(|e| Error::new(Problem::Io { path: path.display().to_string(), message: e.to_string() }))

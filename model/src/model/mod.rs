@@ -17,6 +17,7 @@ mod snap;
 pub mod urdf;
 
 pub use check::INERTIA_TOLERANCE;
+#[cfg(any(feature = "urdf", feature = "toml"))]
 pub(crate) use error::read_text;
 
 /// A description read from TOML text (a DH or a PoE table): parsed, then built.
