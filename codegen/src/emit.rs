@@ -262,6 +262,13 @@ impl Target {
                     let fd = Self::solve_mass_matrix(&m, &b);
                 }
             }
+            (Kind::CentroidalMomentum, Width::One) => {
+                let nv = f.args[1].len;
+                quote! {
+                    let ag = Self::centroidal_momentum_matrix(q);
+                    let fd = ag * #krate::nalgebra::SVector::<#t, #nv>::from(*v);
+                }
+            }
             _ => unreachable!("{:?} calls no function", f.kind),
         }
     }

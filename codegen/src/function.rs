@@ -275,7 +275,7 @@ impl Kind {
             Kind::CentroidalMomentumMatrix => {
                 "Centroidal momentum matrix `A_g(q)`: `h_g = A_g v`, rows linear then angular momentum about the centre of mass, world axes."
             }
-            Kind::CentroidalMomentum => "Centroidal momentum `h_g = A_g(q) v`.",
+            Kind::CentroidalMomentum => "Centroidal momentum `h_g = A_g(q) v` (`centroidal_momentum_matrix` times `v`).",
             Kind::SolveMassMatrix => {
                 "`M⁻¹ b` for a mass matrix `m` of this robot (column-major, as `mass_matrix` returns it): an unrolled `Lᵀ D L` factorisation that eliminates from the leaves to the base, so that the zeros between branches stay zeros (the lower triangle is read)."
             }
@@ -875,10 +875,12 @@ impl Function {
     /// The generated functions it calls instead of unrolling them again
     /// ([`Kind::calls`]; on a floating base, forward dynamics calls
     /// `mass_matrix`, `nonlinear_effects` and `solve_mass_matrix`: unrolled in
-    /// one function, the G1's took half the robot's compile time).
+    /// one function, the G1's took half the robot's compile time; the
+    /// centroidal momentum is `A_g v`).
     pub fn calls(&self) -> &'static [Kind] {
         match (self.floating, self.kind) {
             (true, Kind::ForwardDynamics) => &[Kind::MassMatrix, Kind::NonlinearEffects, Kind::SolveMassMatrix],
+            (true, Kind::CentroidalMomentum) => &[Kind::CentroidalMomentumMatrix],
             (true, _) => &[],
             (false, k) => k.calls(),
         }

@@ -205,7 +205,8 @@ fn compose(traced: &mut [Function]) {
 
 /// The operations a composed function adds to those it calls: for forward
 /// dynamics' derivatives, `−(M⁻¹ ∂τ/∂q)` and `−(M⁻¹ ∂τ/∂q̇)`, `n × n` times
-/// `n × n`; for forward dynamics on a floating base, `τ − h`.
+/// `n × n`; on a floating base, forward dynamics' `τ − h` and the centroidal
+/// momentum's `A_g v`.
 fn products(f: &Function) -> Counts {
     let n = f.dof;
     match f.kind {
@@ -213,6 +214,7 @@ fn products(f: &Function) -> Counts {
             Counts { mul: 2 * n * n * n, add: 2 * n * n * (n - 1), neg: 2 * n * n, ..Counts::default() }
         }
         Kind::ForwardDynamics => Counts { add: n + 6, ..Counts::default() },
+        Kind::CentroidalMomentum => Counts { mul: 6 * (n + 6), add: 6 * (n + 5), ..Counts::default() },
         _ => Counts::default(),
     }
 }
