@@ -199,3 +199,32 @@ fn the_constants_describe_the_robot() {
     assert!((AnymalC::TOTAL_MASS - o["total_mass"].as_f64().unwrap()).abs() < 1e-12);
     assert_eq!(AnymalC::GRAVITY.to_vec(), vector(&o["gravity"]));
 }
+
+#[test]
+fn several_frames_in_one_call_are_the_frames_one_by_one() {
+    let (q, v, _) = random_state::<19, 18>(5);
+    let engine = generic::<12, 19, 18>("anymal_c", true);
+    let frames = [3, 0, 7]; // 7: out of range
+    let mut poses = [articulate::runtime::spatial::Transform::identity(); 3];
+    let mut jacobians = [nalgebra::SMatrix::<f64, 6, 18>::zeros(); 3];
+    let mut drifts = [nalgebra::SVector::<f64, 6>::zeros(); 3];
+    for r in [&AnymalC as &dyn FloatingRobot<12, 19, 18, Scalar = f64>, &engine] {
+        r.frame_poses(&q, &frames, &mut poses);
+        r.frame_jacobians(&q, &frames, &mut jacobians);
+        r.frame_jacobians_dot_times_v(&q, &v, &frames, &mut drifts);
+        for (i, &k) in frames[..2].iter().enumerate() {
+            assert!(
+                max_error(
+                    poses[i].to_homogeneous().as_slice(),
+                    AnymalC.frame_pose(&q, k).to_homogeneous().as_slice(),
+                    true
+                ) < 1e-12
+            );
+            assert!(max_error(jacobians[i].as_slice(), AnymalC.frame_jacobian(&q, k).as_slice(), true) < 1e-12);
+            assert!(
+                max_error(drifts[i].as_slice(), AnymalC.frame_jacobian_dot_times_v(&q, &v, k).as_slice(), true) < 1e-12
+            );
+        }
+        assert!(poses[2].trans.x.is_nan() && jacobians[2][(0, 0)].is_nan() && drifts[2][0].is_nan());
+    }
+}

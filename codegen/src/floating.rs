@@ -51,7 +51,8 @@ pub(crate) fn expand(model: &Model, spec: &Spec, frames: &[String], functions: &
 }
 
 /// `impl FloatingRobot<N, NQ, NV>`: one contact frame's pose, Jacobian or
-/// `J̇ v` is read off the function of all of them (NaN for an index out of range).
+/// `J̇ v`, and several of them, are read off the function of all of them
+/// (NaN for an index out of range).
 fn floating_robot_impl(name: &Ident, n: usize, k: usize, t: &TokenStream, krate: &TokenStream) -> TokenStream {
     let (nq, nv) = (n + 7, n + 6);
     let (q, v) = (quote!(&[#t; #nq]), quote!(&[#t; #nv]));
@@ -101,6 +102,27 @@ fn floating_robot_impl(name: &Ident, n: usize, k: usize, t: &TokenStream, krate:
             }
             fn frame_jacobian(&self, q: #q, k: usize) -> #na::SMatrix<#t, 6, #nv> {
                 Self::frame_jacobians(q).get(k).copied().unwrap_or_else(|| #na::SMatrix::from_element(#nan))
+            }
+            fn frame_poses(&self, q: #q, frames: &[usize], out: &mut [#pose]) {
+                let mut all = [#krate::spatial::Transform::identity(); #k];
+                Self::frame_poses(q, &mut all);
+                for (o, &k) in out.iter_mut().zip(frames) {
+                    *o = all.get(k).copied().unwrap_or_else(|| {
+                        #krate::spatial::Transform::new(#na::Matrix3::from_element(#nan), #na::Vector3::from_element(#nan))
+                    });
+                }
+            }
+            fn frame_jacobians(&self, q: #q, frames: &[usize], out: &mut [#na::SMatrix<#t, 6, #nv>]) {
+                let all = Self::frame_jacobians(q);
+                for (o, &k) in out.iter_mut().zip(frames) {
+                    *o = all.get(k).copied().unwrap_or_else(|| #na::SMatrix::from_element(#nan));
+                }
+            }
+            fn frame_jacobians_dot_times_v(&self, q: #q, v: #v, frames: &[usize], out: &mut [#na::SVector<#t, 6>]) {
+                let all = Self::frame_jacobians_dot_times_v(q, v);
+                for (o, &k) in out.iter_mut().zip(frames) {
+                    *o = all.get(k).copied().unwrap_or_else(|| #na::SVector::from_element(#nan));
+                }
             }
             fn frame_jacobian_dot_times_v(&self, q: #q, v: #v, k: usize) -> #na::SVector<#t, 6> {
                 Self::frame_jacobians_dot_times_v(q, v).get(k).copied().unwrap_or_else(|| #na::SVector::from_element(#nan))

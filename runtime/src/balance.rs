@@ -18,7 +18,7 @@
 use crate::contact::{force_rows, ContactRows, FrictionCone};
 use crate::model::{Error, Problem};
 use crate::qp::{ActiveSet, DualActiveSet, Qp, Status};
-use crate::spatial::skew;
+use crate::spatial::{skew, Transform};
 use crate::FloatingRobot;
 use nalgebra::{Matrix3, Quaternion, Rotation3, SMatrix, SVector, UnitQuaternion, Vector3, Vector6};
 
@@ -101,9 +101,11 @@ impl<const N: usize> Balance<N> {
     ) -> (SMatrix<f64, 6, C>, Vector6<f64>) {
         let c = robot.center_of_mass(q);
         let mut g = SMatrix::<f64, 6, C>::zeros();
-        for (k, &f) in contacts.iter().enumerate() {
+        let mut feet = [Transform::identity(); K];
+        robot.frame_poses(q, contacts, &mut feet);
+        for (k, foot) in feet.iter().enumerate() {
             g.fixed_view_mut::<3, 3>(0, 3 * k).copy_from(&Matrix3::identity());
-            g.fixed_view_mut::<3, 3>(3, 3 * k).copy_from(&skew(&(robot.frame_pose(q, f).trans - c)));
+            g.fixed_view_mut::<3, 3>(3, 3 * k).copy_from(&skew(&(foot.trans - c)));
         }
         let rotation = base_rotation(q);
         let a_g = robot.centroidal_momentum_matrix(q);

@@ -53,14 +53,15 @@ impl<const NV: usize, const C: usize> ContactRows<NV, C> {
         const { assert!(C == 3 * K, "C = 3K: three rows per point contact") };
         let mut rows: Self =
             ContactRows { jacobian: SMatrix::zeros(), drift: SVector::zeros(), bias: robot.rnea(q, v, a) };
-        for (k, &f) in contacts.iter().enumerate() {
-            if f >= robot.frame_count() {
-                return Err(Problem::UnknownFrameIndex { index: f, frames: robot.frame_count() }.into());
-            }
-            rows.jacobian.fixed_rows_mut::<3>(3 * k).copy_from(&robot.frame_jacobian(q, f).fixed_rows::<3>(0));
-            rows.drift
-                .fixed_rows_mut::<3>(3 * k)
-                .copy_from(&robot.frame_jacobian_dot_times_v(q, v, f).fixed_rows::<3>(0));
+        if let Some(&f) = contacts.iter().find(|&&f| f >= robot.frame_count()) {
+            return Err(Problem::UnknownFrameIndex { index: f, frames: robot.frame_count() }.into());
+        }
+        let (mut jacobians, mut drifts) = ([SMatrix::zeros(); K], [SVector::zeros(); K]);
+        robot.frame_jacobians(q, contacts, &mut jacobians);
+        robot.frame_jacobians_dot_times_v(q, v, contacts, &mut drifts);
+        for (k, (j, d)) in jacobians.iter().zip(&drifts).enumerate() {
+            rows.jacobian.fixed_rows_mut::<3>(3 * k).copy_from(&j.fixed_rows::<3>(0));
+            rows.drift.fixed_rows_mut::<3>(3 * k).copy_from(&d.fixed_rows::<3>(0));
         }
         if !rows.bias.iter().chain(rows.jacobian.iter()).all(|x| x.is_finite()) {
             return Err(

@@ -16,7 +16,9 @@
 //! farther than [`QUATERNION_TOLERANCE`](crate::floating::QUATERNION_TOLERANCE)
 //! from 1 makes every result NaN, as a singular `M` does in forward dynamics.
 //! Frames are those the robot was made for (its contact frames), by index; an
-//! index out of range gives NaN too.
+//! index out of range gives NaN too. Where several frames are needed, the
+//! plural methods (`frame_jacobians`, ...) take them in one call: a generated
+//! robot computes all its frames at once, so one frame costs as much as all.
 
 use crate::spatial::Transform;
 use crate::Real;
@@ -60,6 +62,34 @@ pub trait FloatingRobot<const N: usize, const NQ: usize, const NV: usize> {
         v: &[Self::Scalar; NV],
         k: usize,
     ) -> SVector<Self::Scalar, 6>;
+
+    /// The poses of frames `frames` into `out` (pairwise; NaN for an index out
+    /// of range): one call, in which a generated robot computes its frames once.
+    fn frame_poses(&self, q: &[Self::Scalar; NQ], frames: &[usize], out: &mut [Transform<Self::Scalar>]) {
+        for (o, &k) in out.iter_mut().zip(frames) {
+            *o = self.frame_pose(q, k);
+        }
+    }
+
+    /// The Jacobians of frames `frames` into `out`, as [`frame_poses`](Self::frame_poses).
+    fn frame_jacobians(&self, q: &[Self::Scalar; NQ], frames: &[usize], out: &mut [SMatrix<Self::Scalar, 6, NV>]) {
+        for (o, &k) in out.iter_mut().zip(frames) {
+            *o = self.frame_jacobian(q, k);
+        }
+    }
+
+    /// `J̇ v` of frames `frames` into `out`, as [`frame_poses`](Self::frame_poses).
+    fn frame_jacobians_dot_times_v(
+        &self,
+        q: &[Self::Scalar; NQ],
+        v: &[Self::Scalar; NV],
+        frames: &[usize],
+        out: &mut [SVector<Self::Scalar, 6>],
+    ) {
+        for (o, &k) in out.iter_mut().zip(frames) {
+            *o = self.frame_jacobian_dot_times_v(q, v, k);
+        }
+    }
 
     /// The mass matrix `M(q)`.
     fn mass_matrix(&self, q: &[Self::Scalar; NQ]) -> SMatrix<Self::Scalar, NV, NV>;
