@@ -50,15 +50,16 @@ pub(crate) fn expand(model: &Model, spec: &Spec, frames: &[String], functions: &
     }
 }
 
-/// `impl FloatingRobot<N, NQ, NV>`: one contact frame's pose, Jacobian or
-/// `J̇ v`, and several of them, are read off the function of all of them
-/// (NaN for an index out of range).
+/// `impl FloatingRobot<N, NQ, NV>`: several contact frames' poses, Jacobians
+/// or `J̇ v` are read off the function of all of them (NaN for an index out
+/// of range), one frame's as a list of one.
 fn floating_robot_impl(name: &Ident, n: usize, k: usize, t: &TokenStream, krate: &TokenStream) -> TokenStream {
     let (nq, nv) = (n + 7, n + 6);
     let (q, v) = (quote!(&[#t; #nq]), quote!(&[#t; #nv]));
     let na = quote!(#krate::nalgebra);
     let pose = quote!(#krate::spatial::Transform<#t>);
     let nan = quote!(#t::NAN);
+    let robot = quote!(<Self as #krate::FloatingRobot<#n, #nq, #nv>>);
     let methods = [
         (Kind::MassMatrix, quote!(q: #q), quote!(#na::SMatrix<#t, #nv, #nv>), quote!(q)),
         (Kind::Rnea, quote!(q: #q, v: #v, a: #v), quote!(#na::SVector<#t, #nv>), quote!(q, v, a)),
@@ -93,16 +94,6 @@ fn floating_robot_impl(name: &Ident, n: usize, k: usize, t: &TokenStream, krate:
             fn frame_name(&self, k: usize) -> Option<&str> {
                 Self::FRAME_NAMES.get(k).copied()
             }
-            fn frame_pose(&self, q: #q, k: usize) -> #pose {
-                let mut all = [#krate::spatial::Transform::identity(); #k];
-                Self::frame_poses(q, &mut all);
-                all.get(k).copied().unwrap_or_else(|| {
-                    #krate::spatial::Transform::new(#na::Matrix3::from_element(#nan), #na::Vector3::from_element(#nan))
-                })
-            }
-            fn frame_jacobian(&self, q: #q, k: usize) -> #na::SMatrix<#t, 6, #nv> {
-                Self::frame_jacobians(q).get(k).copied().unwrap_or_else(|| #na::SMatrix::from_element(#nan))
-            }
             fn frame_poses(&self, q: #q, frames: &[usize], out: &mut [#pose]) {
                 let mut all = [#krate::spatial::Transform::identity(); #k];
                 Self::frame_poses(q, &mut all);
@@ -124,8 +115,20 @@ fn floating_robot_impl(name: &Ident, n: usize, k: usize, t: &TokenStream, krate:
                     *o = all.get(k).copied().unwrap_or_else(|| #na::SVector::from_element(#nan));
                 }
             }
+            fn frame_pose(&self, q: #q, k: usize) -> #pose {
+                let mut out = [#krate::spatial::Transform::identity()];
+                #robot::frame_poses(self, q, &[k], &mut out);
+                out[0]
+            }
+            fn frame_jacobian(&self, q: #q, k: usize) -> #na::SMatrix<#t, 6, #nv> {
+                let mut out = [#na::SMatrix::zeros()];
+                #robot::frame_jacobians(self, q, &[k], &mut out);
+                out[0]
+            }
             fn frame_jacobian_dot_times_v(&self, q: #q, v: #v, k: usize) -> #na::SVector<#t, 6> {
-                Self::frame_jacobians_dot_times_v(q, v).get(k).copied().unwrap_or_else(|| #na::SVector::from_element(#nan))
+                let mut out = [#na::SVector::zeros()];
+                #robot::frame_jacobians_dot_times_v(self, q, v, &[k], &mut out);
+                out[0]
             }
             #(#methods)*
         }

@@ -399,16 +399,18 @@ fn cheapest(model: &Model, kind: Kind) -> Result<Function, Error> {
 
 /// Traces `kind`, by RNEA in `formulation` where it reads RNEA.
 fn trace_in(model: &Model, kind: Kind, formulation: Option<Formulation>) -> Result<Function, Error> {
-    let n = model.dof();
+    let args = kind.arguments(model);
     let (graph, result) = record(|| {
-        let args: Vec<Vec<Expr>> =
-            (0..kind.args().len()).map(|a| (0..n).map(|i| Expr::input(a, i)).collect()).collect();
         let mut data = if kind == Kind::Christoffel { Data::with_christoffel(model) } else { Data::new(model) };
-        evaluate(model, kind, formulation.unwrap_or(Formulation::Spatial), &mut data, &args)
+        evaluate(model, kind, formulation.unwrap_or(Formulation::Spatial), &mut data, &inputs(&args))
     });
     let (outputs, shape) = result?;
-    let args = (0..kind.args().len()).map(|a| Argument { name: kind.args()[a], len: n }).collect();
-    Ok(Function::new(kind, n, args, false, graph, outputs, shape, formulation))
+    Ok(Function::new(kind, model.dof(), args, false, graph, outputs, shape, formulation))
+}
+
+/// The symbolic inputs of `args`: entry `i` of argument `a` is `Expr::input(a, i)`.
+fn inputs(args: &[Argument]) -> Vec<Vec<Expr>> {
+    args.iter().enumerate().map(|(a, arg)| (0..arg.len).map(|i| Expr::input(a, i)).collect()).collect()
 }
 
 impl Function {
@@ -465,8 +467,7 @@ pub fn trace_floating(model: &Model, kind: Kind, frames: &[usize]) -> Result<Fun
         _ => vec![],
     };
     let (graph, result) = record(|| {
-        let mut inputs: Vec<Vec<Expr>> =
-            args.iter().enumerate().map(|(a, arg)| (0..arg.len).map(|i| Expr::input(a, i)).collect()).collect();
+        let mut inputs = inputs(&args);
         for (m, c) in inputs[0].iter_mut().zip(&constants) {
             if let Some(c) = c {
                 *m = Expr::constant(*c);

@@ -226,3 +226,42 @@ proptest! {
         }
     }
 }
+
+/// Multiplications and additions of the nodes `outputs` need.
+fn live_counts(graph: &articulate_codegen::expr::Graph, outputs: &[articulate_codegen::expr::Expr]) -> (usize, usize) {
+    use articulate_codegen::expr::Node;
+    let nodes = graph.nodes();
+    let mut needed = vec![false; nodes.len()];
+    outputs.iter().for_each(|o| needed[o.0 as usize] = true);
+    for i in (0..nodes.len()).rev() {
+        if needed[i] {
+            nodes[i].operands().for_each(|e| needed[e.0 as usize] = true);
+        }
+    }
+    let count = |f: fn(&Node) -> bool| nodes.iter().zip(&needed).filter(|(n, &k)| k && f(n)).count();
+    (count(|n| matches!(n, Node::Mul(..))), count(|n| matches!(n, Node::Add(..) | Node::Sub(..))))
+}
+
+/// The figures behind the compiler's choices (`docs/floating-base.md`):
+/// forward dynamics by `Lᵀ D L` (traced as one graph) costs fewer operations
+/// than the articulated-body algorithm traced the same way, and the centroidal
+/// momentum traced on its own fewer than `A_g v`, which it is generated as.
+#[test]
+fn the_floating_forward_dynamics_costs_less_than_aba() {
+    use articulate_codegen::expr::{record, Expr};
+    let expected =
+        [("anymal_c", (2893, 2493), (4234, 3543), (1141, 970)), ("g1", (8206, 6908), (9210, 7646), (2507, 2070))];
+    for (name, ltdl, aba, momentum) in expected {
+        let model = robot(name);
+        let c = |f: &Function| (f.graph_counts().mul, f.graph_counts().add);
+        assert_eq!(c(&trace_floating(&model, Kind::ForwardDynamics, &[]).unwrap()), ltdl, "{name}: Lᵀ D L");
+        assert_eq!(c(&trace_floating(&model, Kind::CentroidalMomentum, &[]).unwrap()), momentum, "{name}: h_g");
+        let regrouped = model.regrouped();
+        let (graph, outputs) = record(|| {
+            let x = |a: usize, n: usize| (0..n).map(|i| Expr::input(a, i)).collect::<Vec<_>>();
+            let (q, v, tau) = (x(0, fl::nq(&regrouped)), x(1, fl::nv(&regrouped)), x(2, fl::nv(&regrouped)));
+            fl::aba(&regrouped, &mut FloatingData::new(&regrouped), &q, &v, &tau).unwrap().as_slice().to_vec()
+        });
+        assert_eq!(live_counts(&graph, &outputs), aba, "{name}: ABA");
+    }
+}
