@@ -1,5 +1,6 @@
-//! The two demos of `runtime::optimal` (`tests/optimal_control/mod.rs`, checked by
-//! `tests/optimal.rs`): the double pendulum swung up by iLQR under torque limits
+//! The two demos of `runtime::optimal` (`runtime/tests/double_pendulum/mod.rs` and
+//! `tests/optimal_control/mod.rs`, checked by `runtime/tests/swing_up.rs` and
+//! `tests/optimal.rs`): the double pendulum swung up by DDP under torque limits
 //! and held by LQR through a push; the Panda's tip moved to a pose in 1 s under
 //! torque limits. Joint angles and torques of the first, the tip's distance to
 //! the goal and the torques (as fractions of their limits) of the second.
@@ -10,11 +11,15 @@
 //! ```
 
 #[allow(dead_code)]
+#[path = "../runtime/tests/double_pendulum/mod.rs"]
+mod double_pendulum;
+#[allow(dead_code)]
 #[path = "../tests/optimal_control/mod.rs"]
 mod optimal_control;
 #[allow(dead_code)]
 mod plots;
 
+use double_pendulum::{DT, HOLD_STEPS, LIMITS, PUSH_AT, SWING_STEPS, UPRIGHT_STATE};
 use optimal_control::*;
 use plots::{chart, draw_legend, legend_line, Result};
 use plotters::prelude::*;
@@ -31,14 +36,17 @@ const COLOURS: [RGBColor; 7] = [
 
 pub fn main() -> Result<()> {
     let dir = plots::output_dir()?;
-    let swing = swing_up();
+    let swing = double_pendulum::swing_up();
     let panda = articulate::robots::Panda;
     let reach = reach(&panda);
     let end = swing.simulated.states.last().unwrap();
     println!(
-        "swing-up: cost {:.1} → {:.2} in {SWING_ITERATIONS} iterations; after the hold and the push, {:.1e} from upright",
-        swing.costs[0],
-        swing.costs[SWING_ITERATIONS],
+        "swing-up: cost {:.1} → {:.2} in {} iterations (projected gradient {:.1e}); after the hold and the push, \
+         {:.1e} from upright",
+        swing.optimised.costs[0],
+        swing.optimised.costs.last().unwrap(),
+        swing.optimised.summary.iterations,
+        swing.optimised.summary.last.gradient,
         (end - nalgebra::SVector::from(UPRIGHT_STATE)).amax()
     );
     let (p, r) = tip_error(&panda, &reach.plan.states[REACH_STEPS], &reach.goal);
@@ -56,8 +64,7 @@ pub fn main() -> Result<()> {
     let time = |k: usize, dt: f64| k as f64 * dt;
     let total = time(SWING_STEPS + HOLD_STEPS, DT);
 
-    let mut c =
-        chart(&areas[0], "double pendulum: iLQR swing-up, then LQR", (0.0..total, -3.5..4.5), ("t (s)", "rad"))?;
+    let mut c = chart(&areas[0], "double pendulum: DDP swing-up, then LQR", (0.0..total, -3.5..4.5), ("t (s)", "rad"))?;
     for (j, name) in ["q₁ (upright π/2)", "q₂ (upright 0)"].into_iter().enumerate() {
         let line = swing.simulated.states.iter().enumerate().map(|(k, x)| (time(k, DT), x[j]));
         c.draw_series(LineSeries::new(line, COLOURS[j].stroke_width(2)))?.label(name).legend(legend_line(COLOURS[j]));
@@ -68,7 +75,7 @@ pub fn main() -> Result<()> {
         .legend(legend_line(BLACK));
     draw_legend(&mut c, SeriesLabelPosition::LowerRight)?;
 
-    let limit = PENDULUM_LIMITS[0] * 1.1;
+    let limit = LIMITS[0] * 1.1;
     let mut c =
         chart(&areas[1], "double pendulum: torques (limits 8, 4 N m)", (0.0..total, -limit..limit), ("t (s)", "N m"))?;
     for j in 0..2 {

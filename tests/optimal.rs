@@ -1,10 +1,13 @@
 //! Optimal control over the robots (`runtime::optimal`): the linearisation of
 //! the simulator's steps against central differences of those steps and in
-//! closed form on a linear system, the LQR about an equilibrium, and the two
-//! demos of `optimal_control/mod.rs` (drawn by `examples/optimal_control.rs`):
-//! the double pendulum swung up by iLQR and held by LQR, the Panda's tip moved
-//! to a pose in 1 s.
+//! closed form on a linear system, the LQR about an equilibrium, and the demo of
+//! `optimal_control/mod.rs` (drawn by `examples/optimal_control.rs`): the Panda's
+//! tip moved to a pose in 1 s. The double pendulum's swing-up is checked in
+//! `runtime/tests/swing_up.rs`, whose build is optimised.
 
+#[allow(dead_code)]
+#[path = "../runtime/tests/double_pendulum/mod.rs"]
+mod double_pendulum;
 mod optimal_control;
 
 use articulate::robots::Panda;
@@ -17,6 +20,7 @@ use articulate::runtime::optimal::{state, Bounds, Discretised, Dynamics};
 use articulate::runtime::sim::Integrator;
 use articulate::runtime::spatial::Transform;
 use articulate::runtime::{GenericRobot, Model, Robot};
+use double_pendulum::{pendulum, upright_lqr, DT, UPRIGHT, UPRIGHT_STATE};
 use nalgebra::{Matrix3, Rotation3, SMatrix, SVector, Vector3};
 use optimal_control::*;
 
@@ -203,33 +207,6 @@ fn the_lqr_stabilises_the_panda_and_the_upright_pendulum() {
 /// Every accepted iteration lowers the cost, a rejected one keeps it.
 fn monotone(costs: &[f64]) -> bool {
     costs.windows(2).all(|w| w[1] <= w[0])
-}
-
-/// iLQR swings the pendulum up to within 0.03 rad of upright under its limits (the
-/// limits bind), its cost falling at every accepted iteration and by 10² over its
-/// 40 iterations (4935 → 6.72; not converged: the projected gradient only halves,
-/// 373 → 193, iLQR's slow tail on this unstable horizon); LQR then holds it, through
-/// a push of 0.1 s (2.0 rad/s off), to 10⁻³ of upright (1.6·10⁻⁴ seen).
-#[test]
-fn the_double_pendulum_swings_up_and_lqr_holds_it_through_a_push() {
-    let run = swing_up();
-    let limits = Bounds::symmetric(PENDULUM_LIMITS).unwrap();
-    assert!(monotone(&run.costs), "{:?}", run.costs);
-    let (costs, gradients) = (&run.costs, &run.gradients);
-    let upright = SVector::from(UPRIGHT_STATE);
-    let miss = (run.plan.states[SWING_STEPS] - upright).amax();
-    let at_limit =
-        run.plan.controls.iter().flat_map(|u| (0..2).filter(move |&i| u[i].abs() == PENDULUM_LIMITS[i])).count();
-    let pushed = (run.simulated.states[SWING_STEPS + PUSH_AT + PUSH_STEPS] - upright).amax();
-    let end = (run.simulated.states.last().unwrap() - upright).amax();
-    assert!(costs[SWING_ITERATIONS] < 1e-2 * costs[0], "{costs:?}");
-    assert!(gradients[SWING_ITERATIONS - 1] < gradients[0], "{gradients:?}");
-    assert!(miss < 0.03 && at_limit >= 3, "{miss}, {at_limit}");
-    assert!(run.plan.controls.iter().chain(&run.simulated.controls).all(|u| limits.contains(u)));
-    assert!(pushed > 0.5 && end < 1e-3, "pushed {pushed}, end {end}");
-    // holding the arm out level takes more than twice the shoulder's limit
-    let level = pendulum().gravity(&[0.0, 0.0])[0].abs();
-    assert!((level - 18.2).abs() < 0.1 && level > 2.0 * PENDULUM_LIMITS[0], "{level}");
 }
 
 /// iLQR moves the Panda's tip to its goal in 1 s under a quarter of its torque

@@ -40,11 +40,14 @@ fn linearising_solving_riccati_and_iterating_allocate_nothing() {
     let terminal = StateCost::new(goal, SMatrix::identity() * 100.0).unwrap();
     let bounds = Bounds::symmetric([5.0, 2.0]).unwrap();
     let problem = Problem { dynamics: &system, running: &running, terminal: &terminal, bounds };
-    let mut ilqr = Ilqr::new(problem, x, &[SVector::zeros(); 30], Options::default()).unwrap();
-    let count = allocations(|| {
-        for _ in 0..5 {
-            ilqr.iterate().unwrap();
-        }
-    });
-    assert_eq!(count, 0);
+    for second_order in [false, true] {
+        let options = Options { second_order, ..Options::default() };
+        let mut ilqr = Ilqr::new(problem, x, &[SVector::zeros(); 30], options).unwrap();
+        let count = allocations(|| {
+            for _ in 0..5 {
+                ilqr.iterate().unwrap();
+            }
+        });
+        assert_eq!(count, 0, "second order: {second_order}");
+    }
 }

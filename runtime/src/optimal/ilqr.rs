@@ -23,7 +23,7 @@
 //! The trajectories live in buffers allocated once, by [`Ilqr::new`]: an
 //! iteration allocates nothing.
 
-use super::{box_qp, Bounds, Dynamics, Error, RunningCost, TerminalCost};
+use super::{box_qp, Bounds, Curvature, Dynamics, Error, RunningCost, TerminalCost};
 use nalgebra::{RealField, SMatrix, SVector};
 
 /// The line search's steps `α = 2⁻ⁱ`, `i < LINE_SEARCH`.
@@ -67,16 +67,22 @@ pub struct Options<T> {
     pub improvement_tolerance: T,
     /// Give up when the regularisation `μ` passes this.
     pub max_regularisation: T,
+    /// DDP: add the dynamics' second-order terms `Σᵢ λᵢ ∇²fᵢ` ([`Dynamics::curvature`],
+    /// contracted with the adjoints) to `Q_xx`, `Q_ux`, `Q_uu`, which makes an
+    /// iteration Newton's step (quadratic convergence) instead of Gauss–Newton's.
+    pub second_order: bool,
 }
 
 impl<T: RealField + Copy> Default for Options<T> {
-    /// 200 iterations, gradient tolerance 10⁻⁶, relative improvement 10⁻¹⁰, `μ ≤ 10¹⁰`.
+    /// 200 iterations, gradient tolerance 10⁻⁶, relative improvement 10⁻¹⁰, `μ ≤ 10¹⁰`, iLQR
+    /// (Gauss–Newton: no second-order terms of the dynamics).
     fn default() -> Self {
         Options {
             iterations: 200,
             gradient_tolerance: nalgebra::convert(1e-6),
             improvement_tolerance: nalgebra::convert(1e-10),
             max_regularisation: nalgebra::convert(1e10),
+            second_order: false,
         }
     }
 }
@@ -117,17 +123,17 @@ pub struct Ilqr<'a, D, L, F, T: RealField + Copy, const NX: usize, const NU: usi
     trial_u: Vec<SVector<T, NU>>,
     a: Vec<SMatrix<T, NX, NX>>,
     b: Vec<SMatrix<T, NX, NU>>,
+    curvature: Vec<Curvature<T, NX, NU>>,
     feedforward: Vec<SVector<T, NU>>,
     feedback: Vec<SMatrix<T, NU, NX>>,
     cost: T,
     regularisation: T,
 }
 
-/// The sums of the backward pass: `Σ kᵀQ_u`, `Σ kᵀQ_uu k` and the squared projected gradient.
+/// The sums of the backward pass: `Σ kᵀQ_u` and `Σ kᵀQ_uu k`.
 struct Backward<T> {
     linear: T,
     quadratic: T,
-    gradient_squared: T,
 }
 
 impl<'a, D, L, F, T, const NX: usize, const NU: usize> Ilqr<'a, D, L, F, T, NX, NU>
@@ -163,6 +169,7 @@ where
             u,
             a: vec![SMatrix::zeros(); horizon],
             b: vec![SMatrix::zeros(); horizon],
+            curvature: vec![Curvature { xx: SMatrix::zeros(), ux: SMatrix::zeros(), uu: SMatrix::zeros() }; horizon],
             feedforward: vec![SVector::zeros(); horizon],
             feedback: vec![SMatrix::zeros(); horizon],
             cost,
@@ -208,17 +215,24 @@ where
         }
     }
 
-    /// One iteration: linearise, backward pass (raising `μ` until it succeeds),
-    /// line search. `Err` when a linearisation fails or `μ` passes its maximum.
+    /// One iteration: linearise, the adjoints (the gradient, and DDP's curvature),
+    /// backward pass (raising `μ` until it succeeds), line search. `Err` when a
+    /// linearisation fails or `μ` passes its maximum.
     pub fn iterate(&mut self) -> Result<Iteration<T>, Error> {
         for k in 0..self.u.len() {
             let l = self.problem.dynamics.linearise(&self.x[k], &self.u[k])?;
             (self.a[k], self.b[k]) = (l.a, l.b);
         }
+        let gradient = self.adjoints()?;
         let up: T = nalgebra::convert(REGULARISATION_FACTOR);
         let backward = loop {
-            if let Some(b) = self.backward() {
+            if let Some(b) = self.backward(self.options.second_order) {
                 break b;
+            }
+            if self.options.second_order {
+                if let Some(b) = self.backward(false) {
+                    break b;
+                }
             }
             self.regularisation = (self.regularisation * up).max(nalgebra::convert(REGULARISATION_MIN));
             if self.regularisation > self.options.max_regularisation {
@@ -229,7 +243,7 @@ where
             cost: self.cost,
             step: None,
             expected_improvement: -(backward.linear + backward.quadratic * nalgebra::convert(0.5)),
-            gradient: backward.gradient_squared.sqrt(),
+            gradient,
             regularisation: self.regularisation,
         };
         let mut alpha = T::one();
@@ -262,27 +276,46 @@ where
         .ok()
     }
 
+    /// The adjoints `λ_H = ℓ_f,x`, `λₖ = ℓ_x + Aᵀλₖ₊₁` along the trajectory: the norm
+    /// of the projected gradient `∂J/∂uₖ = ℓ_u + Bᵀλₖ₊₁`, and with
+    /// [`Options::second_order`] the curvature of `λₖ₊₁ᵀ f` at every step.
+    fn adjoints(&mut self) -> Result<T, Error> {
+        let horizon = self.u.len();
+        let mut adjoint = self.problem.terminal.expansion(&self.x[horizon]).0;
+        let mut gradient_squared = T::zero();
+        for k in (0..horizon).rev() {
+            let (x, u) = (&self.x[k], &self.u[k]);
+            let l = self.problem.running.expansion(k, x, u);
+            gradient_squared +=
+                projected(&(l.lu + self.b[k].transpose() * adjoint), u, &self.problem.bounds).norm_squared();
+            if self.options.second_order {
+                self.curvature[k] = self.problem.dynamics.curvature(x, u, &adjoint)?;
+            }
+            adjoint = l.lx + self.a[k].transpose() * adjoint;
+        }
+        Ok(gradient_squared.sqrt())
+    }
+
     /// The backward pass at the regularisation `μ`; `None` when a `Q_uu + μI` is
     /// not positive definite on its free set.
-    fn backward(&mut self) -> Option<Backward<T>> {
+    fn backward(&mut self, second_order: bool) -> Option<Backward<T>> {
         let bounds = self.problem.bounds;
         let horizon = self.u.len();
         let (mut vx, mut vxx) = self.problem.terminal.expansion(&self.x[horizon]);
-        let mut adjoint = vx;
-        let mut sums = Backward { linear: T::zero(), quadratic: T::zero(), gradient_squared: T::zero() };
+        let mut sums = Backward { linear: T::zero(), quadratic: T::zero() };
         let half: T = nalgebra::convert(0.5);
         for k in (0..horizon).rev() {
             let (a, b, u) = (&self.a[k], &self.b[k], &self.u[k]);
             let l = self.problem.running.expansion(k, &self.x[k], u);
-            let gradient = l.lu + b.transpose() * adjoint;
-            sums.gradient_squared += projected(&gradient, u, &bounds).norm_squared();
-            adjoint = l.lx + a.transpose() * adjoint;
             let (vxx_a, vxx_b) = (vxx * a, vxx * b);
             let qx = l.lx + a.transpose() * vx;
             let qu = l.lu + b.transpose() * vx;
-            let qxx = l.lxx + a.transpose() * vxx_a;
-            let quu = l.luu + b.transpose() * vxx_b;
-            let qux = l.lux + b.transpose() * vxx_a;
+            let (mut qxx, mut quu, mut qux) =
+                (l.lxx + a.transpose() * vxx_a, l.luu + b.transpose() * vxx_b, l.lux + b.transpose() * vxx_a);
+            if second_order {
+                let c = &self.curvature[k];
+                (qxx, quu, qux) = (qxx + c.xx, quu + c.uu, qux + c.ux);
+            }
             let regularised = quu + SMatrix::<T, NU, NU>::identity() * self.regularisation;
             let qp = box_qp::solve(&regularised, &qu, &bounds.about(u), &self.feedforward[k])?;
             let free_qux = box_qp::on_free(&qux, &qp.is_free);
@@ -401,6 +434,40 @@ mod tests {
         // the limit binds: without it, the optimum reaches 3.08
         let (_, free) = optimise(1e3);
         assert!(free.iter().any(|u| u[0].abs() > 3.0));
+    }
+
+    /// The default curvature is the Hessian of `pᵀf`: for the pendulum
+    /// `pᵀf = p₀x₀ + (h p₀ + p₁) w` with `w = x₁ + h (u − g sin x₀)`, so only
+    /// `∂²/∂x₀² = (h p₀ + p₁) h g sin x₀` is not zero.
+    #[test]
+    fn the_curvature_is_the_hessian_of_the_contracted_step() {
+        let (pendulum, h) = (Pendulum { h: 0.02 }, 0.02);
+        let (x, u, p) = (Vector2::new(0.7, -1.3), Vector1::new(0.4), Vector2::new(2.0, -5.0));
+        let c = pendulum.curvature(&x, &u, &p).unwrap();
+        let exact = (h * p[0] + p[1]) * h * G * x[0].sin();
+        assert!((c.xx[(0, 0)] - exact).abs() < 1e-9 * exact.abs(), "{} vs {exact}", c.xx[(0, 0)]);
+        let rest = [c.xx[(0, 1)], c.xx[(1, 0)], c.xx[(1, 1)], c.ux[(0, 0)], c.ux[(0, 1)], c.uu[(0, 0)]];
+        assert!(rest.iter().all(|v| v.abs() < 1e-9 * exact.abs()), "{c:?}");
+    }
+
+    /// DDP converges to iLQR's optimum in fewer iterations, its last step Newton's.
+    #[test]
+    fn ddp_converges_faster_to_the_same_swing_up() {
+        let (pendulum, running, terminal, bounds) = swing_up(2.5);
+        let problem = Problem { dynamics: &pendulum, running: &running, terminal: &terminal, bounds };
+        let solve = |second_order| {
+            let options = Options { second_order, ..Options::default() };
+            let mut ilqr = Ilqr::new(problem, Vector2::zeros(), &[Vector1::zeros(); 250], options).unwrap();
+            let mut gradients = vec![];
+            let summary = ilqr.solve(|it| gradients.push(it.gradient)).unwrap();
+            (summary, gradients)
+        };
+        let ((ddp, gradients), (gauss_newton, _)) = (solve(true), solve(false));
+        assert!(ddp.converged && gauss_newton.converged, "{ddp:?} {gauss_newton:?}");
+        assert!((ddp.last.cost - gauss_newton.last.cost).abs() < 1e-9 * ddp.last.cost);
+        assert!(ddp.iterations < gauss_newton.iterations, "{} vs {}", ddp.iterations, gauss_newton.iterations);
+        let [.., previous, last] = gradients[..] else { unreachable!() };
+        assert!(last < 1e-2 * previous, "the last step is not Newton's: {previous} → {last}");
     }
 
     #[test]

@@ -25,7 +25,7 @@ pub use linearise::{joint_state, state, Discretised, Linearisation};
 
 use crate::sim;
 use core::fmt;
-use nalgebra::{RealField, SVector};
+use nalgebra::{RealField, SMatrix, SVector};
 
 /// Why a linearisation, a Riccati solve or an optimisation failed.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -97,6 +97,60 @@ pub trait Dynamics<T: RealField + Copy, const NX: usize, const NU: usize> {
 
     /// `f(x, u)`, `A = ∂f/∂x` and `B = ∂f/∂u` at `(x, u)`.
     fn linearise(&self, x: &SVector<T, NX>, u: &SVector<T, NU>) -> Result<Linearisation<T, NX, NU>, Error>;
+
+    /// The second derivatives of `pᵀ f(x, u)` at `(x, u)`, what DDP adds to iLQR's
+    /// expansion. The default differentiates the exact first derivatives
+    /// `(Aᵀp, Bᵀp)` by central differences (`2 (NX + NU)` linearisations, steps
+    /// `ε^⅓ (1 + |zⱼ|)`: truncation and rounding both `~ε^⅔ ≈ 4·10⁻¹¹` relative in `f64`);
+    /// override it with exact ones when you have them.
+    fn curvature(
+        &self,
+        x: &SVector<T, NX>,
+        u: &SVector<T, NU>,
+        p: &SVector<T, NX>,
+    ) -> Result<Curvature<T, NX, NU>, Error> {
+        let half: T = nalgebra::convert(0.5);
+        let step = |z: T| T::default_epsilon().cbrt() * (T::one() + z.abs());
+        let gradients = |x: &SVector<T, NX>, u: &SVector<T, NU>| {
+            self.linearise(x, u).map(|l| (l.a.transpose() * p, l.b.transpose() * p))
+        };
+        let mut c = Curvature::<T, NX, NU> { xx: SMatrix::zeros(), ux: SMatrix::zeros(), uu: SMatrix::zeros() };
+        for j in 0..NX {
+            let (mut plus, mut minus, h) = (*x, *x, step(x[j]));
+            (plus[j], minus[j]) = (x[j] + h, x[j] - h);
+            let ((ax_plus, au_plus), (ax_minus, au_minus)) = (gradients(&plus, u)?, gradients(&minus, u)?);
+            let width = plus[j] - minus[j];
+            c.xx.set_column(j, &((ax_plus - ax_minus) / width));
+            c.ux.set_column(j, &((au_plus - au_minus) / width));
+        }
+        for j in 0..NU {
+            let (mut plus, mut minus, h) = (*u, *u, step(u[j]));
+            (plus[j], minus[j]) = (u[j] + h, u[j] - h);
+            let ((ax_plus, au_plus), (ax_minus, au_minus)) = (gradients(x, &plus)?, gradients(x, &minus)?);
+            let width = plus[j] - minus[j];
+            c.uu.set_column(j, &((au_plus - au_minus) / width));
+            // ∂(Aᵀp)/∂u is (∂(Bᵀp)/∂x)ᵀ: the two estimates of ux averaged
+            let xu = (ax_plus - ax_minus) / width;
+            for i in 0..NX {
+                c.ux[(j, i)] = (c.ux[(j, i)] + xu[i]) * half;
+            }
+        }
+        c.xx = (c.xx + c.xx.transpose()) * half;
+        c.uu = (c.uu + c.uu.transpose()) * half;
+        Ok(c)
+    }
+}
+
+/// The Hessian of `pᵀ f(x, u)` for a covector `p` on the next state: its blocks
+/// `∂²/∂x²`, `∂²/∂u∂x` and `∂²/∂u²`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Curvature<T: RealField + Copy, const NX: usize, const NU: usize> {
+    /// `Σᵢ pᵢ ∂²fᵢ/∂x²`.
+    pub xx: SMatrix<T, NX, NX>,
+    /// `Σᵢ pᵢ ∂²fᵢ/∂u∂x`.
+    pub ux: SMatrix<T, NU, NX>,
+    /// `Σᵢ pᵢ ∂²fᵢ/∂u²`.
+    pub uu: SMatrix<T, NU, NU>,
 }
 
 fn to_f64<T: RealField + Copy>(x: T) -> f64 {
