@@ -112,6 +112,34 @@ fn g1_equals_pinocchio() {
     check("g1");
 }
 
+/// RNEA's and ABA's derivatives (in `q`'s tangent) against Pinocchio's
+/// `computeRNEADerivatives` and `computeABADerivatives`
+/// (`tests/oracle/floating/<robot>.derivatives.json`, the first 5 samples):
+/// relative to the largest entry, RNEA's at `TOL` (1.7e-15 seen), ABA's at `ABA_TOL` (1.4e-12 seen, g1).
+#[test]
+fn the_floating_base_derivatives_equal_pinocchio() {
+    for robot in ["anymal_c", "g1"] {
+        let (model, o) = (model(robot), oracle(robot));
+        let d = json::read(&format!("floating/{robot}.derivatives.json"));
+        let mut data = FloatingData::new(&model);
+        let (mut worst, mut worst_aba) = (0.0f64, 0.0f64);
+        for (s, r) in o["samples"].as_array().unwrap().iter().zip(d["samples"].as_array().unwrap()) {
+            let (q, v, a, tau) = (vector(&s["q"]), vector(&s["qd"]), vector(&s["qdd"]), vector(&s["aba_tau"]));
+            let relative = |got: &DMatrix<f64>, key: &str| {
+                let expected = matrix(&r[key]);
+                (got - &expected).amax() / expected.amax().max(1.0)
+            };
+            let (dq, dv) = rnea_derivatives(&model, &mut data, &q, &v, &a).unwrap();
+            worst = worst.max(relative(dq, "drnea_dq")).max(relative(dv, "drnea_dv"));
+            let fd = aba_derivatives(&model, &mut data, &q, &v, &tau).unwrap();
+            let e = relative(fd.da_dq, "daba_dq").max(relative(fd.da_dv, "daba_dv")).max(relative(fd.minv, "minv"));
+            worst_aba = worst_aba.max(e);
+        }
+        println!("{robot}: RNEA derivatives {worst:e}, ABA derivatives {worst_aba:e}");
+        assert!(worst <= TOL && worst_aba <= ABA_TOL, "{robot}: {worst:e}, {worst_aba:e}");
+    }
+}
+
 #[test]
 fn the_generic_floating_robot_is_the_engine() {
     use articulate::runtime::{FloatingRobot, GenericFloating};

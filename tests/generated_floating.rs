@@ -9,7 +9,7 @@
 
 use articulate::runtime::model::urdf::UrdfOptions;
 use articulate::runtime::model::SNAP_TOLERANCE;
-use articulate::runtime::{FloatingRobot, GenericFloating, Model};
+use articulate::runtime::{FloatingDerivatives, FloatingRobot, GenericFloating, Model};
 use nalgebra::DMatrix;
 use serde_json::Value;
 
@@ -27,12 +27,14 @@ articulate::robot!(
     urdf = "tests/data/anymal_c.urdf",
     floating = true,
     snap = 0,
+    derivatives = true,
     frames = ["LF_FOOT", "RF_FOOT", "LH_FOOT", "RH_FOOT"]
 );
 articulate::robot!(
     G1,
     urdf = "tests/data/g1.urdf",
     floating = true,
+    derivatives = true,
     frames = ["left_ankle_roll_link", "right_ankle_roll_link", "left_rubber_hand", "right_rubber_hand"]
 );
 
@@ -99,6 +101,54 @@ where
         err("potential energy", &[r.potential_energy(&q)], &[s["potential_energy"].as_f64().unwrap()], true);
     }
     worst
+}
+
+/// RNEA's and forward dynamics' derivatives against Pinocchio's
+/// (`tests/oracle/floating/<robot>.derivatives.json`), relative to the largest
+/// entry, through the `FloatingDerivatives` trait; the worst error.
+fn check_derivatives<R, const N: usize, const NQ: usize, const NV: usize>(r: &R, robot: &str) -> f64
+where
+    R: FloatingDerivatives<N, NQ, NV, Scalar = f64>,
+{
+    let (o, d) =
+        (json::read(&format!("floating/{robot}.json")), json::read(&format!("floating/{robot}.derivatives.json")));
+    let mut worst = 0.0f64;
+    for (k, (s, x)) in o["samples"].as_array().unwrap().iter().zip(d["samples"].as_array().unwrap()).enumerate() {
+        let q: [f64; NQ] = vector(&s["q"]).try_into().unwrap();
+        let v: [f64; NV] = vector(&s["qd"]).try_into().unwrap();
+        let a: [f64; NV] = vector(&s["qdd"]).try_into().unwrap();
+        let tau: [f64; NV] = vector(&s["aba_tau"]).try_into().unwrap();
+        let mut err = |what: &str, got: &[f64], key: &str, tol: f64| {
+            let expected = row_major(&matrix(&x[key]));
+            let scale = expected.iter().fold(1.0f64, |m, e| m.max(e.abs()));
+            let e = max_error(&column_major_to_rows(NV, NV, got), &expected, false) / scale;
+            assert!(e <= tol, "{robot} sample {k}: {what} off by {e:e}");
+            worst = worst.max(e);
+        };
+        let r_d = r.rnea_derivatives(&q, &v, &a);
+        err("∂τ/∂q", r_d.dtau_dq.as_slice(), "drnea_dq", TOL);
+        err("∂τ/∂v", r_d.dtau_dqd.as_slice(), "drnea_dv", TOL);
+        let fd = r.forward_dynamics_derivatives(&q, &v, &tau);
+        err("∂a/∂q", fd.dqdd_dq.as_slice(), "daba_dq", ABA_TOL);
+        err("∂a/∂v", fd.dqdd_dqd.as_slice(), "daba_dv", ABA_TOL);
+        err("M⁻¹", fd.minv.as_slice(), "minv", ABA_TOL);
+        err("inverse mass matrix", r.inverse_mass_matrix(&q).as_slice(), "minv", ABA_TOL);
+        let e = max_error(fd.qdd.as_slice(), &vector(&s["aba_qdd"]), true);
+        assert!(e <= ABA_TOL, "{robot} sample {k}: a off by {e:e}");
+    }
+    worst
+}
+
+/// The generated derivatives and the engine's equal Pinocchio's: the ANYmal's
+/// (angles as written) and the G1's; 1.4e-12 seen (the G1's `M⁻¹`, both alike).
+#[test]
+fn the_generated_floating_derivatives_equal_pinocchio_as_the_engine_does() {
+    let generated = check_derivatives(&AnymalAsWritten, "anymal_c");
+    let engine = check_derivatives(&generic::<12, 19, 18>("anymal_c", false), "anymal_c");
+    println!("anymal_c derivatives: worst error generated {generated:e}, engine {engine:e}");
+    let generated = check_derivatives(&G1, "g1");
+    let engine = check_derivatives(&generic::<29, 36, 35>("g1", false), "g1");
+    println!("g1 derivatives: worst error generated {generated:e}, engine {engine:e}");
 }
 
 #[test]

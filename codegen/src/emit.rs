@@ -225,12 +225,13 @@ impl Target {
     /// The body of a function that calls others ([`Function::calls`]), binding `fd`
     /// (for lanes: one per lane, from the lane-parallel functions it calls).
     fn composed_statements(&self, f: &Function, w: Width) -> TokenStream {
-        let (t, n, krate) = (self.scalar.tokens(), f.dof, &self.krate);
+        let (t, n, krate) = (self.scalar.tokens(), f.args[1].len, &self.krate);
+        let v = Ident::new(f.args[1].name, Span::call_site());
         match (f.kind, w) {
             (Kind::ForwardDynamicsDerivatives, Width::One) => quote! {
-                let qdd = Self::forward_dynamics(q, qd, tau);
+                let qdd = Self::forward_dynamics(q, #v, tau);
                 let q_ddot: [#t; #n] = qdd.into();
-                let r = Self::rnea_derivatives(q, qd, &q_ddot);
+                let r = Self::rnea_derivatives(q, #v, &q_ddot);
                 let minv = Self::inverse_mass_matrix(q);
                 let fd = #krate::ForwardDynamicsDerivatives {
                     qdd,
@@ -383,7 +384,15 @@ impl Target {
                     *o = #pose;
                 }
             }),
-            _ => unreachable!("no floating-base function has the shape {:?}", f.shape),
+            Shape::RneaDerivatives(n) => {
+                let m = quote!(#na::SMatrix::<#t, #n, #n>::from_element(#nan));
+                quote!(#krate::RneaDerivatives { dtau_dq: #m, dtau_dqd: #m })
+            }
+            Shape::ForwardDynamicsDerivatives(n) => {
+                let m = quote!(#na::SMatrix::<#t, #n, #n>::from_element(#nan));
+                let qdd = quote!(#na::SVector::<#t, #n>::from_element(#nan));
+                quote!(#krate::ForwardDynamicsDerivatives { qdd: #qdd, dqdd_dq: #m, dqdd_dqd: #m, minv: #m })
+            }
         };
         quote! {
             let n2 = q[3] * q[3] + q[4] * q[4] + q[5] * q[5] + q[6] * q[6];

@@ -18,6 +18,10 @@ pub(crate) fn expand(model: &Model, spec: &Spec, frames: &[String], functions: &
     let bodies = functions.iter().map(|f| target.function(f));
     let tracked = tracked(spec);
     let robot_impl = floating_robot_impl(&name, n, k, &t, &spec.krate);
+    let derivatives_impl = functions
+        .iter()
+        .any(|f| f.kind == Kind::RneaDerivatives)
+        .then(|| floating_derivatives_impl(&name, n, &t, &spec.krate));
     let doc = format!(
         " The robot `{}` on a floating base ({n} joints, `q` of {nq} entries, `v` of {nv}; contact frames {}), \
          compiled by `robot!`: every function is straight-line code for this model alone. States in Pinocchio's layout: \
@@ -47,6 +51,26 @@ pub(crate) fn expand(model: &Model, spec: &Spec, frames: &[String], functions: &
         }
 
         #robot_impl
+        #derivatives_impl
+    }
+}
+
+/// `impl FloatingDerivatives<N, NQ, NV>` over the generated derivatives.
+fn floating_derivatives_impl(name: &Ident, n: usize, t: &TokenStream, krate: &TokenStream) -> TokenStream {
+    let (nq, nv) = (n + 7, n + 6);
+    let (q, v) = (quote!(&[#t; #nq]), quote!(&[#t; #nv]));
+    quote! {
+        impl #krate::FloatingDerivatives<#n, #nq, #nv> for #name {
+            fn rnea_derivatives(&self, q: #q, v: #v, a: #v) -> #krate::RneaDerivatives<#t, #nv> {
+                Self::rnea_derivatives(q, v, a)
+            }
+            fn forward_dynamics_derivatives(&self, q: #q, v: #v, tau: #v) -> #krate::ForwardDynamicsDerivatives<#t, #nv> {
+                Self::forward_dynamics_derivatives(q, v, tau)
+            }
+            fn inverse_mass_matrix(&self, q: #q) -> #krate::nalgebra::SMatrix<#t, #nv, #nv> {
+                Self::inverse_mass_matrix(q)
+            }
+        }
     }
 }
 

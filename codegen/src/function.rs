@@ -107,6 +107,12 @@ impl Kind {
         Kind::SolveMassMatrix,
     ];
 
+    /// What `derivatives = true` adds on a floating base (the runtime's
+    /// `FloatingDerivatives` trait): RNEA's derivatives by the analytical
+    /// recursions, `M⁻¹` by `Lᵀ D L`, and forward dynamics' derivatives of them.
+    pub const FLOATING_DERIVATIVES: [Kind; 3] =
+        [Kind::RneaDerivatives, Kind::ForwardDynamicsDerivatives, Kind::InverseMassMatrix];
+
     /// Every fixed-base kind: the default ones, then those generated only when asked for.
     pub const ALL: [Kind; 16] = {
         let mut all = [Kind::Christoffel; 16];
@@ -291,6 +297,9 @@ impl Kind {
             Kind::Gravity => "Gravity `g(q)`: the force on the base and the joint torques that hold the robot still.",
             Kind::ForwardDynamics => "Forward dynamics `a = M(q)⁻¹ (τ − C(q, v) v − g(q))`: `mass_matrix`, `nonlinear_effects` and `solve_mass_matrix` (`Lᵀ D L`, from the leaves to the base).",
             Kind::KineticEnergy => "Kinetic energy `½ vᵀ M(q) v`.",
+            Kind::RneaDerivatives => "`∂τ/∂q` and `∂τ/∂v` of inverse dynamics `τ = RNEA(q, v, a)`, `q` in its tangent (column `c` along `q ⊕ ε e_c`: the base's displacement and rotation in base axes, then the joints; Pinocchio's convention); `∂τ/∂a = M(q)` (analytical, Carpentier & Mansard 2018).",
+            Kind::ForwardDynamicsDerivatives => "Forward dynamics `a` and its derivatives `∂a/∂q = −M⁻¹ ∂τ/∂q` (`q` in its tangent), `∂a/∂v = −M⁻¹ ∂τ/∂v` (RNEA's at `a`), `∂a/∂τ = M⁻¹`: `forward_dynamics`, `rnea_derivatives` and `inverse_mass_matrix`, and the two products.",
+            Kind::InverseMassMatrix => "The inverse of the mass matrix, `M(q)⁻¹` (`Lᵀ D L` from the leaves to the base, on unit right-hand sides).",
             Kind::PotentialEnergy => "Potential energy `−m gᵀ c(q)`.",
             k => k.doc(),
         }
@@ -438,9 +447,12 @@ impl Function {
 /// model, an unknown frame or a singular base.
 ///
 /// # Panics
-/// For a kind not in [`Kind::FLOATING`].
+/// For a kind in neither [`Kind::FLOATING`] nor [`Kind::FLOATING_DERIVATIVES`].
 pub fn trace_floating(model: &Model, kind: Kind, frames: &[usize]) -> Result<Function, Error> {
-    assert!(Kind::FLOATING.contains(&kind), "{kind:?} has no floating-base form");
+    assert!(
+        Kind::FLOATING.contains(&kind) || Kind::FLOATING_DERIVATIVES.contains(&kind),
+        "{kind:?} has no floating-base form"
+    );
     if !model.is_floating() {
         return Err(Problem::FixedBase.into());
     }
@@ -526,6 +538,22 @@ fn evaluate_floating(
             out.extend(solve_floating_mass_matrix(m, &args[1])?);
             Shape::Vector(nv)
         }
+        Kind::RneaDerivatives => {
+            let (dq, dv) = fl::rnea_derivatives(model, data, &args[0], &args[1], &args[2])?;
+            out.extend(dq.iter().chain(dv.iter()).copied());
+            Shape::RneaDerivatives(nv)
+        }
+        Kind::InverseMassMatrix => {
+            // the columns M⁻¹ eⱼ: one factorisation (the graph shares it), unit right-hand sides
+            let m = fl::crba(model, data, &args[0])?.clone();
+            for j in 0..nv {
+                let e: Vec<Expr> = (0..nv).map(|i| Expr::constant(if i == j { 1.0 } else { 0.0 })).collect();
+                out.extend(solve_floating_mass_matrix(m.clone(), &e)?);
+            }
+            Shape::Matrix(nv, nv)
+        }
+        // composed of forward_dynamics, rnea_derivatives and inverse_mass_matrix ([`Kind::calls`])
+        Kind::ForwardDynamicsDerivatives => Shape::ForwardDynamicsDerivatives(nv),
         Kind::CenterOfMass => {
             out.extend(fl::center_of_mass(model, data, &args[0])?.iter().copied());
             Shape::Vector(3)
@@ -882,6 +910,7 @@ impl Function {
         match (self.floating, self.kind) {
             (true, Kind::ForwardDynamics) => &[Kind::MassMatrix, Kind::NonlinearEffects, Kind::SolveMassMatrix],
             (true, Kind::CentroidalMomentum) => &[Kind::CentroidalMomentumMatrix],
+            (true, Kind::ForwardDynamicsDerivatives) => Kind::ForwardDynamicsDerivatives.calls(),
             (true, _) => &[],
             (false, k) => k.calls(),
         }

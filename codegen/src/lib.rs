@@ -153,8 +153,13 @@ pub fn functions(model: &Model, spec: &Spec) -> Result<Vec<Function>, Error> {
             .iter()
             .map(|name| model.frame_id(name).ok_or_else(|| Error::UnknownFrame { name: name.clone() }))
             .collect::<Result<Vec<_>, _>>()?;
+        let derivatives = match spec.functions.contains(&Kind::RneaDerivatives) {
+            true => &Kind::FLOATING_DERIVATIVES[..],
+            false => &[],
+        };
         let mut traced: Vec<Function> = Kind::FLOATING
             .iter()
+            .chain(derivatives)
             .map(|&k| trace_floating(model, k, &ids))
             .collect::<Result<_, _>>()
             .map_err(Error::Engine)?;
@@ -185,21 +190,30 @@ pub fn functions(model: &Model, spec: &Spec) -> Result<Vec<Function>, Error> {
 /// Sets what each function that calls others costs: theirs and its own
 /// ([`Function::composed`]).
 fn compose(traced: &mut [Function]) {
-    let counts: Vec<(Kind, Counts)> = traced.iter().map(|f| (f.kind, f.counts())).collect();
-    for f in traced.iter_mut().filter(|f| !f.calls().is_empty()) {
-        let mut c = products(f);
-        for called in f.calls() {
-            let (_, d) = counts.iter().find(|(k, _)| k == called).expect("called functions are traced");
-            c = Counts {
-                add: c.add + d.add,
-                mul: c.mul + d.mul,
-                div: c.div + d.div,
-                neg: c.neg + d.neg,
-                sin_cos: c.sin_cos + d.sin_cos,
-                sqrt: c.sqrt + d.sqrt,
-            };
-        }
-        f.composed = Some(c);
+    fn emitted(traced: &[Function], kind: Kind) -> Counts {
+        let f = traced.iter().find(|f| f.kind == kind).expect("called functions are traced");
+        f.calls().iter().fold(
+            match f.calls().is_empty() {
+                true => f.graph_counts(),
+                false => products(f),
+            },
+            |c, &called| {
+                let d = emitted(traced, called);
+                Counts {
+                    add: c.add + d.add,
+                    mul: c.mul + d.mul,
+                    div: c.div + d.div,
+                    neg: c.neg + d.neg,
+                    sin_cos: c.sin_cos + d.sin_cos,
+                    sqrt: c.sqrt + d.sqrt,
+                }
+            },
+        )
+    }
+    let composed: Vec<Option<Counts>> =
+        traced.iter().map(|f| (!f.calls().is_empty()).then(|| emitted(traced, f.kind))).collect();
+    for (f, c) in traced.iter_mut().zip(composed) {
+        f.composed = c;
     }
 }
 
@@ -208,13 +222,13 @@ fn compose(traced: &mut [Function]) {
 /// `n × n`; on a floating base, forward dynamics' `τ − h` and the centroidal
 /// momentum's `A_g v`.
 fn products(f: &Function) -> Counts {
-    let n = f.dof;
+    let n = f.args.last().map_or(f.dof, |a| a.len);
     match f.kind {
         Kind::ForwardDynamicsDerivatives => {
             Counts { mul: 2 * n * n * n, add: 2 * n * n * (n - 1), neg: 2 * n * n, ..Counts::default() }
         }
-        Kind::ForwardDynamics => Counts { add: n + 6, ..Counts::default() },
-        Kind::CentroidalMomentum => Counts { mul: 6 * (n + 6), add: 6 * (n + 5), ..Counts::default() },
+        Kind::ForwardDynamics => Counts { add: n, ..Counts::default() },
+        Kind::CentroidalMomentum => Counts { mul: 6 * n, add: 6 * (n - 1), ..Counts::default() },
         _ => Counts::default(),
     }
 }

@@ -70,6 +70,11 @@ fn engine(model: &Model, kind: Kind, frames: &[usize], x: &[Vec<f64>; 3]) -> Vec
             let m = fl::crba(model, &mut d, q).unwrap().clone();
             copy(m.cholesky().unwrap().solve(&nalgebra::DVector::from_column_slice(a)).as_slice())
         }
+        Kind::RneaDerivatives => {
+            let (dq, dv) = fl::rnea_derivatives(model, &mut d, q, v, a).unwrap();
+            [dq.as_slice(), dv.as_slice()].concat()
+        }
+        Kind::InverseMassMatrix => copy(fl::mass_matrix_inverse(model, &mut d, q).unwrap().as_slice()),
         _ => unreachable!(),
     }
 }
@@ -163,6 +168,37 @@ fn the_floating_functions_of_anymal_and_g1_equal_the_engine() {
         }
         let got: Vec<(usize, usize)> = fs.iter().map(|f| f.counts()).map(|c: Counts| (c.mul, c.add)).collect();
         assert_eq!(&got[..], &counts[..], "{name}: operation counts (mul, add) in Kind::FLOATING order");
+    }
+}
+
+/// `derivatives = true` on a floating base: RNEA's derivatives and `M⁻¹` equal
+/// the engine's at random states; forward dynamics' derivatives are composed of
+/// them (no graph of their own: their count is their calls' and the two products).
+#[test]
+fn the_floating_derivatives_of_anymal_and_g1_equal_the_engine() {
+    for (name, frames) in FRAMES {
+        let model = robot(name);
+        let frames: Vec<usize> = frames.iter().map(|f| model.frame_id(f).unwrap()).collect();
+        let names = frames.iter().map(|&k| model.frames[k].name.clone()).collect();
+        let mut spec = Spec { floating: Some(names), ..Spec::new("R") };
+        spec.functions.extend(Kind::DERIVATIVES);
+        let start = std::time::Instant::now();
+        let fs = functions(&model, &spec).unwrap();
+        eprintln!("{name}: traced in {:?}", start.elapsed());
+        let derivatives: Vec<&Function> = fs.iter().filter(|f| Kind::FLOATING_DERIVATIVES.contains(&f.kind)).collect();
+        assert_eq!(derivatives.len(), 3, "{name}");
+        let mut rng = Xorshift64::new(8);
+        for _ in 0..3 {
+            let x = state(&model, &mut rng);
+            for f in derivatives.iter().filter(|f| f.kind != Kind::ForwardDynamicsDerivatives) {
+                let e = error(&model, f, &frames, &x);
+                assert!(e <= TOL, "{name}: {:?} differs from the engine by {e:e}", f.kind);
+            }
+        }
+        for f in &derivatives {
+            let c = f.composed.unwrap_or(f.counts());
+            eprintln!("{name}: {:?} {} mul {} add", f.kind, c.mul, c.add);
+        }
     }
 }
 

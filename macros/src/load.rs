@@ -135,7 +135,6 @@ fn floating(call: &Call) -> syn::Result<bool> {
     )?;
     let generated = "a floating-base robot! generates the FloatingRobot trait's functions";
     reject(span_of(&call.functions), &format!("`functions` applies to fixed-base robots: {generated}"))?;
-    reject(span_of(&call.derivatives), &format!("`derivatives` applies to fixed-base robots so far: {generated}"))?;
     reject(call.lanes, &articulate_codegen::Error::LanesNeedFixedBase.to_string())?;
     Ok(true)
 }

@@ -3,7 +3,7 @@
 use crate::floating::*;
 use crate::model::{Error, Model, Problem};
 use crate::spatial::Transform;
-use crate::FloatingRobot;
+use crate::{FloatingDerivatives, FloatingRobot, ForwardDynamicsDerivatives, RneaDerivatives};
 use core::cell::RefCell;
 use nalgebra::{DMatrix, DVector, SMatrix, SVector, Vector3};
 
@@ -95,6 +95,19 @@ impl Undefined for Transform<f64> {
     }
 }
 
+impl<const N: usize> Undefined for RneaDerivatives<f64, N> {
+    fn nan() -> Self {
+        RneaDerivatives { dtau_dq: SMatrix::nan(), dtau_dqd: SMatrix::nan() }
+    }
+}
+
+impl<const N: usize> Undefined for ForwardDynamicsDerivatives<f64, N> {
+    fn nan() -> Self {
+        let nan = SMatrix::nan();
+        ForwardDynamicsDerivatives { qdd: SVector::nan(), dqdd_dq: nan, dqdd_dqd: nan, minv: nan }
+    }
+}
+
 fn vector<const N: usize>(v: &DVector<f64>) -> SVector<f64, N> {
     SVector::from_fn(|i, _| v[i])
 }
@@ -173,5 +186,37 @@ impl<const N: usize, const NQ: usize, const NV: usize> FloatingRobot<N, NQ, NV> 
 
     fn potential_energy(&self, q: &[f64; NQ]) -> f64 {
         self.with(|m, d| potential_energy(m, d, q))
+    }
+}
+
+impl<const N: usize, const NQ: usize, const NV: usize> FloatingDerivatives<N, NQ, NV> for GenericFloating<N, NQ, NV> {
+    fn rnea_derivatives(&self, q: &[f64; NQ], v: &[f64; NV], a: &[f64; NV]) -> RneaDerivatives<f64, NV> {
+        self.with(|m, d| {
+            let (dq, dv) = rnea_derivatives(m, d, q, v, a)?;
+            Ok(RneaDerivatives { dtau_dq: matrix(dq), dtau_dqd: matrix(dv) })
+        })
+    }
+
+    /// NaN where `M(q)` is singular.
+    fn forward_dynamics_derivatives(
+        &self,
+        q: &[f64; NQ],
+        v: &[f64; NV],
+        tau: &[f64; NV],
+    ) -> ForwardDynamicsDerivatives<f64, NV> {
+        self.with(|m, d| {
+            let fd = aba_derivatives(m, d, q, v, tau)?;
+            Ok(ForwardDynamicsDerivatives {
+                qdd: vector(fd.a),
+                dqdd_dq: matrix(fd.da_dq),
+                dqdd_dqd: matrix(fd.da_dv),
+                minv: matrix(fd.minv),
+            })
+        })
+    }
+
+    /// NaN where `M(q)` is singular.
+    fn inverse_mass_matrix(&self, q: &[f64; NQ]) -> SMatrix<f64, NV, NV> {
+        self.with(|m, d| mass_matrix_inverse(m, d, q).map(matrix))
     }
 }

@@ -50,7 +50,7 @@ mod generic_floating;
 #[cfg(feature = "std")]
 pub use articulate_model::{algorithms, floating, model, Data, Error, Model};
 pub use articulate_model::{nalgebra, scalar, spatial, Real};
-pub use derivatives::{Derivatives, ForwardDynamicsDerivatives, RneaDerivatives};
+pub use derivatives::{Derivatives, FloatingDerivatives, ForwardDynamicsDerivatives, RneaDerivatives};
 pub use floating_robot::{check_lengths, FloatingRobot};
 #[cfg(feature = "std")]
 pub use generic::GenericRobot;

@@ -46,7 +46,7 @@ pub fn rnea_derivatives<'d, T: Real>(
     placements(model, data, q)?;
     check(model, "qd", qd)?;
     check(model, "qdd", qdd)?;
-    partials(model, data, Some(qd), Some(qdd));
+    partials(model, data, Some(qd), Some(qdd), fixed_base(model), |_, _| {});
     Ok((&data.dtau_dq, &data.dtau_dqd))
 }
 
@@ -57,7 +57,7 @@ pub fn gravity_derivatives<'d, T: Real>(
     q: &[T],
 ) -> Result<&'d DMatrix<T>, Error> {
     placements(model, data, q)?;
-    partials(model, data, None, None);
+    partials(model, data, None, None, fixed_base(model), |_, _| {});
     Ok(&data.dtau_dq)
 }
 
@@ -97,35 +97,73 @@ pub fn aba_derivatives<'d, T: Real>(
     inverse_in_place(&data.ldlt, &data.ldlt_inv_d, &mut data.minv);
     // RNEA's partials at q̈ (placements are those of q already)
     let qdd = core::mem::replace(&mut data.qdd, DVector::zeros(0));
-    partials(model, data, Some(qd), Some(qdd.as_slice()));
+    partials(model, data, Some(qd), Some(qdd.as_slice()), fixed_base(model), |_, _| {});
     data.qdd = qdd;
-    let n = model.dof();
-    for j in 0..n {
-        for i in 0..n {
-            let (mut dq, mut dqd) = (T::zero(), T::zero());
-            for k in 0..n {
-                let m = data.minv[(i, k)];
-                dq += m * data.dtau_dq[(k, j)];
-                dqd += m * data.dtau_dqd[(k, j)];
-            }
-            data.dqdd_dq[(i, j)] = -dq;
-            data.dqdd_dqd[(i, j)] = -dqd;
-        }
-    }
+    negated_products(&data.minv, [&data.dtau_dq, &data.dtau_dqd], [&mut data.dqdd_dq, &mut data.dqdd_dqd]);
     Ok(AbaDerivatives { qdd: &data.qdd, dqdd_dq: &data.dqdd_dq, dqdd_dqd: &data.dqdd_dqd, minv: &data.minv })
 }
 
-/// The two passes, on the placements in `data`; without `qd` (and `qdd`) at
-/// rest, and `∂τ/∂q̇` is left alone.
-fn partials<T: Real>(model: &Model, data: &mut Data<T>, qd: Option<&[T]>, qdd: Option<&[T]>) {
-    let a0 = gravity_acceleration::<T>(model);
+/// `outᵢ = −M⁻¹ bᵢ` for the two square `bᵢ`: forward dynamics' derivatives from RNEA's.
+pub(crate) fn negated_products<T: Real>(minv: &DMatrix<T>, b: [&DMatrix<T>; 2], out: [&mut DMatrix<T>; 2]) {
+    let n = minv.nrows();
+    let [out0, out1] = out;
+    for j in 0..n {
+        for i in 0..n {
+            let (mut x0, mut x1) = (T::zero(), T::zero());
+            for k in 0..n {
+                let m = minv[(i, k)];
+                x0 += m * b[0][(k, j)];
+                x1 += m * b[1][(k, j)];
+            }
+            out0[(i, j)] = -x0;
+            out1[(i, j)] = -x1;
+        }
+    }
+}
+
+/// The motion of what the root joints hang from: its velocity and acceleration.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Root<T: Real> {
+    pub velocity: Motion<T>,
+    pub acceleration: Motion<T>,
+}
+
+/// A fixed base: at rest, accelerating at `[0; −g]`.
+fn fixed_base<T: Real>(model: &Model) -> Root<T> {
+    Root { velocity: Motion::zero(), acceleration: gravity_acceleration(model) }
+}
+
+/// What joint `j` adds to the derivatives of its ancestors' torques and what
+/// its torque reads of theirs (the terms a floating base's six axes read too):
+/// `∂Fᶜⱼ/∂qⱼ = Sⱼ ×* Fᶜⱼ + Iᶜⱼ ψⱼ + Bᶜⱼ Ṡⱼ`, `∂Fᶜⱼ/∂q̇ⱼ = 2 Iᶜⱼ Ṡⱼ + Bᶜⱼ Sⱼ`,
+/// `Iᶜⱼ Sⱼ` and `Bᶜⱼᵀ Sⱼ`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Column<T: Real> {
+    pub dforce_dq: Force<T>,
+    pub dforce_dqd: Force<T>,
+    pub momentum: Force<T>,
+    pub bias: Force<T>,
+}
+
+/// The two passes, on the placements in `data`, the root joints hanging from
+/// `root`; without `qd` (and `qdd`) at rest, and `∂τ/∂q̇` is left alone.
+/// `column(j, c)` sees each joint's [`Column`]; the subtrees' sums stay in
+/// `data.world_*` of the root joints.
+pub(crate) fn partials<T: Real>(
+    model: &Model,
+    data: &mut Data<T>,
+    qd: Option<&[T]>,
+    qdd: Option<&[T]>,
+    root: Root<T>,
+    mut column: impl FnMut(usize, &Column<T>),
+) {
     for (i, joint) in model.joints.iter().enumerate() {
         let x = &data.joint_poses[i];
         let s = x.act_motion(&subspace(joint));
         let inertia = Inertia::from_f64(&joint.inertia).transformed(x);
         let (v_parent, a_parent) = match joint.parent {
             Some(p) => (data.world_velocity[p], data.world_acceleration[p]),
-            None => (Motion::zero(), a0),
+            None => (root.velocity, root.acceleration),
         };
         let (v, s_dot) = match qd {
             Some(qd) => (v_parent + scaled(&s, qd[i]), v_parent.cross(&s)),
@@ -187,6 +225,7 @@ fn partials<T: Real>(model: &Model, data: &mut Data<T>, qd: Option<&[T]>, qdd: O
             data.dtau_dqd[(j, j)] = (r + r) + sj.dot(&row_b);
         }
         data.dtau_dq[(j, j)] = diagonal;
+        column(j, &Column { dforce_dq: dfdq, dforce_dqd: dfdv, momentum: row_i, bias: row_b });
         let mut next = model.joints[j].parent;
         while let Some(k) = next {
             let sk = data.world_axis[k];
@@ -311,7 +350,17 @@ mod tests {
     /// A random tree of `n` joints: parents anywhere before, axes often
     /// along a coordinate axis, every kind of joint, real bodies.
     fn random_tree(rng: &mut Xorshift64, n: usize) -> Model {
+        random_model(rng, n, false)
+    }
+
+    /// The same on a fixed or a floating base (the base body: 3 kg, an inertia of 0.1–0.3).
+    fn random_model(rng: &mut Xorshift64, n: usize, floating: bool) -> Model {
         let mut b = ModelBuilder::new("tree", "base", Vector3::new(0.3, -1.0, -9.81));
+        if floating {
+            b.floating();
+            let inertia = Matrix3::from_diagonal(&Vector3::new(0.1, 0.2, 0.3));
+            b.add_body("torso", None, &Transform::identity(), 3.0, Vector3::new(0.05, -0.02, 0.1), inertia).unwrap();
+        }
         let v = |rng: &mut Xorshift64, r: f64| Vector3::new(rng.range(-r, r), rng.range(-r, r), rng.range(-r, r));
         for i in 0..n {
             let parent = (i > 0 && rng.uniform() < 0.8).then(|| (rng.next_u64() % i as u64) as usize);
@@ -390,5 +439,73 @@ mod tests {
         }
         assert!(worst.iter().all(|w| *w < 1e-13), "{worst:?}");
         println!("worst: {worst:?}");
+    }
+
+    /// `q + ε ∂q/∂δ_c`: the configuration moved along the tangent `e_c` (the base's
+    /// displacement in its axes, its rotation `½ q ⊗ (0, e)`, a joint).
+    fn tangent(q: &[f64], c: usize) -> Vec<Dual> {
+        let mut dq = vec![0.0; q.len()];
+        let (v, w) = (Vector3::new(q[3], q[4], q[5]), q[6]);
+        let r = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w, v.x, v.y, v.z));
+        match c {
+            0..3 => dq[..3].copy_from_slice((r * Vector3::ith(c, 1.0)).as_slice()),
+            3..6 => {
+                let e = Vector3::ith(c - 3, 1.0);
+                let d = (e * w + v.cross(&e)) * 0.5;
+                dq[3..6].copy_from_slice(d.as_slice());
+                dq[6] = -0.5 * v.dot(&e);
+            }
+            _ => dq[c + 1] = 1.0,
+        }
+        q.iter().zip(&dq).map(|(&x, &e)| Dual::new(x, e)).collect()
+    }
+
+    #[test]
+    fn the_floating_base_derivatives_equal_dual_numbers_through_the_engine() {
+        use crate::floating::{aba, aba_derivatives, rnea, rnea_derivatives, FloatingData};
+        let mut rng = Xorshift64::new(15);
+        // ∂τ/∂q, ∂τ/∂v, ∂a/∂q, ∂a/∂v, ∂a/∂τ
+        let mut worst = [0.0f64; 5];
+        for case in 0..200 {
+            let n = 1 + case % 10;
+            let model = random_model(&mut rng, n, true);
+            let nv = n + 6;
+            let mut state = || (0..nv).map(|_| rng.range(-2.0, 2.0)).collect::<Vec<f64>>();
+            let (v, a, tau) = (state(), state(), state());
+            let mut q = vec![rng.range(-1.0, 1.0), rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)];
+            let quat = nalgebra::UnitQuaternion::from_euler_angles(
+                rng.range(-3.0, 3.0),
+                rng.range(-1.5, 1.5),
+                rng.range(-3.0, 3.0),
+            );
+            q.extend([quat.i, quat.j, quat.k, quat.w]);
+            q.extend((0..n).map(|_| rng.range(-2.0, 2.0)));
+            let mut data = FloatingData::new(&model);
+            let (dq, dv) = rnea_derivatives(&model, &mut data, &q, &v, &a).unwrap();
+            let (dq, dv) = (dq.clone(), dv.clone());
+            let fd = aba_derivatives(&model, &mut data, &q, &v, &tau).unwrap();
+            let got = [dq, dv, fd.da_dq.clone(), fd.da_dv.clone(), fd.minv.clone()];
+            let mut dual = FloatingData::<Dual>::new(&model);
+            let mut expected = [(); 5].map(|_| DMatrix::<f64>::zeros(nv, nv));
+            let none = |x: &[f64]| duals(x, None);
+            for c in 0..nv {
+                let (seeded, along) = (|x: &[f64]| duals(x, Some(c)), tangent(&q, c));
+                let eps = |d: &DVector<Dual>| DVector::from_iterator(nv, d.iter().map(|x| x.eps));
+                expected[0].set_column(c, &eps(rnea(&model, &mut dual, &along, &none(&v), &none(&a)).unwrap()));
+                expected[1].set_column(c, &eps(rnea(&model, &mut dual, &none(&q), &seeded(&v), &none(&a)).unwrap()));
+                expected[2].set_column(c, &eps(aba(&model, &mut dual, &along, &none(&v), &none(&tau)).unwrap()));
+                expected[3].set_column(c, &eps(aba(&model, &mut dual, &none(&q), &seeded(&v), &none(&tau)).unwrap()));
+                expected[4].set_column(c, &eps(aba(&model, &mut dual, &none(&q), &none(&v), &seeded(&tau)).unwrap()));
+            }
+            let m = crate::floating::crba(&model, &mut FloatingData::new(&model), &q).unwrap().clone();
+            let e = m.symmetric_eigenvalues();
+            let kappa = e.max() / e.min();
+            for (i, (g, x)) in got.iter().zip(&expected).enumerate() {
+                let allowed = if i >= 2 { kappa } else { 1.0 };
+                worst[i] = worst[i].max(error(g, x) / allowed);
+            }
+        }
+        println!("worst: {worst:?}");
+        assert!(worst.iter().all(|w| *w < 1e-13), "{worst:?}");
     }
 }

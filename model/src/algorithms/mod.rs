@@ -8,7 +8,7 @@ pub(crate) mod aba;
 mod christoffel;
 mod coriolis;
 mod crba;
-mod derivatives;
+pub(crate) mod derivatives;
 mod energy;
 pub(crate) mod jacobian;
 pub(crate) mod kinematics;

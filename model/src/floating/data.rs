@@ -21,6 +21,16 @@ pub struct FloatingData<T: Real> {
     pub qdd: DVector<T>,
     /// The mass matrix `M(q)`, `nv × nv`.
     pub mass_matrix: DMatrix<T>,
+    /// `∂τ/∂q` of RNEA, `q` in its tangent, `nv × nv`.
+    pub dtau_dq: DMatrix<T>,
+    /// `∂τ/∂v` of RNEA, `nv × nv`.
+    pub dtau_dv: DMatrix<T>,
+    /// `∂a/∂q` of forward dynamics, `nv × nv`.
+    pub da_dq: DMatrix<T>,
+    /// `∂a/∂v` of forward dynamics, `nv × nv`.
+    pub da_dv: DMatrix<T>,
+    /// `M⁻¹ = ∂a/∂τ`, `nv × nv`.
+    pub minv: DMatrix<T>,
     /// The whole robot's inertia in the base frame (CRBA).
     pub composite: Inertia<T>,
     /// The Jacobian of the last frame asked for, `6 × nv`.
@@ -40,6 +50,9 @@ pub struct FloatingData<T: Real> {
     pub(crate) base_articulated: DMatrix<T>,
     pub(crate) base_ldlt: DMatrix<T>,
     pub(crate) base_inv_d: Vec<T>,
+    /// `M = L D Lᵀ` (forward dynamics' derivatives) and `D⁻¹`.
+    pub(crate) ldlt: DMatrix<T>,
+    pub(crate) ldlt_inv_d: Vec<T>,
 }
 
 impl<T: Real> FloatingData<T> {
@@ -53,6 +66,11 @@ impl<T: Real> FloatingData<T> {
             tau: DVector::zeros(nv),
             qdd: DVector::zeros(nv),
             mass_matrix: DMatrix::zeros(nv, nv),
+            dtau_dq: DMatrix::zeros(nv, nv),
+            dtau_dv: DMatrix::zeros(nv, nv),
+            da_dq: DMatrix::zeros(nv, nv),
+            da_dv: DMatrix::zeros(nv, nv),
+            minv: DMatrix::zeros(nv, nv),
             composite: Inertia::zero(),
             jacobian: Matrix6xX::zeros(nv),
             com: Vector3::zeros(),
@@ -64,6 +82,8 @@ impl<T: Real> FloatingData<T> {
             base_articulated: DMatrix::zeros(6, 6),
             base_ldlt: DMatrix::zeros(6, 6),
             base_inv_d: vec![T::zero(); 6],
+            ldlt: DMatrix::zeros(nv, nv),
+            ldlt_inv_d: vec![T::zero(); nv],
         }
     }
 

@@ -31,6 +31,7 @@ mod configuration;
 mod contact;
 mod crba;
 mod data;
+mod derivatives;
 mod energy;
 mod jacobian;
 mod kinematics;
@@ -42,6 +43,7 @@ pub use configuration::{difference, integrate, nq, nv, Configuration, Velocity, 
 pub use contact::{contact_dynamics, ContactData, CONTACT_RANK_TOLERANCE};
 pub use crba::crba;
 pub use data::FloatingData;
+pub use derivatives::{aba_derivatives, mass_matrix_inverse, rnea_derivatives, AbaDerivatives};
 pub use energy::{kinetic_energy, potential_energy};
 pub use jacobian::{frame_jacobian, frame_jacobian_dot_times_v};
 pub use kinematics::forward_kinematics;
