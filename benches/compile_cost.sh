@@ -2,7 +2,8 @@
 # What `robot!` costs at compile time: a crate with one 7-DoF URDF robot (the
 # Panda, all functions), release build, with and without the macro call, and
 # with the derivatives of the dynamics (`derivatives = true`); and the 35-DoF
-# humanoid G1 on a floating base (`floating = true`, four contact frames).
+# humanoid G1 on a floating base (`floating = true`, four contact frames), and
+# with its derivatives (`g1-floating-derivatives`, not in the default set).
 #   bash benches/compile_cost.sh        (from the repository root; VARIANTS="g1-floating" for one)
 # Dependencies are built first; then each variant's crate alone is rebuilt
 # (touch + cargo build --release) three times and the median wall time printed.
@@ -25,6 +26,12 @@ variant() {
   if [ "$1" = g1-floating ]; then
     cat > "$W/src/lib.rs" <<'RS'
 articulate::robot!(G1, urdf = "g1.urdf", floating = true,
+    frames = ["left_ankle_roll_link", "right_ankle_roll_link", "left_rubber_hand", "right_rubber_hand"]);
+pub fn load(q: &[f64; 36]) -> f64 { G1::gravity(q)[0] }
+RS
+  elif [ "$1" = g1-floating-derivatives ]; then
+    cat > "$W/src/lib.rs" <<'RS'
+articulate::robot!(G1, urdf = "g1.urdf", floating = true, derivatives = true,
     frames = ["left_ankle_roll_link", "right_ankle_roll_link", "left_rubber_hand", "right_rubber_hand"]);
 pub fn load(q: &[f64; 36]) -> f64 { G1::gravity(q)[0] }
 RS

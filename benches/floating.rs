@@ -3,6 +3,9 @@
 //! `cargo bench --bench floating`; `cargo run --release --example bench_table`
 //! prints the table with Pinocchio's column (its `pin_bench_floating`).
 //!
+//! The derivatives are those of Pinocchio's `computeRNEADerivatives` and
+//! `computeABADerivatives` (in `q`'s tangent; `∂a/∂q`, `∂a/∂v` and `M⁻¹`).
+//!
 //! Each call takes the next of 512 random states, drawn as Pinocchio's peer
 //! benchmark draws them: the base anywhere with a random orientation, the
 //! joints within their limits, `v` and `a` (or `τ`) in [-2, 2].
@@ -10,7 +13,7 @@
 use articulate::runtime::floating::*;
 use articulate::runtime::ik::random::Xorshift64;
 use articulate::runtime::model::urdf::UrdfOptions;
-use articulate::runtime::{FloatingRobot, Model};
+use articulate::runtime::{FloatingDerivatives, Model};
 use criterion::{criterion_group, criterion_main, measurement::WallTime, BenchmarkGroup, Criterion};
 use std::hint::black_box;
 
@@ -18,12 +21,14 @@ articulate::robot!(
     AnymalC,
     urdf = "tests/data/anymal_c.urdf",
     floating = true,
+    derivatives = true,
     frames = ["LF_FOOT", "RF_FOOT", "LH_FOOT", "RH_FOOT"]
 );
 articulate::robot!(
     G1,
     urdf = "tests/data/g1.urdf",
     floating = true,
+    derivatives = true,
     frames = ["left_ankle_roll_link", "right_ankle_roll_link", "left_rubber_hand", "right_rubber_hand"]
 );
 
@@ -72,7 +77,7 @@ fn bench<const NQ: usize, const NV: usize, R>(
     });
 }
 
-fn robot<const N: usize, const NQ: usize, const NV: usize, R: FloatingRobot<N, NQ, NV, Scalar = f64>>(
+fn robot<const N: usize, const NQ: usize, const NV: usize, R: FloatingDerivatives<N, NQ, NV, Scalar = f64>>(
     c: &mut Criterion,
     name: &str,
     generated: R,
@@ -113,6 +118,15 @@ fn robot<const N: usize, const NQ: usize, const NV: usize, R: FloatingRobot<N, N
     bench(&mut g, "centroidal/engine", &s, |q, v, _| {
         let ag = centroidal_momentum_matrix(m, &mut d, q).unwrap();
         (ag[(0, 0)], (ag * nalgebra::DVector::from_column_slice(v))[0])
+    });
+    // as Pinocchio's computeRNEADerivatives and computeABADerivatives (∂a/∂q, ∂a/∂v and M⁻¹)
+    bench(&mut g, "rnea_derivatives/generated", &s, |q, v, a| generated.rnea_derivatives(q, v, a));
+    bench(&mut g, "rnea_derivatives/engine", &s, |q, v, a| rnea_derivatives(m, &mut d, q, v, a).unwrap().0[(0, 0)]);
+    bench(&mut g, "forward_dynamics_derivatives/generated", &s, |q, v, u| {
+        generated.forward_dynamics_derivatives(q, v, u)
+    });
+    bench(&mut g, "forward_dynamics_derivatives/engine", &s, |q, v, u| {
+        aba_derivatives(m, &mut d, q, v, u).unwrap().da_dq[(0, 0)]
     });
     g.finish();
 }

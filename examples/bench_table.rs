@@ -34,7 +34,7 @@ const OPS: [&str; 10] = [
 ];
 
 const FLOATING_ROBOTS: [&str; 2] = ["anymal_c", "g1"];
-const FLOATING_OPS: [&str; 9] = [
+const FLOATING_OPS: [&str; 11] = [
     "fk_frames",
     "contact_jacobians",
     "mass_matrix",
@@ -44,6 +44,8 @@ const FLOATING_OPS: [&str; 9] = [
     "forward_dynamics",
     "com_jacobian",
     "centroidal",
+    "rnea_derivatives",
+    "forward_dynamics_derivatives",
 ];
 
 /// Pinocchio's floating-base functions (`pin_bench_floating`'s TSV) → our operations.
@@ -58,6 +60,8 @@ fn pinocchio_floating_op(function: &str) -> Option<&'static str> {
         "aba" => "forward_dynamics",
         "jacobianCenterOfMass" => "com_jacobian",
         "ccrba" => "centroidal",
+        "computeRNEADerivatives" => "rnea_derivatives",
+        "computeABADerivatives" => "forward_dynamics_derivatives",
         _ => return None,
     })
 }

@@ -88,7 +88,7 @@ fn the_floating_base_engine_does_not_allocate() {
     let v: Vec<f64> = (0..18).map(|i| 0.1 * i as f64 - 0.8).collect();
     let foot = model.frame_id("LF_FOOT").unwrap();
     type FloatingCall<'a> = dyn FnMut(&mut FloatingData<f64>) + 'a;
-    let calls: [(&str, &mut FloatingCall); 10] = [
+    let calls: [(&str, &mut FloatingCall); 12] = [
         ("forward_kinematics", &mut |d| {
             forward_kinematics(&model, d, &q).unwrap();
         }),
@@ -121,6 +121,13 @@ fn the_floating_base_engine_does_not_allocate() {
         ("energies", &mut |d| {
             kinetic_energy(&model, d, &q, &v).unwrap();
             potential_energy(&model, d, &q).unwrap();
+        }),
+        ("rnea_derivatives", &mut |d| {
+            rnea_derivatives(&model, d, &q, &v, &v).unwrap();
+        }),
+        ("aba_derivatives and mass_matrix_inverse", &mut |d| {
+            aba_derivatives(&model, d, &q, &v, &v).unwrap();
+            mass_matrix_inverse(&model, d, &q).unwrap();
         }),
     ];
     for (name, call) in calls {
@@ -171,15 +178,16 @@ articulate::robot!(
     AnymalC,
     urdf = "tests/data/anymal_c.urdf",
     floating = true,
+    derivatives = true,
     frames = ["LF_FOOT", "RF_FOOT", "LH_FOOT", "RH_FOOT"]
 );
 
-/// Every method of the `FloatingRobot` trait on `r`, once per frame.
+/// Every method of the `FloatingRobot` and `FloatingDerivatives` traits on `r`, once per frame.
 fn every_floating_function<
     const N: usize,
     const NQ: usize,
     const NV: usize,
-    R: articulate::runtime::FloatingRobot<N, NQ, NV, Scalar = f64>,
+    R: articulate::runtime::FloatingDerivatives<N, NQ, NV, Scalar = f64>,
 >(
     r: &R,
 ) {
@@ -201,6 +209,11 @@ fn every_floating_function<
         r.centroidal_momentum(&q, &v),
         r.kinetic_energy(&q, &v),
         r.potential_energy(&q),
+    ));
+    std::hint::black_box((
+        r.rnea_derivatives(&q, &v, &v),
+        r.forward_dynamics_derivatives(&q, &v, &v),
+        r.inverse_mass_matrix(&q),
     ));
 }
 

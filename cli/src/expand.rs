@@ -24,9 +24,9 @@ fn spec(a: &ExpandArgs, model_name: &str) -> Result<Spec, String> {
     let mut spec = Spec::new(&name);
     spec.scalar = a.scalar;
     if a.model.floating {
-        if a.functions.is_some() || a.derivatives {
-            return Err("`--functions` and `--derivatives` apply to fixed-base models: `--floating` generates the \
-                        FloatingRobot trait's functions"
+        if a.functions.is_some() {
+            return Err("`--functions` applies to fixed-base models: `--floating` generates the FloatingRobot \
+                        trait's functions (and with `--derivatives` the FloatingDerivatives trait's)"
                 .into());
         }
         spec.floating = Some(a.frames.clone());

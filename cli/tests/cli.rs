@@ -460,7 +460,10 @@ fn floating_base() {
     assert!(text.contains("impl ::articulate::runtime::FloatingRobot<12usize, 19usize, 18usize> for Anymal"), "{text}");
     assert!(text.contains("FRAME_NAMES: [&'static str; 2usize] = [\"LF_FOOT\", \"RH_FOOT\"];"), "{text}");
     assert!(fails(&["expand", &file, "--floating", "--frames", "LF_FOT"]).contains("no frame `LF_FOT`"));
-    assert!(fails(&["expand", &file, "--floating", "--derivatives"]).contains("apply to fixed-base models"));
+    let text = ok(&["expand", &file, "--floating", "--frames", "LF_FOOT", "--derivatives"]);
+    assert!(text.contains("impl ::articulate::runtime::FloatingDerivatives<12usize, 19usize, 18usize>"), "{text}");
+    assert!(text.contains("rnea_derivatives"), "{text}");
+    assert!(fails(&["expand", &file, "--floating", "--functions", "rnea"]).contains("applies to fixed-base models"));
     let dh = root("robots/descriptions/puma560.toml");
     assert!(fails(&["inspect", &dh, "--floating"]).contains("apply to URDF files only"));
 }

@@ -544,12 +544,7 @@ fn evaluate_floating(
             Shape::RneaDerivatives(nv)
         }
         Kind::InverseMassMatrix => {
-            // the columns M⁻¹ eⱼ: one factorisation (the graph shares it), unit right-hand sides
-            let m = fl::crba(model, data, &args[0])?.clone();
-            for j in 0..nv {
-                let e: Vec<Expr> = (0..nv).map(|i| Expr::constant(if i == j { 1.0 } else { 0.0 })).collect();
-                out.extend(solve_floating_mass_matrix(m.clone(), &e)?);
-            }
+            out.extend(floating_mass_matrix_inverse(fl::crba(model, data, &args[0])?.clone())?);
             Shape::Matrix(nv, nv)
         }
         // composed of forward_dynamics, rnea_derivatives and inverse_mass_matrix ([`Kind::calls`])
@@ -701,7 +696,32 @@ fn floating_forward_dynamics<'d>(
 
 /// `M⁻¹ b` by `M = Lᵀ D L` (`L` unit lower triangular), eliminating from the
 /// last degree of freedom to the first: `M`'s lower triangle is read.
-fn solve_floating_mass_matrix(mut m: nalgebra::DMatrix<Expr>, b: &[Expr]) -> Result<Vec<Expr>, Error> {
+fn solve_floating_mass_matrix(m: nalgebra::DMatrix<Expr>, b: &[Expr]) -> Result<Vec<Expr>, Error> {
+    let (l, inv_d) = factor_floating_mass_matrix(m)?;
+    let n = l.nrows();
+    let mut x = b.to_vec();
+    for k in (0..n).rev() {
+        for i in 0..k {
+            let lx = l[(k, i)] * x[k];
+            x[i] -= lx;
+        }
+    }
+    for k in 0..n {
+        x[k] *= inv_d[k];
+    }
+    for k in 0..n {
+        for i in 0..k {
+            let lx = l[(k, i)] * x[i];
+            x[k] -= lx;
+        }
+    }
+    Ok(x)
+}
+
+/// `M = Lᵀ D L`, eliminating from the last degree of freedom to the first: `L`
+/// (unit lower triangular, its strict lower triangle) and `D⁻¹`. On a tree
+/// `Lₖᵢ` vanishes unless `i` is an ancestor of `k`: the zeros fold.
+fn factor_floating_mass_matrix(mut m: nalgebra::DMatrix<Expr>) -> Result<(nalgebra::DMatrix<Expr>, Vec<Expr>), Error> {
     let n = m.nrows();
     let mut inv_d = vec![Expr::constant(0.0); n];
     for k in (0..n).rev() {
@@ -718,23 +738,38 @@ fn solve_floating_mass_matrix(mut m: nalgebra::DMatrix<Expr>, b: &[Expr]) -> Res
             m[(k, i)] = l;
         }
     }
-    let mut x = b.to_vec();
-    for k in (0..n).rev() {
-        for i in 0..k {
-            let lx = m[(k, i)] * x[k];
-            x[i] -= lx;
+    Ok((m, inv_d))
+}
+
+/// `M⁻¹ = L⁻¹ D⁻¹ L⁻ᵀ` from `M = Lᵀ D L` (column-major): `W = L⁻¹` keeps `L`'s
+/// pattern on a tree, and `(M⁻¹)ᵢⱼ = Σₖ Wᵢₖ D⁻¹ₖ Wⱼₖ` runs over the common
+/// ancestors `k` of `i` and `j`; the lower triangle, mirrored.
+fn floating_mass_matrix_inverse(m: nalgebra::DMatrix<Expr>) -> Result<Vec<Expr>, Error> {
+    let (l, inv_d) = factor_floating_mass_matrix(m)?;
+    let n = l.nrows();
+    let (zero, one) = (Expr::constant(0.0), Expr::constant(1.0));
+    let mut w = nalgebra::DMatrix::from_element(n, n, zero);
+    for j in 0..n {
+        w[(j, j)] = one;
+        for k in j + 1..n {
+            let mut s = zero;
+            for i in j..k {
+                s -= l[(k, i)] * w[(i, j)];
+            }
+            w[(k, j)] = s;
         }
     }
-    for k in 0..n {
-        x[k] *= inv_d[k];
-    }
-    for k in 0..n {
-        for i in 0..k {
-            let lx = m[(k, i)] * x[i];
-            x[k] -= lx;
+    let mut inverse = nalgebra::DMatrix::from_element(n, n, zero);
+    for j in 0..n {
+        for i in j..n {
+            let mut s = zero;
+            for k in 0..=j {
+                s += w[(i, k)] * inv_d[k] * w[(j, k)];
+            }
+            (inverse[(i, j)], inverse[(j, i)]) = (s, s);
         }
     }
-    Ok(x)
+    Ok(inverse.as_slice().to_vec())
 }
 
 /// `q̈ = M⁻¹ (τ − h)` by an unrolled `L D Lᵀ` of the generated `M` (CRBA) and

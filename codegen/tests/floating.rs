@@ -171,20 +171,25 @@ fn the_floating_functions_of_anymal_and_g1_equal_the_engine() {
     }
 }
 
+/// Multiplications and additions of the floating-base derivatives, in
+/// [`Kind::FLOATING_DERIVATIVES`] order (forward dynamics' composed: the
+/// functions it calls and its two `nv × nv` products), asserted exactly.
+const FLOATING_DERIVATIVE_COUNTS: [(usize, usize); 6] =
+    [(4493, 4741), (21604, 20478), (2494, 2182), (13786, 13800), (118110, 113009), (10318, 8938)];
+
 /// `derivatives = true` on a floating base: RNEA's derivatives and `M⁻¹` equal
 /// the engine's at random states; forward dynamics' derivatives are composed of
 /// them (no graph of their own: their count is their calls' and the two products).
 #[test]
 fn the_floating_derivatives_of_anymal_and_g1_equal_the_engine() {
+    let mut counts = vec![];
     for (name, frames) in FRAMES {
         let model = robot(name);
         let frames: Vec<usize> = frames.iter().map(|f| model.frame_id(f).unwrap()).collect();
         let names = frames.iter().map(|&k| model.frames[k].name.clone()).collect();
         let mut spec = Spec { floating: Some(names), ..Spec::new("R") };
         spec.functions.extend(Kind::DERIVATIVES);
-        let start = std::time::Instant::now();
         let fs = functions(&model, &spec).unwrap();
-        eprintln!("{name}: traced in {:?}", start.elapsed());
         let derivatives: Vec<&Function> = fs.iter().filter(|f| Kind::FLOATING_DERIVATIVES.contains(&f.kind)).collect();
         assert_eq!(derivatives.len(), 3, "{name}");
         let mut rng = Xorshift64::new(8);
@@ -195,11 +200,9 @@ fn the_floating_derivatives_of_anymal_and_g1_equal_the_engine() {
                 assert!(e <= TOL, "{name}: {:?} differs from the engine by {e:e}", f.kind);
             }
         }
-        for f in &derivatives {
-            let c = f.composed.unwrap_or(f.counts());
-            eprintln!("{name}: {:?} {} mul {} add", f.kind, c.mul, c.add);
-        }
+        counts.extend(derivatives.iter().map(|f| (f.counts().mul, f.counts().add)));
     }
+    assert_eq!(counts, FLOATING_DERIVATIVE_COUNTS, "(mul, add): ANYmal C, then G1");
 }
 
 #[test]

@@ -36,6 +36,7 @@ robot!(
     AnymalF32,
     urdf = "../tests/data/anymal_c.urdf",
     floating = true,
+    derivatives = true,
     frames = ["LF_FOOT", "RF_FOOT", "LH_FOOT", "RH_FOOT"],
     scalar = f32,
     runtime = ::articulate_runtime

@@ -196,6 +196,7 @@ robot!(
     AnymalF64,
     urdf = "../tests/data/anymal_c.urdf",
     floating = true,
+    derivatives = true,
     frames = ["LF_FOOT", "RF_FOOT", "LH_FOOT", "RH_FOOT"],
     scalar = f64,
     runtime = ::articulate_runtime
@@ -227,6 +228,11 @@ fn the_f32_floating_robot_agrees_with_f64() {
                 "frame_jacobian",
                 wide(AnymalF32.frame_jacobian(&q, 2).as_slice()),
                 AnymalF64.frame_jacobian(&q64, 2).as_slice().to_vec(),
+            ),
+            (
+                "rnea_derivatives",
+                wide(AnymalF32::rnea_derivatives(&q, &v, &a).dtau_dq.as_slice()),
+                AnymalF64::rnea_derivatives(&q64, &v64, &a64).dtau_dq.as_slice().to_vec(),
             ),
         ];
         for (what, got, expected) in pairs {
