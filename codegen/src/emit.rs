@@ -171,10 +171,13 @@ impl Target {
     }
 
     /// The statements of `f`'s graph: nodes grouped by depth (a node's depth is
-    /// one more than its operands'), one tuple `let` per depth, so that the
-    /// number of nested scopes is the graph's depth, not its size (thousands of
-    /// sequential `let`s overflow rustc's stack); and per depth one call for
-    /// all the sines and cosines there (in practice: every joint's, at once).
+    /// one more than its operands'), one array `let [x…] = […];` per depth, so
+    /// that the number of nested scopes is the graph's depth, not its size
+    /// (thousands of sequential `let`s overflow rustc's stack); and per depth one
+    /// call for all the sines and cosines there (in practice: every joint's, at
+    /// once). Arrays, not tuples: rustc's MIR pass that splits tuples
+    /// (`ScalarReplacementOfAggregates`) costs superlinearly in their size, 28 of
+    /// the 50 s the G1 with its derivatives took to build, and leaves arrays alone.
     fn statements(&self, f: &Function, w: Width) -> TokenStream {
         let nodes = f.graph.nodes();
         let mut depth = vec![0usize; nodes.len()];
@@ -214,7 +217,7 @@ impl Target {
                 }
                 _ => {
                     let (p, v): (Vec<_>, Vec<_>) = group.into_iter().unzip();
-                    quote!(let (#(#p),*) = (#(#v),*);)
+                    quote!(let [#(#p),*] = [#(#v),*];)
                 }
             };
             out.extend(stmt);
