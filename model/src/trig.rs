@@ -117,7 +117,7 @@ pub fn sin_cos_f64<const N: usize>(x: [f64; N], scalar: impl Fn(f64) -> (f64, f6
 /// `(sin xⱼ, cos xⱼ)` of `N` angles in each of four lanes (`x[j][l]`: angle `j`
 /// of state `l`), vectorised across lanes: lane `l` is bit for bit
 /// [`sin_cos_f64`] of state `l`'s angles (the same reduction per angle, and
-/// `scalar` for a state with an angle beyond [`REDUCTION_LIMIT`]).
+/// `scalar` for a state with an angle beyond `REDUCTION_LIMIT`).
 pub fn sin_cos_lanes<const N: usize>(
     x: [[f64; LANES]; N],
     scalar: impl Fn(f64) -> (f64, f64),

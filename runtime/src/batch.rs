@@ -2,7 +2,7 @@
 //! into a preallocated slice of results, allocation-free. A robot compiled
 //! with `robot!(.., lanes = 4)` evaluates them [`LANES`] at a time in SIMD
 //! lanes ([`Lanes`]); the generic engine ([`GenericRobot`](crate::GenericRobot))
-//! one at a time; [`Parallel`] (feature `rayon`) splits a batch over threads.
+//! one at a time; `Parallel` (feature `rayon`) splits a batch over threads.
 //!
 //! States are arrays of structures: state `i` is `q[i]`, `qd[i]`, … (each a
 //! `[f64; N]`, in joint order), as a caller fills them, and result `i` is

@@ -12,7 +12,7 @@
 //! Features (all default here; opt-in through the `articulate` facade):
 //! `std`; `urdf` and `toml` (loaders); `clarabel` (the clarabel QP backend);
 //! `lie` (exact Lie derivatives by dual numbers); not default: `lanes` (the
-//! SIMD type of `robot!(.., lanes = 4)`'s code), `rayon` ([`batch::Parallel`]). Guides in `docs/` of the
+//! SIMD type of `robot!(.., lanes = 4)`'s code), `rayon` (`batch::Parallel`). Guides in `docs/` of the
 //! repository: `manipulators.md`, `mobile.md`, `safe-control.md`.
 #![cfg_attr(not(feature = "std"), no_std)]
 #![warn(missing_docs)]
