@@ -256,10 +256,14 @@ proptest! {
     fn random_floating_trees(n in 1usize..=6, seed in 1u64..u64::MAX) {
         let model = floating_tree(n, seed);
         let frames: Vec<usize> = (0..model.frames.len()).filter(|k| model.frames[*k].name.starts_with('f')).collect();
-        let fs = traced(&model, &frames);
+        let names = frames.iter().map(|&k| model.frames[k].name.clone()).collect();
+        // with the derivatives (forward dynamics' composed of others, no graph to compare)
+        let mut spec = Spec { floating: Some(names), ..Spec::new("R") };
+        spec.functions.extend(Kind::DERIVATIVES);
+        let fs = functions(&model, &spec).unwrap();
         let mut rng = Xorshift64::new(seed ^ 0x5eed);
         let x = state(&model, &mut rng);
-        for f in &fs {
+        for f in fs.iter().filter(|f| f.kind != Kind::ForwardDynamicsDerivatives) {
             let e = error(&model, f, &frames, &x);
             prop_assert!(e <= TOL, "{:?} differs from the engine by {e:e}", f.kind);
         }
