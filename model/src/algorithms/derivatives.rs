@@ -104,19 +104,21 @@ pub fn aba_derivatives<'d, T: Real>(
 }
 
 /// `outᵢ = −M⁻¹ bᵢ` for the two square `bᵢ`: forward dynamics' derivatives from RNEA's.
+/// Column `j` of `out` is `−Σₖ M⁻¹ₖ bₖⱼ`, columns of `M⁻¹` added in turn (contiguous
+/// in memory, column-major: the inner loop vectorises), skipping `bₖⱼ = 0`.
 pub(crate) fn negated_products<T: Real>(minv: &DMatrix<T>, b: [&DMatrix<T>; 2], out: [&mut DMatrix<T>; 2]) {
     let n = minv.nrows();
-    let [out0, out1] = out;
-    for j in 0..n {
-        for i in 0..n {
-            let (mut x0, mut x1) = (T::zero(), T::zero());
-            for k in 0..n {
-                let m = minv[(i, k)];
-                x0 += m * b[0][(k, j)];
-                x1 += m * b[1][(k, j)];
+    for (b, out) in b.into_iter().zip(out) {
+        out.fill(T::zero());
+        for (b_j, out_j) in b.as_slice().chunks_exact(n).zip(out.as_mut_slice().chunks_exact_mut(n)) {
+            for (&b_kj, minv_k) in b_j.iter().zip(minv.as_slice().chunks_exact(n)) {
+                if b_kj == T::zero() {
+                    continue; // ∂τ/∂q's zeros: the base's position, joints on other branches
+                }
+                for (o, &m) in out_j.iter_mut().zip(minv_k) {
+                    *o -= m * b_kj;
+                }
             }
-            out0[(i, j)] = -x0;
-            out1[(i, j)] = -x1;
         }
     }
 }
