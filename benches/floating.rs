@@ -126,7 +126,7 @@ fn robot<const N: usize, const NQ: usize, const NV: usize, R: FloatingDerivative
         generated.forward_dynamics_derivatives(q, v, u)
     });
     bench(&mut g, "forward_dynamics_derivatives/engine", &s, |q, v, u| {
-        aba_derivatives(m, &mut d, q, v, u).unwrap().da_dq[(0, 0)]
+        aba_derivatives(m, &mut d, q, v, u).unwrap().dqdd_dq[(0, 0)]
     });
     g.finish();
 }

@@ -132,7 +132,8 @@ fn the_floating_base_derivatives_equal_pinocchio() {
             let (dq, dv) = rnea_derivatives(&model, &mut data, &q, &v, &a).unwrap();
             worst = worst.max(relative(dq, "drnea_dq")).max(relative(dv, "drnea_dv"));
             let fd = aba_derivatives(&model, &mut data, &q, &v, &tau).unwrap();
-            let e = relative(fd.da_dq, "daba_dq").max(relative(fd.da_dv, "daba_dv")).max(relative(fd.minv, "minv"));
+            let e =
+                relative(fd.dqdd_dq, "daba_dq").max(relative(fd.dqdd_dqd, "daba_dv")).max(relative(fd.minv, "minv"));
             worst_aba = worst_aba.max(e);
         }
         println!("{robot}: RNEA derivatives {worst:e}, ABA derivatives {worst_aba:e}");

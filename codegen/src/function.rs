@@ -928,6 +928,20 @@ pub struct Counts {
     pub sqrt: usize,
 }
 
+impl core::ops::Add for Counts {
+    type Output = Counts;
+    fn add(self, o: Counts) -> Counts {
+        Counts {
+            add: self.add + o.add,
+            mul: self.mul + o.mul,
+            div: self.div + o.div,
+            neg: self.neg + o.neg,
+            sin_cos: self.sin_cos + o.sin_cos,
+            sqrt: self.sqrt + o.sqrt,
+        }
+    }
+}
+
 impl Counts {
     /// Arithmetic operations: multiplications, additions, negations and divisions.
     pub fn operations(&self) -> usize {

@@ -192,23 +192,10 @@ pub fn functions(model: &Model, spec: &Spec) -> Result<Vec<Function>, Error> {
 fn compose(traced: &mut [Function]) {
     fn emitted(traced: &[Function], kind: Kind) -> Counts {
         let f = traced.iter().find(|f| f.kind == kind).expect("called functions are traced");
-        f.calls().iter().fold(
-            match f.calls().is_empty() {
-                true => f.graph_counts(),
-                false => products(f),
-            },
-            |c, &called| {
-                let d = emitted(traced, called);
-                Counts {
-                    add: c.add + d.add,
-                    mul: c.mul + d.mul,
-                    div: c.div + d.div,
-                    neg: c.neg + d.neg,
-                    sin_cos: c.sin_cos + d.sin_cos,
-                    sqrt: c.sqrt + d.sqrt,
-                }
-            },
-        )
+        match f.calls() {
+            [] => f.graph_counts(),
+            calls => calls.iter().fold(products(f), |c, &called| c + emitted(traced, called)),
+        }
     }
     let composed: Vec<Option<Counts>> =
         traced.iter().map(|f| (!f.calls().is_empty()).then(|| emitted(traced, f.kind))).collect();

@@ -207,9 +207,9 @@ impl<const N: usize, const NQ: usize, const NV: usize> FloatingDerivatives<N, NQ
         self.with(|m, d| {
             let fd = aba_derivatives(m, d, q, v, tau)?;
             Ok(ForwardDynamicsDerivatives {
-                qdd: vector(fd.a),
-                dqdd_dq: matrix(fd.da_dq),
-                dqdd_dqd: matrix(fd.da_dv),
+                qdd: vector(fd.qdd),
+                dqdd_dq: matrix(fd.dqdd_dq),
+                dqdd_dqd: matrix(fd.dqdd_dqd),
                 minv: matrix(fd.minv),
             })
         })

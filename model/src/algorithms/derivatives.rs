@@ -486,7 +486,7 @@ mod tests {
             let (dq, dv) = rnea_derivatives(&model, &mut data, &q, &v, &a).unwrap();
             let (dq, dv) = (dq.clone(), dv.clone());
             let fd = aba_derivatives(&model, &mut data, &q, &v, &tau).unwrap();
-            let got = [dq, dv, fd.da_dq.clone(), fd.da_dv.clone(), fd.minv.clone()];
+            let got = [dq, dv, fd.dqdd_dq.clone(), fd.dqdd_dqd.clone(), fd.minv.clone()];
             let mut dual = FloatingData::<Dual>::new(&model);
             let mut expected = [(); 5].map(|_| DMatrix::<f64>::zeros(nv, nv));
             let none = |x: &[f64]| duals(x, None);

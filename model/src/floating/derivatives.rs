@@ -24,6 +24,7 @@
 use super::{crba, gravity_acceleration, placements, write_base, FloatingData, Velocity};
 use crate::algorithms::derivatives::{negated_products, partials, Column, Root};
 use crate::algorithms::ldlt::{factor_into, inverse_in_place};
+use crate::algorithms::AbaDerivatives;
 use crate::algorithms::{check_pivot, pivot_vanishes};
 use crate::model::{Error, Model, Problem};
 use crate::spatial::{Force, Inertia, Motion};
@@ -84,22 +85,10 @@ pub fn rnea_derivatives<'d, T: Real>(
     Ok((&data.dtau_dq, &data.dtau_dv))
 }
 
-/// What [`aba_derivatives`] leaves in [`FloatingData`]: views of `a` and its derivatives.
-#[derive(Clone, Copy, Debug)]
-pub struct AbaDerivatives<'d, T: Real> {
-    /// `a = M⁻¹ (τ − C v − g)`.
-    pub a: &'d DVector<T>,
-    /// `∂a/∂q` (in the tangent of `q`).
-    pub da_dq: &'d DMatrix<T>,
-    /// `∂a/∂v`.
-    pub da_dv: &'d DMatrix<T>,
-    /// `∂a/∂τ = M⁻¹`.
-    pub minv: &'d DMatrix<T>,
-}
-
 /// Forward dynamics `a` ([`aba`](super::aba)) and its derivatives
 /// `∂a/∂q = −M⁻¹ ∂τ/∂q`, `∂a/∂v = −M⁻¹ ∂τ/∂v` (RNEA's at that `a`), `∂a/∂τ = M⁻¹`;
 /// an `Err` where `M(q)` is singular. `∂τ/∂q`, `∂τ/∂v` stay in `data.dtau_dq`, `data.dtau_dv`.
+/// The fixed base's [`AbaDerivatives`], its `q̈` being `a` and its `q̇` being `v`.
 pub fn aba_derivatives<'d, T: Real>(
     model: &Model,
     data: &'d mut FloatingData<T>,
@@ -114,7 +103,7 @@ pub fn aba_derivatives<'d, T: Real>(
     data.qdd = a;
     derivatives?;
     negated_products(&data.minv, [&data.dtau_dq, &data.dtau_dv], [&mut data.da_dq, &mut data.da_dv]);
-    Ok(AbaDerivatives { a: &data.qdd, da_dq: &data.da_dq, da_dv: &data.da_dv, minv: &data.minv })
+    Ok(AbaDerivatives { qdd: &data.qdd, dqdd_dq: &data.da_dq, dqdd_dqd: &data.da_dv, minv: &data.minv })
 }
 
 /// `M(q)⁻¹` (nv × nv, into `data.minv`) by a dense `L D Lᵀ` of the mass matrix; an

@@ -37,13 +37,14 @@ mod jacobian;
 mod kinematics;
 mod rnea;
 
+pub use crate::algorithms::AbaDerivatives;
 pub use aba::aba;
 pub use centroidal::{center_of_mass, center_of_mass_jacobian, centroidal_momentum, centroidal_momentum_matrix};
 pub use configuration::{difference, integrate, nq, nv, Configuration, Velocity, QUATERNION_TOLERANCE};
 pub use contact::{contact_dynamics, ContactData, CONTACT_RANK_TOLERANCE};
 pub use crba::crba;
 pub use data::FloatingData;
-pub use derivatives::{aba_derivatives, mass_matrix_inverse, rnea_derivatives, AbaDerivatives};
+pub use derivatives::{aba_derivatives, mass_matrix_inverse, rnea_derivatives};
 pub use energy::{kinetic_energy, potential_energy};
 pub use jacobian::{frame_jacobian, frame_jacobian_dot_times_v};
 pub use kinematics::forward_kinematics;

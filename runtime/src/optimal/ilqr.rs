@@ -23,7 +23,7 @@
 //! The trajectories live in buffers allocated once, by [`Ilqr::new`]: an
 //! iteration allocates nothing.
 
-use super::{box_qp, Bounds, Curvature, Dynamics, Error, RunningCost, TerminalCost};
+use super::{box_qp, Bounds, Curvature, Dynamics, Error, RunningCost, RunningExpansion, TerminalCost};
 use nalgebra::{RealField, SMatrix, SVector};
 
 /// The line search's steps `α = 2⁻ⁱ`, `i < LINE_SEARCH`.
@@ -123,6 +123,9 @@ pub struct Ilqr<'a, D, L, F, T: RealField + Copy, const NX: usize, const NU: usi
     trial_u: Vec<SVector<T, NU>>,
     a: Vec<SMatrix<T, NX, NX>>,
     b: Vec<SMatrix<T, NX, NU>>,
+    /// The costs' expansions along the trajectory (`ℓ` at every step, then `ℓ_f`).
+    expansions: Vec<RunningExpansion<T, NX, NU>>,
+    terminal: (SVector<T, NX>, SMatrix<T, NX, NX>),
     curvature: Vec<Curvature<T, NX, NU>>,
     feedforward: Vec<SVector<T, NU>>,
     feedback: Vec<SMatrix<T, NU, NX>>,
@@ -169,6 +172,17 @@ where
             u,
             a: vec![SMatrix::zeros(); horizon],
             b: vec![SMatrix::zeros(); horizon],
+            expansions: vec![
+                RunningExpansion {
+                    lx: SVector::zeros(),
+                    lu: SVector::zeros(),
+                    lxx: SMatrix::zeros(),
+                    luu: SMatrix::zeros(),
+                    lux: SMatrix::zeros(),
+                };
+                horizon
+            ],
+            terminal: (SVector::zeros(), SMatrix::zeros()),
             curvature: vec![Curvature { xx: SMatrix::zeros(), ux: SMatrix::zeros(), uu: SMatrix::zeros() }; horizon],
             feedforward: vec![SVector::zeros(); horizon],
             feedback: vec![SMatrix::zeros(); horizon],
@@ -219,10 +233,14 @@ where
     /// backward pass (raising `μ` until it succeeds), line search. `Err` when a
     /// linearisation fails or `μ` passes its maximum.
     pub fn iterate(&mut self) -> Result<Iteration<T>, Error> {
-        for k in 0..self.u.len() {
-            let l = self.problem.dynamics.linearise(&self.x[k], &self.u[k])?;
+        let horizon = self.u.len();
+        for k in 0..horizon {
+            let (x, u) = (&self.x[k], &self.u[k]);
+            let l = self.problem.dynamics.linearise(x, u)?;
             (self.a[k], self.b[k]) = (l.a, l.b);
+            self.expansions[k] = self.problem.running.expansion(k, x, u);
         }
+        self.terminal = self.problem.terminal.expansion(&self.x[horizon]);
         let gradient = self.adjoints()?;
         let up: T = nalgebra::convert(REGULARISATION_FACTOR);
         let backward = loop {
@@ -280,12 +298,10 @@ where
     /// of the projected gradient `∂J/∂uₖ = ℓ_u + Bᵀλₖ₊₁`, and with
     /// [`Options::second_order`] the curvature of `λₖ₊₁ᵀ f` at every step.
     fn adjoints(&mut self) -> Result<T, Error> {
-        let horizon = self.u.len();
-        let mut adjoint = self.problem.terminal.expansion(&self.x[horizon]).0;
+        let mut adjoint = self.terminal.0;
         let mut gradient_squared = T::zero();
-        for k in (0..horizon).rev() {
-            let (x, u) = (&self.x[k], &self.u[k]);
-            let l = self.problem.running.expansion(k, x, u);
+        for k in (0..self.u.len()).rev() {
+            let (x, u, l) = (&self.x[k], &self.u[k], &self.expansions[k]);
             gradient_squared +=
                 projected(&(l.lu + self.b[k].transpose() * adjoint), u, &self.problem.bounds).norm_squared();
             if self.options.second_order {
@@ -301,12 +317,12 @@ where
     fn backward(&mut self, second_order: bool) -> Option<Backward<T>> {
         let bounds = self.problem.bounds;
         let horizon = self.u.len();
-        let (mut vx, mut vxx) = self.problem.terminal.expansion(&self.x[horizon]);
+        let (mut vx, mut vxx) = self.terminal;
         let mut sums = Backward { linear: T::zero(), quadratic: T::zero() };
         let half: T = nalgebra::convert(0.5);
         for k in (0..horizon).rev() {
             let (a, b, u) = (&self.a[k], &self.b[k], &self.u[k]);
-            let l = self.problem.running.expansion(k, &self.x[k], u);
+            let l = &self.expansions[k];
             let (vxx_a, vxx_b) = (vxx * a, vxx * b);
             let qx = l.lx + a.transpose() * vx;
             let qu = l.lu + b.transpose() * vx;
