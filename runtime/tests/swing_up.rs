@@ -29,9 +29,12 @@ fn ddp_swings_the_double_pendulum_up_and_lqr_holds_it_through_a_push() {
     assert!(last < 1e-4 && last < 1e-7 * first, "{first} → {last}");
     assert!(last < 1e-2 * previous, "the last step is not Newton's: {previous} → {last}");
     assert!(o.costs[0] > 1e2 * o.costs[o.costs.len() - 1], "{} → {:?}", o.costs[0], o.costs.last());
+    // the guide's figures: 71 iterations, 4935 → 6.77, 12 torques at a limit
+    assert!(o.summary.iterations <= 140, "{} iterations", o.summary.iterations);
+    assert!((2e3..1e4).contains(&o.costs[0]) && o.costs[o.costs.len() - 1] < 14.0, "{:?}", o.costs);
     let miss = (o.plan.states[SWING_STEPS] - upright).amax();
     let at_limit = o.plan.controls.iter().flat_map(|u| (0..2).filter(move |&i| u[i].abs() == LIMITS[i])).count();
-    assert!(miss < 0.03 && at_limit >= 3, "{miss}, {at_limit}");
+    assert!(miss < 0.03 && (3..=48).contains(&at_limit), "{miss}, {at_limit}");
     let limits = Bounds::symmetric(LIMITS).unwrap();
     assert!(o.plan.controls.iter().chain(&run.simulated.controls).all(|u| limits.contains(u)));
     let pushed = (run.simulated.states[SWING_STEPS + PUSH_AT + PUSH_STEPS] - upright).amax();
@@ -57,4 +60,5 @@ fn ilqr_reaches_the_same_optimum_more_slowly() {
         ddp.summary.iterations,
         ilqr.summary.iterations
     );
+    assert!(ilqr.summary.iterations <= 240, "iLQR: {} iterations (121 seen)", ilqr.summary.iterations);
 }

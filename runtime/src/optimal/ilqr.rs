@@ -482,6 +482,7 @@ mod tests {
         assert!(ddp.converged && gauss_newton.converged, "{ddp:?} {gauss_newton:?}");
         assert!((ddp.last.cost - gauss_newton.last.cost).abs() < 1e-9 * ddp.last.cost);
         assert!(ddp.iterations < gauss_newton.iterations, "{} vs {}", ddp.iterations, gauss_newton.iterations);
+        assert!(ddp.iterations <= 50 && gauss_newton.iterations <= 106, "25 and 53 seen");
         let [.., previous, last] = gradients[..] else { unreachable!() };
         assert!(last < 1e-2 * previous, "the last step is not Newton's: {previous} → {last}");
     }
