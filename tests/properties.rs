@@ -462,16 +462,28 @@ proptest! {
         // on the base, and on the last joint's body: dependent only if that body cannot move from the base's
         let frames = [model.frame_id("on_base").unwrap(), model.frames.len() - 1];
         let mut data = fl::FloatingData::new(&model);
+        let mut none = fl::ContactData::new(&model, &[]).unwrap();
+        let free = fl::contact_dynamics(&model, &mut data, &mut none, &q, &v, &tau).unwrap().0.clone();
+        let aba = fl::aba(&model, &mut data, &q, &v, &tau).unwrap();
+        prop_assert!(close(&free, aba, 1e-9));
         let mut contacts = fl::ContactData::new(&model, &frames).unwrap();
         match fl::contact_dynamics(&model, &mut data, &mut contacts, &q, &v, &tau) {
             Ok(_) => {
+                // residuals of a backward-stable solve: the rounding of the largest terms they cancel,
+                // q̈ = q̈_free + M⁻¹ Jcᵀ λ and M q̈ = τ − h + Jcᵀ λ
                 let (qdd, lambda) = (contacts.qdd.clone(), contacts.forces.clone());
-                let hold = &contacts.jacobian * &qdd + &contacts.drift;
-                prop_assert!(hold.amax() < 1e-9 * contacts.drift.amax().max(1.0), "{}", hold.amax());
                 let m = fl::crba(&model, &mut data, &q).unwrap().clone();
+                let jc = &contacts.jacobian;
+                let schur = jc * m.clone().cholesky().unwrap().solve(&jc.transpose());
+                let hold = jc * &qdd + &contacts.drift;
+                let scale = [jc.amax() * qdd.amax().max(free.amax()), schur.amax() * lambda.amax(), contacts.drift.amax(), 1.0];
+                let scale = scale.into_iter().fold(0.0, f64::max);
+                prop_assert!(hold.amax() < 1e-11 * scale, "Jc q̈ + J̇c v = {} (largest term {scale})", hold.amax());
                 let nle = fl::nonlinear_effects(&model, &mut data, &q, &v).unwrap().clone();
-                let balance = m * qdd + nle - dv(&tau) - contacts.jacobian.transpose() * lambda;
-                prop_assert!(balance.amax() < 1e-9 * dv(&tau).amax().max(1.0), "{}", balance.amax());
+                let balance = &m * &qdd + &nle - dv(&tau) - contacts.jacobian.transpose() * &lambda;
+                let (m_qdd, j_lambda) = (m.amax() * qdd.amax(), contacts.jacobian.amax() * lambda.amax());
+                let largest = [m_qdd, j_lambda, nle.amax(), dv(&tau).amax(), 1.0].into_iter().fold(0.0, f64::max);
+                prop_assert!(balance.amax() < 1e-11 * largest, "M q̈ + h − τ − Jcᵀ λ = {} (largest term {largest})", balance.amax());
             }
             Err(e) => {
                 let s = contacts.jacobian.clone().singular_values();
@@ -479,10 +491,6 @@ proptest! {
                 prop_assert!(s.min() < 1e-3 * s.max(), "{e}, yet Jc's singular values are {s:?}");
             }
         }
-        let mut none = fl::ContactData::new(&model, &[]).unwrap();
-        let free = fl::contact_dynamics(&model, &mut data, &mut none, &q, &v, &tau).unwrap().0.clone();
-        let aba = fl::aba(&model, &mut data, &q, &v, &tau).unwrap();
-        prop_assert!(close(&free, aba, 1e-9));
     }
 
     #[test]
