@@ -230,16 +230,23 @@ impl Target {
     fn composed_statements(&self, f: &Function, w: Width) -> TokenStream {
         let (t, n, krate) = (self.scalar.tokens(), f.args[1].len, &self.krate);
         let v = Ident::new(f.args[1].name, Span::call_site());
+        // `−M⁻¹ B`, skipping `B`'s zeros
+        let product = quote!(let product = |minv: &#krate::nalgebra::SMatrix<#t, #n, #n>, b: &#krate::nalgebra::SMatrix<#t, #n, #n>| {
+            let mut out = #krate::nalgebra::SMatrix::<#t, #n, #n>::zeros();
+            #krate::linalg::negated_product(#n, minv.as_slice(), b.as_slice(), out.as_mut_slice());
+            out
+        };);
         match (f.kind, w) {
             (Kind::ForwardDynamicsDerivatives, Width::One) => quote! {
                 let qdd = Self::forward_dynamics(q, #v, tau);
                 let q_ddot: [#t; #n] = qdd.into();
                 let r = Self::rnea_derivatives(q, #v, &q_ddot);
                 let minv = Self::inverse_mass_matrix(q);
+                #product
                 let fd = #krate::ForwardDynamicsDerivatives {
                     qdd,
-                    dqdd_dq: -(minv * r.dtau_dq),
-                    dqdd_dqd: -(minv * r.dtau_dqd),
+                    dqdd_dq: product(&minv, &r.dtau_dq),
+                    dqdd_dqd: product(&minv, &r.dtau_dqd),
                     minv,
                 };
             },
@@ -248,11 +255,12 @@ impl Target {
                 let q_ddot: [[#t; #n]; #LANES] = core::array::from_fn(|l| qdd[l].into());
                 let r = Self::rnea_derivatives_lanes(q, qd, &q_ddot);
                 let minv = Self::inverse_mass_matrix_lanes(q);
+                #product
                 let fd: [#krate::ForwardDynamicsDerivatives<#t, #n>; #LANES] =
                     core::array::from_fn(|l| #krate::ForwardDynamicsDerivatives {
                         qdd: qdd[l],
-                        dqdd_dq: -(minv[l] * r[l].dtau_dq),
-                        dqdd_dqd: -(minv[l] * r[l].dtau_dqd),
+                        dqdd_dq: product(&minv[l], &r[l].dtau_dq),
+                        dqdd_dqd: product(&minv[l], &r[l].dtau_dqd),
                         minv: minv[l],
                     });
             },

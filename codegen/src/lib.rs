@@ -24,6 +24,7 @@ pub mod function;
 
 use articulate_model::model::Model;
 pub use emit::{Scalar, Target};
+use expr::Node;
 pub use function::{forward_mode, trace, trace_floating, Argument, Counts, Formulation, Function, Kind};
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;
@@ -194,7 +195,7 @@ fn compose(traced: &mut [Function]) {
         let f = traced.iter().find(|f| f.kind == kind).expect("called functions are traced");
         match f.calls() {
             [] => f.graph_counts(),
-            calls => calls.iter().fold(products(f), |c, &called| c + emitted(traced, called)),
+            calls => calls.iter().fold(products(traced, f), |c, &called| c + emitted(traced, called)),
         }
     }
     let composed: Vec<Option<Counts>> =
@@ -205,14 +206,17 @@ fn compose(traced: &mut [Function]) {
 }
 
 /// The operations a composed function adds to those it calls: for forward
-/// dynamics' derivatives, `−(M⁻¹ ∂τ/∂q)` and `−(M⁻¹ ∂τ/∂q̇)`, `n × n` times
-/// `n × n`; on a floating base, forward dynamics' `τ − h` and the centroidal
-/// momentum's `A_g v`.
-fn products(f: &Function) -> Counts {
+/// dynamics' derivatives, `−M⁻¹ ∂τ/∂q` and `−M⁻¹ ∂τ/∂q̇`, `n` multiplications
+/// and subtractions for each entry of `∂τ/∂q` and `∂τ/∂q̇` not structurally
+/// zero (`linalg::negated_product` skips the zeros); on a floating base,
+/// forward dynamics' `τ − h` and the centroidal momentum's `A_g v`.
+fn products(traced: &[Function], f: &Function) -> Counts {
     let n = f.args.last().map_or(f.dof, |a| a.len);
     match f.kind {
         Kind::ForwardDynamicsDerivatives => {
-            Counts { mul: 2 * n * n * n, add: 2 * n * n * (n - 1), neg: 2 * n * n, ..Counts::default() }
+            let r = traced.iter().find(|r| r.kind == Kind::RneaDerivatives).expect("called functions are traced");
+            let nonzero = r.outputs.iter().filter(|&&o| r.graph.node(o) != Node::Const(0.0f64.to_bits())).count();
+            Counts { mul: n * nonzero, add: n * nonzero, ..Counts::default() }
         }
         Kind::ForwardDynamics => Counts { add: n, ..Counts::default() },
         Kind::CentroidalMomentum => Counts { mul: 6 * n, add: 6 * (n - 1), ..Counts::default() },

@@ -175,11 +175,11 @@ fn the_floating_functions_of_anymal_and_g1_equal_the_engine() {
 /// [`Kind::FLOATING_DERIVATIVES`] order (forward dynamics' composed: the
 /// functions it calls and its two `nv × nv` products), asserted exactly.
 const FLOATING_DERIVATIVE_COUNTS: [(usize, usize); 6] =
-    [(4493, 4741), (21604, 20478), (2494, 2182), (13786, 13800), (118110, 113009), (10318, 8938)];
+    [(4493, 4741), (16636, 16158), (2494, 2182), (13786, 13800), (73765, 71114), (10318, 8938)];
 
 /// `derivatives = true` on a floating base: RNEA's derivatives and `M⁻¹` equal
 /// the engine's at random states; forward dynamics' derivatives are composed of
-/// them (no graph of their own: their count is their calls' and the two products).
+/// them (no graph of their own: their count is their calls' and the two products, `n` operations for each entry of `∂τ/∂q` and `∂τ/∂v` not structurally zero).
 #[test]
 fn the_floating_derivatives_of_anymal_and_g1_equal_the_engine() {
     let mut counts = vec![];

@@ -19,6 +19,7 @@
 #![cfg_attr(not(feature = "std"), no_std)]
 #![warn(missing_docs)]
 
+pub mod linalg;
 pub mod random;
 pub mod scalar;
 pub mod spatial;

@@ -4,6 +4,8 @@
 //! time in loop and view bookkeeping (a 6 × 6 factor and solve: 245 ns against
 //! 122 ns here, side by side in one timing loop on the 2-core VM).
 
+pub use articulate_model::linalg::negated_product;
+
 use core::cmp::Ordering;
 use nalgebra::{RealField, SMatrix, SVector};
 

@@ -29,6 +29,7 @@
 
 use super::ldlt::{factor, inverse_in_place, solve_in_place};
 use super::{check, crba, gravity_acceleration, placements, subspace};
+use crate::linalg::negated_product;
 use crate::model::{Error, Model};
 use crate::spatial::{Force, Inertia, Motion};
 use crate::{Data, Real};
@@ -103,23 +104,11 @@ pub fn aba_derivatives<'d, T: Real>(
     Ok(AbaDerivatives { qdd: &data.qdd, dqdd_dq: &data.dqdd_dq, dqdd_dqd: &data.dqdd_dqd, minv: &data.minv })
 }
 
-/// `outᵢ = −M⁻¹ bᵢ` for the two square `bᵢ`: forward dynamics' derivatives from RNEA's.
-/// Column `j` of `out` is `−Σₖ M⁻¹ₖ bₖⱼ`, columns of `M⁻¹` added in turn (contiguous
-/// in memory, column-major: the inner loop vectorises), skipping `bₖⱼ = 0`.
+/// `outᵢ = −M⁻¹ bᵢ` for the two square `bᵢ` ([`negated_product`]): forward
+/// dynamics' derivatives from RNEA's.
 pub(crate) fn negated_products<T: Real>(minv: &DMatrix<T>, b: [&DMatrix<T>; 2], out: [&mut DMatrix<T>; 2]) {
-    let n = minv.nrows();
     for (b, out) in b.into_iter().zip(out) {
-        out.fill(T::zero());
-        for (b_j, out_j) in b.as_slice().chunks_exact(n).zip(out.as_mut_slice().chunks_exact_mut(n)) {
-            for (&b_kj, minv_k) in b_j.iter().zip(minv.as_slice().chunks_exact(n)) {
-                if b_kj == T::zero() {
-                    continue; // ∂τ/∂q's zeros: the base's position, joints on other branches
-                }
-                for (o, &m) in out_j.iter_mut().zip(minv_k) {
-                    *o -= m * b_kj;
-                }
-            }
-        }
+        negated_product(minv.nrows(), minv.as_slice(), b.as_slice(), out.as_mut_slice());
     }
 }
 
