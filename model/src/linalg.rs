@@ -9,7 +9,7 @@ use crate::Real;
 /// other branches of a tree, about half of a humanoid's entries). Bit for
 /// bit the dense product's sums, but for the signs of zeros.
 pub fn negated_product<T: Real>(n: usize, minv: &[T], b: &[T], out: &mut [T]) {
-    assert!(minv.len() == n * n && b.len() == out.len() && b.len() % n.max(1) == 0, "sizes of −M⁻¹ B");
+    assert!(minv.len() == n * n && b.len() == out.len() && b.len().is_multiple_of(n.max(1)), "sizes of −M⁻¹ B");
     out.fill(T::zero());
     for (b_j, out_j) in b.chunks_exact(n).zip(out.chunks_exact_mut(n)) {
         for (&b_kj, minv_k) in b_j.iter().zip(minv.chunks_exact(n)) {
