@@ -476,14 +476,13 @@ proptest! {
                 let jc = &contacts.jacobian;
                 let schur = jc * m.clone().cholesky().unwrap().solve(&jc.transpose());
                 let hold = jc * &qdd + &contacts.drift;
-                let scale = [jc.amax() * qdd.amax().max(free.amax()), schur.amax() * lambda.amax(), contacts.drift.amax(), 1.0];
-                let scale = scale.into_iter().fold(0.0, f64::max);
+                let largest = |terms: [f64; 3]| terms.into_iter().fold(1.0, f64::max);
+                let scale = largest([jc.amax() * qdd.amax().max(free.amax()), schur.amax() * lambda.amax(), contacts.drift.amax()]);
                 prop_assert!(hold.amax() < 1e-11 * scale, "Jc q̈ + J̇c v = {} (largest term {scale})", hold.amax());
                 let nle = fl::nonlinear_effects(&model, &mut data, &q, &v).unwrap().clone();
-                let balance = &m * &qdd + &nle - dv(&tau) - contacts.jacobian.transpose() * &lambda;
-                let (m_qdd, j_lambda) = (m.amax() * qdd.amax(), contacts.jacobian.amax() * lambda.amax());
-                let largest = [m_qdd, j_lambda, nle.amax(), dv(&tau).amax(), 1.0].into_iter().fold(0.0, f64::max);
-                prop_assert!(balance.amax() < 1e-11 * largest, "M q̈ + h − τ − Jcᵀ λ = {} (largest term {largest})", balance.amax());
+                let balance = &m * &qdd + &nle - dv(&tau) - jc.transpose() * &lambda;
+                let scale = largest([m.amax() * qdd.amax(), jc.amax() * lambda.amax(), nle.amax().max(dv(&tau).amax())]);
+                prop_assert!(balance.amax() < 1e-11 * scale, "M q̈ + h − τ − Jcᵀ λ = {} (largest term {scale})", balance.amax());
             }
             Err(e) => {
                 let s = contacts.jacobian.clone().singular_values();

@@ -24,7 +24,6 @@ pub mod function;
 
 use articulate_model::model::Model;
 pub use emit::{Scalar, Target};
-use expr::Node;
 pub use function::{forward_mode, trace, trace_floating, Argument, Counts, Formulation, Function, Kind};
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;
@@ -215,7 +214,7 @@ fn products(traced: &[Function], f: &Function) -> Counts {
     match f.kind {
         Kind::ForwardDynamicsDerivatives => {
             let r = traced.iter().find(|r| r.kind == Kind::RneaDerivatives).expect("called functions are traced");
-            let nonzero = r.outputs.iter().filter(|&&o| r.graph.node(o) != Node::Const(0.0f64.to_bits())).count();
+            let nonzero = r.outputs.iter().filter(|&&o| r.graph.node(o).constant() != Some(0.0)).count();
             Counts { mul: n * nonzero, add: n * nonzero, ..Counts::default() }
         }
         Kind::ForwardDynamics => Counts { add: n, ..Counts::default() },

@@ -179,7 +179,8 @@ const FLOATING_DERIVATIVE_COUNTS: [(usize, usize); 6] =
 
 /// `derivatives = true` on a floating base: RNEA's derivatives and `M⁻¹` equal
 /// the engine's at random states; forward dynamics' derivatives are composed of
-/// them (no graph of their own: their count is their calls' and the two products, `n` operations for each entry of `∂τ/∂q` and `∂τ/∂v` not structurally zero).
+/// them (no graph of their own: their count is their calls' and the two products,
+/// `n` operations for each entry of `∂τ/∂q` and `∂τ/∂v` not structurally zero).
 #[test]
 fn the_floating_derivatives_of_anymal_and_g1_equal_the_engine() {
     let mut counts = vec![];
