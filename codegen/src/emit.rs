@@ -83,7 +83,52 @@ fn var(e: Expr) -> Ident {
     format_ident!("x{}", e.0)
 }
 
+/// The products rounded together with the sum or difference that reads them
+/// (`Real::mul_add`, one fused operation where the build targets FMA): those
+/// that sum or difference is the only use of. `fused[i]`: product `i` is.
+fn fused_products(f: &Function) -> Vec<bool> {
+    let nodes = f.graph.nodes();
+    let mut uses = vec![0u32; nodes.len()];
+    for e in nodes.iter().flat_map(Node::operands).chain(f.outputs.iter().copied()) {
+        uses[e.0 as usize] += 1;
+    }
+    let single_product = |e: Expr| matches!(nodes[e.0 as usize], Node::Mul(..)) && uses[e.0 as usize] == 1;
+    let mut fused = vec![false; nodes.len()];
+    for n in nodes {
+        if let Node::Add(a, b) | Node::Sub(a, b) = *n {
+            if let Some(p) = [a, b].into_iter().find(|&e| single_product(e)) {
+                fused[p.0 as usize] = true;
+            }
+        }
+    }
+    fused
+}
+
 impl Target {
+    /// `-e` as an operand (a constant negated in place).
+    fn negated(&self, f: &Function, e: Expr, w: Width) -> TokenStream {
+        match (f.graph.node(e).constant(), w) {
+            (Some(c), Width::One) => self.scalar.literal(-c),
+            (Some(c), Width::Lanes) => {
+                let c = self.scalar.literal(-c);
+                quote!(V::splat(#c))
+            }
+            (None, _) => {
+                let v = var(e);
+                quote!((-#v))
+            }
+        }
+    }
+
+    /// `a · b + c`, rounded as `Real::mul_add` rounds.
+    fn mul_add(&self, a: TokenStream, b: TokenStream, c: TokenStream, w: Width) -> TokenStream {
+        let (t, krate) = (self.scalar.tokens(), &self.krate);
+        match w {
+            Width::One => quote!(<#t as #krate::Real>::mul_add(#a, #b, #c)),
+            Width::Lanes => quote!(#krate::lanes::mul_add(#a, #b, #c)),
+        }
+    }
+
     fn operand(&self, f: &Function, e: Expr, w: Width) -> TokenStream {
         match (f.graph.node(e), w) {
             (Node::Const(bits), Width::One) => self.scalar.literal(f64::from_bits(bits)),
@@ -100,12 +145,29 @@ impl Target {
 
     /// The value of node `i` and the name that binds it (`None`: a constant,
     /// inline, or a sine or cosine, bound by [`Target::trig_statement`]).
-    fn binding(&self, f: &Function, i: usize, w: Width) -> Option<(TokenStream, TokenStream)> {
+    fn binding(&self, f: &Function, i: usize, w: Width, fused: &[bool]) -> Option<(TokenStream, TokenStream)> {
         let (t, krate) = (self.scalar.tokens(), &self.krate);
         let v = var(Expr(i as u32));
         let o = |e: &Expr| self.operand(f, *e, w);
+        let product = |e: Expr| match f.graph.node(e) {
+            Node::Mul(a, b) if fused[e.0 as usize] => Some((a, b)),
+            _ => None,
+        };
         let value = match f.graph.nodes()[i] {
             Node::Const(_) => return None,
+            Node::Mul(..) if fused[i] => return None, // bound with the sum that reads it
+            Node::Add(a, b) if product(a).or(product(b)).is_some() => {
+                let ((x, y), c) = product(a).map_or_else(|| (product(b).unwrap(), a), |p| (p, b));
+                self.mul_add(o(&x), o(&y), o(&c), w)
+            }
+            Node::Sub(a, b) if product(a).is_some() => {
+                let (x, y) = product(a).unwrap();
+                self.mul_add(o(&x), o(&y), self.negated(f, b, w), w)
+            }
+            Node::Sub(a, b) if product(b).is_some() => {
+                let (x, y) = product(b).unwrap();
+                self.mul_add(self.negated(f, x, w), o(&y), o(&a), w)
+            }
             Node::Input { arg, index } => {
                 let (a, k) = (format_ident!("{}", f.args[arg as usize].name), index as usize);
                 match w {
@@ -194,9 +256,10 @@ impl Target {
             };
         }
         let levels = depth.iter().copied().max().unwrap_or(0);
+        let fused = fused_products(f);
         let mut groups: Vec<Vec<(TokenStream, TokenStream)>> = vec![vec![]; levels + 1];
         for (i, d) in depth.iter().enumerate() {
-            if let Some(b) = self.binding(f, i, w) {
+            if let Some(b) = self.binding(f, i, w, &fused) {
                 groups[*d].push(b);
             }
         }

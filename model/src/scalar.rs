@@ -43,6 +43,12 @@ pub trait Real:
     }
     /// The square root.
     fn sqrt(self) -> Self;
+    /// `self · a + b`: rounded once where the build targets FMA
+    /// ([`FUSED`]; `f64` and `f32`), else a product and a sum.
+    #[inline]
+    fn mul_add(self, a: Self, b: Self) -> Self {
+        self * a + b
+    }
 
     /// `Σ kᵢ xᵢ + k₀` for model constants `kᵢ`: zero terms are skipped and unit
     /// coefficients do not multiply, so structure known from the model costs nothing.
@@ -71,10 +77,28 @@ pub trait Real:
     }
 }
 
+/// Whether [`Real::mul_add`] of `f64` and `f32` is one fused operation: the
+/// build targets x86-64 with AVX and FMA (e.g. `-C target-cpu=native` on a
+/// machine that has them), as the lanes' `f64x4::mul_add` is.
+pub const FUSED: bool = cfg!(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"));
+
 macro_rules! impl_real_float {
-    ($t:ty, $sin_cos:path, $sqrt:path, { $($extra:item)* }) => {
+    ($t:ty, $sin_cos:path, $sqrt:path, $fmadd:ident, $set:ident, $get:ident, { $($extra:item)* }) => {
         impl Real for $t {
             $($extra)*
+            #[inline]
+            fn mul_add(self, a: Self, b: Self) -> Self {
+                #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+                {
+                    use core::arch::x86_64::{$fmadd, $set, $get};
+                    // SAFETY: the build enables FMA (the cfg above); no memory is touched
+                    unsafe { $get($fmadd($set(self), $set(a), $set(b))) }
+                }
+                #[cfg(not(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma")))]
+                {
+                    self * a + b
+                }
+            }
             const EPSILON: f64 = <$t>::EPSILON as f64;
             #[inline(always)]
             fn from_f64(x: f64) -> Self {
@@ -110,12 +134,12 @@ macro_rules! impl_real_float {
     };
 }
 
-impl_real_float!(f64, libm::sincos, libm::sqrt, {
+impl_real_float!(f64, libm::sincos, libm::sqrt, _mm_fmadd_sd, _mm_set_sd, _mm_cvtsd_f64, {
     fn sin_cos_all<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
         crate::trig::sin_cos_f64(x, Real::sin_cos)
     }
 });
-impl_real_float!(f32, libm::sincosf, libm::sqrtf, {});
+impl_real_float!(f32, libm::sincosf, libm::sqrtf, _mm_fmadd_ss, _mm_set_ss, _mm_cvtss_f32, {});
 
 #[cfg(test)]
 mod tests {

@@ -6,10 +6,14 @@
 //! the three parts leave out (8.5e-32) times the quadrant count, which shows
 //! only within about 1e-11 of a zero of sin or cos, at the doubles nearest the
 //! multiples of π/2 (there the relative error reaches 1e5 ulp). Beyond 1e5 (or
-//! for NaN and infinities) the scalar `sin_cos` is used.
+//! for NaN and infinities) the scalar `sin_cos` is used. The steps `a · b + c`
+//! are [`Real::mul_add`]: fused where the build targets FMA, where the same
+//! bound holds (the test below, run with `-C target-cpu=native`).
 
 // The constants are quoted as published (fdlibm, Cephes), digits beyond f64 included.
 #![allow(clippy::excessive_precision)]
+
+use crate::Real;
 
 /// Largest |x| the reduction handles.
 const REDUCTION_LIMIT: f64 = 1e5;
@@ -58,7 +62,7 @@ fn zip(f: impl Fn(f64, f64) -> f64, a: Lanes, b: Lanes) -> Lanes {
 fn polynomial(z: Lanes, c: &[f64; 6]) -> Lanes {
     let mut p = [c[0]; LANES];
     for &k in &c[1..] {
-        p = zip(|p, z| p * z + k, p, z);
+        p = zip(|p, z| Real::mul_add(p, z, k), p, z);
     }
     p
 }
@@ -68,17 +72,17 @@ fn polynomial(z: Lanes, c: &[f64; 6]) -> Lanes {
 /// (k odd) and flips signs (sin for k = 2, 3; cos for k = 1, 2) by bit masks.
 #[inline(always)]
 fn reduced(x: Lanes) -> (Lanes, Lanes) {
-    let shifted = map(|x| x * FRAC_2_PI + ROUND, x);
+    let shifted = map(|x| Real::mul_add(x, FRAC_2_PI, ROUND), x);
     let k = map(|s| s - ROUND, shifted);
-    let r = zip(|x, k| ((x - k * PIO2_1) - k * PIO2_2) - k * PIO2_3, x, k);
+    let r = zip(|x, k| Real::mul_add(-k, PIO2_3, Real::mul_add(-k, PIO2_2, Real::mul_add(-k, PIO2_1, x))), x, k);
     let z = zip(|r, r2| r * r2, r, r);
     let ps = polynomial(z, &SIN);
     let pc = polynomial(z, &COS);
     let mut sin = [0.0; LANES];
     let mut cos = [0.0; LANES];
     for i in 0..LANES {
-        let s = r[i] + r[i] * z[i] * ps[i];
-        let c = 1.0 - 0.5 * z[i] + z[i] * z[i] * pc[i];
+        let s = Real::mul_add(r[i] * z[i], ps[i], r[i]);
+        let c = Real::mul_add(z[i] * z[i], pc[i], Real::mul_add(-0.5, z[i], 1.0));
         let q = shifted[i].to_bits();
         let swap = (q & 1).wrapping_neg(); // all ones when k is odd
         let (s, c) = (s.to_bits(), c.to_bits());

@@ -14,3 +14,15 @@ pub fn sin_cos<const N: usize>(x: [f64x4; N]) -> ([f64x4; N], [f64x4; N]) {
     let (s, c) = articulate_model::trig::sin_cos_lanes(x.map(f64x4::to_array), <f64 as Real>::sin_cos);
     (s.map(f64x4::new), c.map(f64x4::new))
 }
+
+/// `a · b + c` in every lane, rounded as [`Real::mul_add`] of `f64` rounds
+/// (fused where the build targets FMA), so that lanes and one-state
+/// functions agree bit for bit.
+#[inline]
+pub fn mul_add(a: f64x4, b: f64x4, c: f64x4) -> f64x4 {
+    if articulate_model::scalar::FUSED {
+        a.mul_add(b, c)
+    } else {
+        a * b + c
+    }
+}
