@@ -105,15 +105,20 @@ fn fused_products(f: &Function) -> Vec<bool> {
 }
 
 impl Target {
+    /// The constant `c` as an operand (splat across lanes).
+    fn constant(&self, c: f64, w: Width) -> TokenStream {
+        let c = self.scalar.literal(c);
+        match w {
+            Width::One => c,
+            Width::Lanes => quote!(V::splat(#c)),
+        }
+    }
+
     /// `-e` as an operand (a constant negated in place).
     fn negated(&self, f: &Function, e: Expr, w: Width) -> TokenStream {
-        match (f.graph.node(e).constant(), w) {
-            (Some(c), Width::One) => self.scalar.literal(-c),
-            (Some(c), Width::Lanes) => {
-                let c = self.scalar.literal(-c);
-                quote!(V::splat(#c))
-            }
-            (None, _) => {
+        match f.graph.node(e).constant() {
+            Some(c) => self.constant(-c, w),
+            None => {
                 let v = var(e);
                 quote!((-#v))
             }
@@ -130,13 +135,9 @@ impl Target {
     }
 
     fn operand(&self, f: &Function, e: Expr, w: Width) -> TokenStream {
-        match (f.graph.node(e), w) {
-            (Node::Const(bits), Width::One) => self.scalar.literal(f64::from_bits(bits)),
-            (Node::Const(bits), Width::Lanes) => {
-                let c = self.scalar.literal(f64::from_bits(bits));
-                quote!(V::splat(#c))
-            }
-            _ => {
+        match f.graph.node(e).constant() {
+            Some(c) => self.constant(c, w),
+            None => {
                 let v = var(e);
                 quote!(#v)
             }
@@ -156,9 +157,13 @@ impl Target {
         let value = match f.graph.nodes()[i] {
             Node::Const(_) => return None,
             Node::Mul(..) if fused[i] => return None, // bound with the sum that reads it
-            Node::Add(a, b) if product(a).or(product(b)).is_some() => {
-                let ((x, y), c) = product(a).map_or_else(|| (product(b).unwrap(), a), |p| (p, b));
-                self.mul_add(o(&x), o(&y), o(&c), w)
+            Node::Add(a, b) if product(a).is_some() => {
+                let (x, y) = product(a).unwrap();
+                self.mul_add(o(&x), o(&y), o(&b), w)
+            }
+            Node::Add(a, b) if product(b).is_some() => {
+                let (x, y) = product(b).unwrap();
+                self.mul_add(o(&x), o(&y), o(&a), w)
             }
             Node::Sub(a, b) if product(a).is_some() => {
                 let (x, y) = product(a).unwrap();

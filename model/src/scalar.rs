@@ -77,10 +77,22 @@ pub trait Real:
     }
 }
 
+/// `$fused` where the build targets x86-64 with AVX and FMA, else `$plain`
+/// (only the one chosen is compiled): the one place that says which builds fuse.
+macro_rules! if_fused {
+    ($fused:expr, $plain:expr) => {{
+        #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
+        let value = $fused;
+        #[cfg(not(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma")))]
+        let value = $plain;
+        value
+    }};
+}
+
 /// Whether [`Real::mul_add`] of `f64` and `f32` is one fused operation: the
 /// build targets x86-64 with AVX and FMA (e.g. `-C target-cpu=native` on a
 /// machine that has them), as the lanes' `f64x4::mul_add` is.
-pub const FUSED: bool = cfg!(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"));
+pub const FUSED: bool = if_fused!(true, false);
 
 macro_rules! impl_real_float {
     ($t:ty, $sin_cos:path, $sqrt:path, $fmadd:ident, $set:ident, $get:ident, { $($extra:item)* }) => {
@@ -88,16 +100,14 @@ macro_rules! impl_real_float {
             $($extra)*
             #[inline]
             fn mul_add(self, a: Self, b: Self) -> Self {
-                #[cfg(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma"))]
-                {
-                    use core::arch::x86_64::{$fmadd, $set, $get};
-                    // SAFETY: the build enables FMA (the cfg above); no memory is touched
-                    unsafe { $get($fmadd($set(self), $set(a), $set(b))) }
-                }
-                #[cfg(not(all(target_arch = "x86_64", target_feature = "avx", target_feature = "fma")))]
-                {
+                if_fused!(
+                    {
+                        use core::arch::x86_64::{$fmadd, $set, $get};
+                        // SAFETY: compiled only where the build enables FMA; no memory is touched
+                        unsafe { $get($fmadd($set(self), $set(a), $set(b))) }
+                    },
                     self * a + b
-                }
+                )
             }
             const EPSILON: f64 = <$t>::EPSILON as f64;
             #[inline(always)]
