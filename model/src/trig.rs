@@ -128,11 +128,14 @@ pub fn sin_cos_lanes<const N: usize>(
 ) -> ([[f64; LANES]; N], [[f64; LANES]; N]) {
     let mut s = [[0.0; LANES]; N];
     let mut c = [[0.0; LANES]; N];
+    // each lane's largest |xⱼ|, folded in `reducible`'s order, across lanes at once
+    let mut largest = [0.0; LANES];
     for j in 0..N {
         (s[j], c[j]) = reduced(x[j]);
+        largest = zip(|m, x| m.max(x.abs()), largest, x[j]);
     }
-    for l in 0..LANES {
-        if !reducible(x.iter().map(|a| a[l])) {
+    if largest.iter().any(|&m| m > REDUCTION_LIMIT) {
+        for l in (0..LANES).filter(|&l| largest[l] > REDUCTION_LIMIT) {
             for j in 0..N {
                 (s[j][l], c[j][l]) = scalar(x[j][l]);
             }
