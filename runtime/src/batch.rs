@@ -216,14 +216,14 @@ pub use parallel::Parallel;
 #[cfg(feature = "rayon")]
 mod parallel {
     use super::*;
-    use rayon::prelude::*;
 
     /// A batch split over rayon's threads (`rayon::current_num_threads()`;
     /// inside `ThreadPool::install`, that pool's): one contiguous block of
-    /// states per thread, a multiple of [`LANES`] long, each evaluated by a
-    /// clone of the robot made on the calling thread (a generated robot's
-    /// clone is free; a `GenericRobot`'s copies its model and scratch: once per
-    /// thread and batch, never per state).
+    /// states per thread, a multiple of [`LANES`] long. The calling thread
+    /// evaluates the first block itself while the pool takes the others, each
+    /// with a clone of the robot made on the calling thread (a generated
+    /// robot's clone is free; a `GenericRobot`'s copies its model and scratch:
+    /// once per thread and batch, never per state).
     #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
     pub struct Parallel<R>(pub R);
 
@@ -237,10 +237,18 @@ mod parallel {
         ) -> Result<(), LengthMismatch> {
             check(&args, out.len())?;
             let block = out.len().div_ceil(rayon::current_num_threads()).next_multiple_of(LANES).max(LANES);
-            let workers = vec![self.0.clone(); out.len().div_ceil(block)];
-            workers.into_par_iter().zip(out.par_chunks_mut(block)).enumerate().try_for_each(|(b, (r, o))| {
-                let start = b * block;
-                f(&r, args.map(|(_, a)| &a[start..start + o.len()]), o)
+            let states = |start: usize, len: usize| args.map(|(_, a)| &a[start..start + len]);
+            let (first, rest) = out.split_at_mut(block.min(out.len()));
+            let f = &f;
+            rayon::in_place_scope(|s| {
+                for (b, o) in rest.chunks_mut(block).enumerate() {
+                    let robot = self.0.clone();
+                    // every block's slices are as long as its `out`: `f` cannot fail there
+                    s.spawn(move |_| {
+                        let _ = f(&robot, states((b + 1) * block, o.len()), o);
+                    });
+                }
+                f(&self.0, states(0, first.len()), first)
             })
         }
     }
