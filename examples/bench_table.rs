@@ -14,6 +14,10 @@
 //! over the runs; its `RESULTS.md` when there is no TSV) and CasADi-generated
 //! Pinocchio's `bench<k>.tsv` in `.../casadi/results/` (`bash
 //! ../shared/peers/casadi/run.sh`; its `cse` variant, median over the runs).
+//! With `ROUNDS=K` (what `benches/side_by_side.sh` runs), the generated code's
+//! times are criterion's baselines `round1` … `roundK`. Where a quantity has
+//! several runs (rounds, the peers' runs), its time is the fastest run's
+//! (each run's own figure a median), on both sides of every ratio.
 //! Prints Markdown.
 
 use std::collections::HashMap;
@@ -96,80 +100,132 @@ fn casadi_op(function: &str) -> Option<&'static str> {
     })
 }
 
-/// CasADi-generated Pinocchio's ns per call (`cse` variant) by (robot, op):
-/// the median over its runs' `bench<k>.tsv` (`robot fn variant median_ns ...`).
-fn casadi(results: &Path) -> HashMap<(String, &'static str), f64> {
-    let mut all: HashMap<(String, &'static str), Vec<f64>> = HashMap::new();
-    for run in runs(results, "bench") {
-        let text = std::fs::read_to_string(run).unwrap_or_default();
-        for line in text.lines().skip(1) {
-            let f: Vec<&str> = line.split('\t').collect();
-            if let [robot, function, "cse", ns, ..] = f[..] {
-                if let (Some(op), Ok(ns)) = (casadi_op(function), ns.parse::<f64>()) {
-                    all.entry((robot.to_string(), op)).or_default().push(ns);
-                }
-            }
-        }
-    }
-    all.into_iter().map(|(k, v)| (k, median(v))).collect()
+/// A peer's ns per call by (robot, op), one map per run.
+type Runs = Vec<HashMap<(String, &'static str), f64>>;
+
+/// CasADi-generated Pinocchio's ns per call (`cse` variant) by (robot, op),
+/// one map per `bench<k>.tsv` (`robot fn variant median_ns ...`).
+fn casadi(results: &Path) -> Runs {
+    let row = |f: &[&str]| match f {
+        [robot, function, "cse", ns, ..] => Some((robot.to_string(), casadi_op(function)?, ns.parse().ok()?)),
+        _ => None,
+    };
+    runs(results, "bench").iter().map(|run| read_run(run, row)).collect()
 }
 
-/// The files `<prefix>*.tsv` in `results`, sorted.
+/// One run's tab-separated rows after the header, `row` picking (robot, op, ns) from each.
+fn read_run(
+    path: &Path,
+    row: impl Fn(&[&str]) -> Option<(String, &'static str, f64)>,
+) -> HashMap<(String, &'static str), f64> {
+    let text = std::fs::read_to_string(path).unwrap_or_default();
+    let rows = text.lines().skip(1).filter_map(|line| row(&line.split('\t').collect::<Vec<_>>()));
+    rows.map(|(robot, op, ns)| ((robot, op), ns)).collect()
+}
+
+/// The files `<prefix>*.tsv` in `results`, sorted by their run number.
 fn runs(results: &Path, prefix: &str) -> Vec<PathBuf> {
-    let mut runs: Vec<PathBuf> =
-        std::fs::read_dir(results).map(|d| d.filter_map(|e| e.ok().map(|e| e.path())).collect()).unwrap_or_default();
-    runs.retain(|p| {
-        p.file_name().and_then(|n| n.to_str()).is_some_and(|n| n.starts_with(prefix) && n.ends_with(".tsv"))
-    });
+    let mut runs: Vec<(u32, PathBuf)> = std::fs::read_dir(results)
+        .map(|d| d.filter_map(|e| e.ok().map(|e| e.path())).collect::<Vec<_>>())
+        .unwrap_or_default()
+        .into_iter()
+        .filter_map(|p| {
+            let name = p.file_name()?.to_str()?;
+            let k = name.strip_prefix(prefix)?.strip_suffix(".tsv")?.parse().ok()?;
+            Some((k, p))
+        })
+        .collect();
     runs.sort();
-    runs
+    runs.into_iter().map(|(_, p)| p).collect()
 }
 
-fn median(mut v: Vec<f64>) -> f64 {
+fn median(mut v: Vec<f64>) -> Option<f64> {
     v.sort_by(f64::total_cmp);
     let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        (v[n / 2 - 1] + v[n / 2]) / 2.0
+    match n {
+        0 => None,
+        _ if n % 2 == 1 => Some(v[n / 2]),
+        _ => Some((v[n / 2 - 1] + v[n / 2]) / 2.0),
     }
 }
 
-/// Criterion's median (ns) of `<group>/<op>/<who>`, if saved.
-fn criterion(dir: &Path, group: &str, op: &str, who: &str) -> Option<f64> {
-    let path = dir.join(group).join(format!("{op}_{who}")).join("new/estimates.json");
-    let text = std::fs::read_to_string(path).ok()?;
-    let json: serde_json::Value = serde_json::from_str(&text).ok()?;
-    json["median"]["point_estimate"].as_f64()
+/// One quantity's times, one per round (or a single time, which serves every round).
+#[derive(Clone)]
+struct Timed(Vec<Option<f64>>);
+
+impl Timed {
+    /// A peer's time of (robot, op) in each of its runs.
+    fn peer(runs: &Runs, robot: &str, op: &str) -> Timed {
+        Timed(runs.iter().map(|run| run.get(&(robot.to_string(), op)).copied()).collect())
+    }
+
+    /// The fastest of the rounds: interference on a shared machine only ever
+    /// slows a run down, for a second or for minutes.
+    fn best(&self) -> Option<f64> {
+        self.0.iter().flatten().copied().reduce(f64::min)
+    }
+
+    /// `other / self`, the fastest rounds of each.
+    fn ratio(&self, other: &Timed) -> Option<f64> {
+        Some(other.best()? / self.best()?)
+    }
+
+    /// The slowest round over the fastest.
+    fn spread(&self) -> Option<f64> {
+        let times: Vec<f64> = self.0.iter().flatten().copied().collect();
+        (times.len() > 1).then(|| times.iter().copied().fold(0.0, f64::max) / self.best().unwrap_or(f64::NAN))
+    }
 }
 
-/// Pinocchio's ns per call by (robot, op) from its `run<k>.tsv` in `results`
-/// (`robot nv function ns`), the median over the runs; and how many runs.
-fn pinocchio_runs(
-    results: &Path,
-    op: fn(&str) -> Option<&'static str>,
-) -> (HashMap<(String, &'static str), f64>, usize) {
-    let runs = runs(results, "run");
-    let mut all: HashMap<(String, &'static str), Vec<f64>> = HashMap::new();
-    for run in &runs {
-        let text = std::fs::read_to_string(run).unwrap_or_default();
-        for line in text.lines().skip(1) {
-            let f: Vec<&str> = line.split('\t').collect();
-            if let [robot, _nv, function, ns] = f[..] {
-                if let (Some(op), Ok(ns)) = (op(function), ns.parse::<f64>()) {
-                    all.entry((robot.to_string(), op)).or_default().push(ns);
-                }
-            }
+/// How far the rounds of each timed cell spread (the slowest over the fastest).
+#[derive(Default)]
+struct Spread(Vec<(f64, String)>);
+
+impl Spread {
+    fn add(&mut self, cell: String, timed: &Timed) {
+        if let Some(s) = timed.spread() {
+            self.0.push((s, cell));
         }
     }
-    (all.into_iter().map(|(k, v)| (k, median(v))).collect(), runs.len())
+
+    /// One sentence: the median and the widest spread, if any cell has two rounds.
+    fn describe(&self, what: &str) -> Option<String> {
+        let mid = median(self.0.iter().map(|(s, _)| *s).collect())?;
+        let (widest, cell) = self.0.iter().max_by(|a, b| a.0.total_cmp(&b.0))?;
+        Some(format!(
+            "{what}, the slowest round over the fastest: median {mid:.2} over {} cells, widest {widest:.2} ({cell}).",
+            self.0.len()
+        ))
+    }
+}
+
+/// Criterion's median (ns) of `<group>/<op>/<who>` in each of `baselines`
+/// (`new`, or `round1`, `round2`, … of `benches/side_by_side.sh`).
+fn criterion(dir: &Path, baselines: &[String], group: &str, op: &str, who: &str) -> Timed {
+    let one = |baseline: &String| {
+        let path = dir.join(group).join(format!("{op}_{who}")).join(baseline).join("estimates.json");
+        let text = std::fs::read_to_string(path).ok()?;
+        let json: serde_json::Value = serde_json::from_str(&text).ok()?;
+        json["median"]["point_estimate"].as_f64()
+    };
+    Timed(baselines.iter().map(one).collect())
+}
+
+/// Pinocchio's ns per call by (robot, op), one map per `run<k>.tsv` in `results`
+/// (`robot nv function ns`).
+fn pinocchio_runs(results: &Path, op: fn(&str) -> Option<&'static str>) -> Runs {
+    let row = |f: &[&str]| match f {
+        [robot, _nv, function, ns] => Some((robot.to_string(), op(function)?, ns.parse().ok()?)),
+        _ => None,
+    };
+    runs(results, "run").iter().map(|run| read_run(run, row)).collect()
 }
 
 /// Pinocchio's ns per call by (robot, op), and what they were read from.
-fn pinocchio(results: &Path) -> (HashMap<(String, &'static str), f64>, String) {
-    let (all, runs) = pinocchio_runs(results, pinocchio_op);
+fn pinocchio(results: &Path) -> (Runs, String) {
+    let all = pinocchio_runs(results, pinocchio_op);
     if !all.is_empty() {
-        return (all, format!("median over {runs} run(s) (`{}/run*.tsv`)", results.display()));
+        return (all.clone(), format!("{} run(s) (`{}/run*.tsv`)", all.len(), results.display()));
     }
     // No TSV: the table of RESULTS.md (`| robot | nv | fk+allFrames | ... |`).
     let md = results.join("RESULTS.md");
@@ -192,7 +248,7 @@ fn pinocchio(results: &Path) -> (HashMap<(String, &'static str), f64>, String) {
         }
     }
     let from = if out.is_empty() { "not found".to_string() } else { format!("`{}`", md.display()) };
-    (out, from)
+    (vec![out], from)
 }
 
 fn ns(x: Option<f64>) -> String {
@@ -203,11 +259,21 @@ fn ns(x: Option<f64>) -> String {
     }
 }
 
-fn ratio(a: Option<f64>, b: Option<f64>) -> String {
-    match (a, b) {
-        (Some(a), Some(b)) if a / b < 10.0 => format!("{:.2}", a / b),
-        (Some(a), Some(b)) => format!("{:.1}", a / b),
-        _ => "–".into(),
+/// How many times faster `of` is than `other`, round by round.
+fn ratio(other: &Timed, of: &Timed) -> String {
+    match of.ratio(other) {
+        Some(r) if r < 10.0 => format!("{r:.2}"),
+        Some(r) => format!("{r:.1}"),
+        None => "–".into(),
+    }
+}
+
+/// The baselines the generated code was timed in: `round1` … `roundK` when
+/// `ROUNDS=K` is set (`benches/side_by_side.sh`), else criterion's latest (`new`).
+fn baselines() -> Vec<String> {
+    match std::env::var("ROUNDS").ok().and_then(|k| k.parse::<usize>().ok()) {
+        Some(k) if k > 0 => (1..=k).map(|r| format!("round{r}")).collect(),
+        _ => vec!["new".to_string()],
     }
 }
 
@@ -219,6 +285,8 @@ fn main() {
         std::env::var_os("ARTICULATE_PEERS_DIR").map_or_else(|| PathBuf::from("/tmp/articulate-peers"), PathBuf::from);
     let (pin, pin_from) = pinocchio(&peers_dir.join("pinocchio/results"));
     let cas = casadi(&peers_dir.join("casadi/results"));
+    let rounds = baselines();
+    let latest = ["new".to_string()];
 
     println!("| robot | operation | generated | engine | Pinocchio | CasADi | k | dynibo | engine / generated | Pinocchio / generated | CasADi / generated | k / generated | dynibo / generated |");
     println!("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
@@ -226,48 +294,57 @@ fn main() {
     let mut drift: Vec<f64> = Vec::new();
     let mut off: Vec<String> = Vec::new();
     let mut missing = 0;
+    let (mut ours, mut peer) = (Spread::default(), Spread::default());
     for robot in ROBOTS {
         let peers = format!("peers_{robot}");
         for op in OPS {
-            let generated = criterion(&dir, robot, op, "generated");
-            let engine = criterion(&dir, robot, op, "engine");
-            let pinocchio = pin.get(&(robot.to_string(), op)).copied();
-            let casadi = cas.get(&(robot.to_string(), op)).copied();
-            let k = criterion(&dir, &peers, op, "k");
-            let dynibo = criterion(&dir, &peers, op, "dynibo");
-            for (who, here) in [("generated", generated), ("engine", engine)] {
-                if let (Some(a), Some(b)) = (criterion(&dir, &peers, op, who), here) {
+            let generated = criterion(&dir, &rounds, robot, op, "generated");
+            let engine = criterion(&dir, &latest, robot, op, "engine");
+            let pinocchio = Timed::peer(&pin, robot, op);
+            let casadi = Timed::peer(&cas, robot, op);
+            // k and dynibo against the generated code timed next to them
+            let next_to_them = criterion(&dir, &latest, &peers, op, "generated");
+            let k = criterion(&dir, &latest, &peers, op, "k");
+            let dynibo = criterion(&dir, &latest, &peers, op, "dynibo");
+            for (who, here) in [("generated", generated.best()), ("engine", engine.best())] {
+                if let (Some(a), Some(b)) = (criterion(&dir, &latest, &peers, op, who).best(), here) {
                     drift.push(a / b);
                     if !(0.8..=1.25).contains(&(a / b)) {
                         off.push(format!("{robot} {op} {who} {a:.0}/{b:.0}"));
                     }
                 }
             }
-            missing += usize::from(generated.is_none());
+            ours.add(format!("{robot} {op}"), &generated);
+            peer.add(format!("{robot} {op} Pinocchio"), &pinocchio);
+            peer.add(format!("{robot} {op} CasADi"), &casadi);
+            missing += usize::from(generated.best().is_none());
             println!(
                 "| {robot} | {op} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
-                ns(generated),
-                ns(engine),
-                ns(pinocchio),
-                ns(casadi),
-                ns(k),
-                ns(dynibo),
-                ratio(engine, generated),
-                ratio(pinocchio, generated),
-                ratio(casadi, generated),
-                ratio(k, generated),
-                ratio(dynibo, generated),
+                ns(generated.best()),
+                ns(engine.best()),
+                ns(pinocchio.best()),
+                ns(casadi.best()),
+                ns(k.best()),
+                ns(dynibo.best()),
+                ratio(&engine, &generated),
+                ratio(&pinocchio, &generated),
+                ratio(&casadi, &generated),
+                ratio(&k, &next_to_them),
+                ratio(&dynibo, &next_to_them),
             );
         }
     }
     println!();
-    println!("ns per call (criterion's median; Pinocchio: {pin_from}; CasADi: its `cse` variant, median over `casadi/results/bench*.tsv`). Ratios above 1: the generated code is that many times faster.");
-    println!("`generated` and `engine`: `benches/generated.rs`; `k` and `dynibo`: `benches/peers.rs`; every ratio divides by the `generated` column.");
-    if !drift.is_empty() {
+    let timed = match rounds.len() {
+        1 => "criterion's median".to_string(),
+        k => format!("criterion's median in the fastest of {k} rounds; the peers' too: the fastest of their runs"),
+    };
+    println!("ns per call ({timed}; Pinocchio: {pin_from}; CasADi: its `cse` variant, `casadi/results/bench*.tsv`). Ratios above 1: the generated code is that many times faster.");
+    println!("`generated` and `engine`: `benches/generated.rs`; `k` and `dynibo`: `benches/peers.rs`, their ratios against the generated code timed there.");
+    if let Some(mid) = median(drift.clone()) {
         let lo = drift.iter().copied().fold(f64::INFINITY, f64::min);
         let hi = drift.iter().copied().fold(0.0, f64::max);
         let n = drift.len();
-        let mid = median(drift);
         print!("Noise: `benches/peers.rs` times the generated code and the engine again; over their times here, median {mid:.2}, range {lo:.2}–{hi:.2} ({n} cells)");
         if off.is_empty() {
             println!(".");
@@ -275,7 +352,12 @@ fn main() {
             println!("; off by more than 25 %: {} (ns there/here).", off.join(", "));
         }
     }
-    floating_table(&dir, &peers_dir.join("pinocchio/results/floating"));
+    for (spread, who) in [(ours, "The generated code's rounds"), (peer, "The peers' runs")] {
+        if let Some(spread) = spread.describe(who) {
+            println!("{spread}");
+        }
+    }
+    floating_table(&dir, &rounds, &peers_dir.join("pinocchio/results/floating"));
     if missing > 0 {
         eprintln!(
             "{missing} generated cell(s) missing: run `cargo bench --bench generated` (and `--bench peers`) first"
@@ -284,30 +366,40 @@ fn main() {
 }
 
 /// The floating-base table: `benches/floating.rs` and Pinocchio's `pin_bench_floating`.
-fn floating_table(dir: &Path, pinocchio_results: &Path) {
-    let (pin, runs) = pinocchio_runs(pinocchio_results, pinocchio_floating_op);
+fn floating_table(dir: &Path, rounds: &[String], pinocchio_results: &Path) {
+    let pin = pinocchio_runs(pinocchio_results, pinocchio_floating_op);
+    let latest = ["new".to_string()];
+    let (mut ours, mut peer) = (Spread::default(), Spread::default());
     println!();
     println!("| robot | operation | generated | engine | Pinocchio | engine / generated | Pinocchio / generated |");
     println!("|---|---|---:|---:|---:|---:|---:|");
     for robot in FLOATING_ROBOTS {
         let group = format!("floating_{robot}");
         for op in FLOATING_OPS {
-            let generated = criterion(dir, &group, op, "generated");
-            let engine = criterion(dir, &group, op, "engine");
-            let pinocchio = pin.get(&(robot.to_string(), op)).copied();
+            let generated = criterion(dir, rounds, &group, op, "generated");
+            let engine = criterion(dir, &latest, &group, op, "engine");
+            let pinocchio = Timed::peer(&pin, robot, op);
+            ours.add(format!("{robot} {op}"), &generated);
+            peer.add(format!("{robot} {op}"), &pinocchio);
             println!(
                 "| {robot} | {op} | {} | {} | {} | {} | {} |",
-                ns(generated),
-                ns(engine),
-                ns(pinocchio),
-                ratio(engine, generated),
-                ratio(pinocchio, generated),
+                ns(generated.best()),
+                ns(engine.best()),
+                ns(pinocchio.best()),
+                ratio(&engine, &generated),
+                ratio(&pinocchio, &generated),
             );
         }
     }
     println!();
     println!(
-        "Floating base: `benches/floating.rs`; Pinocchio: median over {runs} run(s) of `{}/run*.tsv`.",
+        "Floating base: `benches/floating.rs`; Pinocchio: {} run(s) of `{}/run*.tsv`.",
+        pin.len(),
         pinocchio_results.display()
     );
+    for (spread, who) in [(ours, "The generated code's rounds"), (peer, "Pinocchio's runs")] {
+        if let Some(spread) = spread.describe(who) {
+            println!("{spread}");
+        }
+    }
 }
