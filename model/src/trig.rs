@@ -93,16 +93,21 @@ fn reduced(x: Lanes) -> (Lanes, Lanes) {
     (sin, cos)
 }
 
-/// Whether the reduction takes all of `x` (NaN does not stop it, as `max` skips NaN).
-fn reducible(x: impl Iterator<Item = f64>) -> bool {
-    x.fold(0.0f64, |m, x| m.max(x.abs())) <= REDUCTION_LIMIT
+/// The largest |x| so far, `m`, with `x` folded in (NaN does not count: `max` skips it).
+fn largest(m: f64, x: f64) -> f64 {
+    m.max(x.abs())
+}
+
+/// Whether the reduction takes angles whose largest |x| is `largest` (from 0).
+fn reducible(largest: f64) -> bool {
+    largest <= REDUCTION_LIMIT
 }
 
 /// `(sin xᵢ, cos xᵢ)` for every `xᵢ`.
 pub fn sin_cos_f64<const N: usize>(x: [f64; N], scalar: impl Fn(f64) -> (f64, f64)) -> ([f64; N], [f64; N]) {
     let mut s = [0.0; N];
     let mut c = [0.0; N];
-    if reducible(x.iter().copied()) {
+    if reducible(x.iter().copied().fold(0.0, largest)) {
         for start in (0..N).step_by(LANES) {
             let lanes: Lanes = core::array::from_fn(|i| x.get(start + i).copied().unwrap_or(0.0));
             let (ls, lc) = reduced(lanes);
@@ -128,14 +133,14 @@ pub fn sin_cos_lanes<const N: usize>(
 ) -> ([[f64; LANES]; N], [[f64; LANES]; N]) {
     let mut s = [[0.0; LANES]; N];
     let mut c = [[0.0; LANES]; N];
-    // each lane's largest |xⱼ|, folded in `reducible`'s order, across lanes at once
-    let mut largest = [0.0; LANES];
+    // each lane's largest |xⱼ|, folded as `sin_cos_f64` folds, across lanes at once
+    let mut widest = [0.0; LANES];
     for j in 0..N {
         (s[j], c[j]) = reduced(x[j]);
-        largest = zip(|m, x| m.max(x.abs()), largest, x[j]);
+        widest = zip(largest, widest, x[j]);
     }
-    if largest.iter().any(|&m| m > REDUCTION_LIMIT) {
-        for l in (0..LANES).filter(|&l| largest[l] > REDUCTION_LIMIT) {
+    if !widest.iter().all(|&m| reducible(m)) {
+        for l in (0..LANES).filter(|&l| !reducible(widest[l])) {
             for j in 0..N {
                 (s[j][l], c[j][l]) = scalar(x[j][l]);
             }
