@@ -237,17 +237,16 @@ impl Target {
         quote!(let ([#(#s),*], [#(#c),*]) = #call([#(#a),*]);)
     }
 
-    /// The statements of `f`'s graph: nodes grouped by depth (a node's depth is
-    /// one more than its operands'), one array `let [x…] = […];` per depth, so
-    /// that the number of nested scopes is the graph's depth, not its size
-    /// (thousands of sequential `let`s overflow rustc's stack); and per depth one
-    /// call for all the sines and cosines there (in practice: every joint's, at
-    /// once). Arrays, not tuples: rustc's MIR pass that splits tuples
-    /// (`ScalarReplacementOfAggregates`) costs superlinearly in their size, 28 of
-    /// the 50 s the G1 with its derivatives took to build, and leaves arrays alone.
+    /// The statements of `f`'s graph: nodes grouped by level ([`latest_levels`]:
+    /// each as late as its users allow), one array `let [x…] = […];` per level,
+    /// so that the number of nested scopes is the graph's depth, not its size
+    /// (thousands of sequential `let`s overflow rustc's stack); and one call
+    /// for all the sines and cosines (every joint's, at once). Arrays, not
+    /// tuples: rustc's MIR pass that splits tuples (`ScalarReplacementOfAggregates`)
+    /// costs superlinearly in their size, 28 of the 50 s the G1 with its
+    /// derivatives took to build, and leaves arrays alone.
     fn statements(&self, f: &Function, w: Width) -> TokenStream {
         let nodes = f.graph.nodes();
-        let mut depth = vec![0usize; nodes.len()];
         let mut trig: BTreeMap<Expr, (Option<Expr>, Option<Expr>)> = BTreeMap::new();
         for (i, n) in nodes.iter().enumerate() {
             match n {
@@ -255,22 +254,20 @@ impl Target {
                 Node::Cos(a) => trig.entry(*a).or_default().1 = Some(Expr(i as u32)),
                 _ => {}
             }
-            depth[i] = match n {
-                Node::Const(_) => 0,
-                _ => 1 + n.operands().map(|e| depth[e.0 as usize]).max().unwrap_or(0),
-            };
         }
-        let levels = depth.iter().copied().max().unwrap_or(0);
+        let level = latest_levels(nodes);
+        let levels = level.iter().copied().max().unwrap_or(0);
         let fused = fused_products(f);
         let mut groups: Vec<Vec<(TokenStream, TokenStream)>> = vec![vec![]; levels + 1];
-        for (i, d) in depth.iter().enumerate() {
+        for (i, l) in level.iter().enumerate() {
             if let Some(b) = self.binding(f, i, w, &fused) {
-                groups[*d].push(b);
+                groups[*l].push(b);
             }
         }
-        let mut trig_groups: Vec<Vec<TrigPair>> = vec![vec![]; levels + 2];
+        let mut trig_groups: Vec<Vec<TrigPair>> = vec![vec![]; levels + 1];
         for (a, (s, c)) in trig {
-            trig_groups[depth[a.0 as usize] + 1].push((a, s, c));
+            let l = level[s.or(c).expect("a sine or a cosine").0 as usize];
+            trig_groups[l].push((a, s, c));
         }
         let mut out = TokenStream::new();
         for (group, trig) in groups.into_iter().zip(trig_groups) {
@@ -576,5 +573,74 @@ impl Target {
                 #result
             }
         }
+    }
+}
+
+/// The level of each node's statement: as late as possible, one level before
+/// its earliest user (the outputs at the graph's depth), which keeps values
+/// live for the shortest span; the sines and cosines all at one level, the
+/// earliest any of them is needed, so that one call computes them together.
+/// There are as many levels as the graph is deep (unless an angle's operands
+/// need more room before that level: then the levels after it move on).
+fn latest_levels(nodes: &[Node]) -> Vec<usize> {
+    let mut depth = vec![0usize; nodes.len()];
+    for (i, n) in nodes.iter().enumerate() {
+        depth[i] = n.operands().map(|e| depth[e.0 as usize] + 1).max().unwrap_or(0);
+    }
+    let deepest = depth.iter().copied().max().unwrap_or(0);
+    let is_trig = |i: usize| matches!(nodes[i], Node::Sin(_) | Node::Cos(_));
+    let latest = |trig_level: Option<usize>| {
+        let mut level = vec![deepest; nodes.len()];
+        for i in (0..nodes.len()).rev() {
+            if let (Some(l), true) = (trig_level, is_trig(i)) {
+                level[i] = l;
+            }
+            for e in nodes[i].operands() {
+                let e = e.0 as usize;
+                level[e] = level[e].min(level[i].saturating_sub(1));
+            }
+        }
+        level
+    };
+    let unconstrained = latest(None);
+    let mut level = latest((0..nodes.len()).filter(|&i| is_trig(i)).map(|i| unconstrained[i]).min());
+    for i in 0..nodes.len() {
+        if let Some(after) = nodes[i].operands().map(|e| level[e.0 as usize] + 1).max() {
+            level[i] = level[i].max(after);
+        }
+    }
+    level
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::expr::record;
+    use articulate_model::Real;
+
+    #[test]
+    fn values_bound_as_late_as_their_users_allow() {
+        let (g, product) = record(|| {
+            let (x, y) = (Expr::input(0, 0), Expr::input(0, 1));
+            let product = x * y; // read only by the last sum
+            let (s, _) = (x + y).sin_cos();
+            let (_, c) = x.sin_cos(); // read only by the last sum
+            let mut chain = s;
+            for k in 2..6 {
+                chain = chain * Expr::constant(k as f64) + x;
+            }
+            let _ = chain + product + c;
+            product
+        });
+        let nodes = g.nodes();
+        let level = latest_levels(nodes);
+        for (i, n) in nodes.iter().enumerate() {
+            assert!(n.operands().all(|e| level[e.0 as usize] < level[i]), "node {i} before its operands");
+        }
+        let trig: Vec<usize> = (0..nodes.len()).filter(|&i| matches!(nodes[i], Node::Sin(_) | Node::Cos(_))).collect();
+        assert!(trig.iter().all(|&i| level[i] == level[trig[0]]), "one level for the sines and cosines");
+        let deepest = level.iter().copied().max().unwrap();
+        assert_eq!(level[product.0 as usize], deepest - 2, "the product just before the sums that read it");
+        assert_eq!(level[trig[0]], 2, "the sines and cosines where the first is needed, after x + y");
     }
 }

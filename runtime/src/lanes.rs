@@ -11,8 +11,8 @@ pub use wide::f64x4;
 /// functions compute.
 #[inline]
 pub fn sin_cos<const N: usize>(x: [f64x4; N]) -> ([f64x4; N], [f64x4; N]) {
-    let (s, c) = articulate_model::trig::sin_cos_lanes(x.map(f64x4::to_array), <f64 as Real>::sin_cos);
-    (s.map(f64x4::new), c.map(f64x4::new))
+    let (s, c) = articulate_model::trig::sin_cos_lanes::<N>(bytemuck::cast(x), <f64 as Real>::sin_cos);
+    (bytemuck::cast(s), bytemuck::cast(c))
 }
 
 /// `a · b + c` in every lane, rounded as [`Real::mul_add`] of `f64` rounds
