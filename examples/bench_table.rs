@@ -1,4 +1,5 @@
-//! The README's speed table, from the saved benchmark results:
+//! The speed tables of the benchmarks guide (fixed base against Pinocchio and
+//! CasADi, the Rust peers, floating base), from the saved benchmark results:
 //!
 //! ```sh
 //! cargo bench --bench generated && cargo bench --bench peers
@@ -15,7 +16,9 @@
 //! Pinocchio's `bench<k>.tsv` in `.../casadi/results/` (`bash
 //! ../shared/peers/casadi/run.sh`; its `cse` variant, median over the runs).
 //! With `ROUNDS=K` (what `benches/side_by_side.sh` runs), the generated code's
-//! times are criterion's baselines `round1` … `roundK`. Where a quantity has
+//! times are criterion's baselines `round1` … `roundK`; with `NATIVE_TARGET_DIR`
+//! (the target directory of a `-C target-cpu=native` build timed the same way),
+//! the `generated, native` columns are that build's. Where a quantity has
 //! several runs (rounds, the peers' runs), its time is the fastest run's
 //! (each run's own figure a median), on both sides of every ratio.
 //! Prints Markdown.
@@ -277,37 +280,58 @@ fn baselines() -> Vec<String> {
     }
 }
 
+/// A build's criterion results (`<target>/criterion`) and the baselines its
+/// generated code was timed in.
+struct Build {
+    dir: PathBuf,
+    rounds: Vec<String>,
+}
+
+impl Build {
+    fn generated(&self, group: &str, op: &str) -> Timed {
+        criterion(&self.dir, &self.rounds, group, op, "generated")
+    }
+}
+
 fn main() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let target = std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| root.join("target"), PathBuf::from);
     let dir = target.join("criterion");
+    let rounds = baselines();
+    // the native build's (`-C target-cpu=native`), when side_by_side.sh timed one
+    let native = std::env::var_os("NATIVE_TARGET_DIR")
+        .map(|t| Build { dir: PathBuf::from(t).join("criterion"), rounds: rounds.clone() });
+    let default = Build { dir, rounds };
     let peers_dir =
         std::env::var_os("ARTICULATE_PEERS_DIR").map_or_else(|| PathBuf::from("/tmp/articulate-peers"), PathBuf::from);
     let (pin, pin_from) = pinocchio(&peers_dir.join("pinocchio/results"));
     let cas = casadi(&peers_dir.join("casadi/results"));
-    let rounds = baselines();
+    let dir = &default.dir;
     let latest = ["new".to_string()];
+    let unmeasured = Timed(vec![]);
 
-    println!("| robot | operation | generated | engine | Pinocchio | CasADi | k | dynibo | engine / generated | Pinocchio / generated | CasADi / generated | k / generated | dynibo / generated |");
-    println!("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    println!("| robot | function | generated | generated, native | engine | Pinocchio | CasADi | Pinocchio / generated | Pinocchio / native | CasADi / generated | CasADi / native |");
+    println!("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    let mut rust_peers = Vec::new();
     // The generated code and the engine, timed again in `benches/peers.rs`: a noise gauge.
     let mut drift: Vec<f64> = Vec::new();
     let mut off: Vec<String> = Vec::new();
     let mut missing = 0;
-    let (mut ours, mut peer) = (Spread::default(), Spread::default());
+    let (mut ours, mut ours_native, mut peer) = (Spread::default(), Spread::default(), Spread::default());
     for robot in ROBOTS {
         let peers = format!("peers_{robot}");
         for op in OPS {
-            let generated = criterion(&dir, &rounds, robot, op, "generated");
-            let engine = criterion(&dir, &latest, robot, op, "engine");
+            let generated = default.generated(robot, op);
+            let generated_native = native.as_ref().map_or(unmeasured.clone(), |b| b.generated(robot, op));
+            let engine = criterion(dir, &latest, robot, op, "engine");
             let pinocchio = Timed::peer(&pin, robot, op);
             let casadi = Timed::peer(&cas, robot, op);
             // k and dynibo against the generated code timed next to them
-            let next_to_them = criterion(&dir, &latest, &peers, op, "generated");
-            let k = criterion(&dir, &latest, &peers, op, "k");
-            let dynibo = criterion(&dir, &latest, &peers, op, "dynibo");
+            let next_to_them = criterion(dir, &latest, &peers, op, "generated");
+            let k = criterion(dir, &latest, &peers, op, "k");
+            let dynibo = criterion(dir, &latest, &peers, op, "dynibo");
             for (who, here) in [("generated", generated.best()), ("engine", engine.best())] {
-                if let (Some(a), Some(b)) = (criterion(&dir, &latest, &peers, op, who).best(), here) {
+                if let (Some(a), Some(b)) = (criterion(dir, &latest, &peers, op, who).best(), here) {
                     drift.push(a / b);
                     if !(0.8..=1.25).contains(&(a / b)) {
                         off.push(format!("{robot} {op} {who} {a:.0}/{b:.0}"));
@@ -315,32 +339,44 @@ fn main() {
                 }
             }
             ours.add(format!("{robot} {op}"), &generated);
+            ours_native.add(format!("{robot} {op}"), &generated_native);
             peer.add(format!("{robot} {op} Pinocchio"), &pinocchio);
             peer.add(format!("{robot} {op} CasADi"), &casadi);
             missing += usize::from(generated.best().is_none());
             println!(
-                "| {robot} | {op} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                "| {robot} | {op} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
                 ns(generated.best()),
+                ns(generated_native.best()),
                 ns(engine.best()),
                 ns(pinocchio.best()),
                 ns(casadi.best()),
-                ns(k.best()),
-                ns(dynibo.best()),
-                ratio(&engine, &generated),
                 ratio(&pinocchio, &generated),
+                ratio(&pinocchio, &generated_native),
                 ratio(&casadi, &generated),
-                ratio(&k, &next_to_them),
-                ratio(&dynibo, &next_to_them),
+                ratio(&casadi, &generated_native),
             );
+            if k.best().is_some() || dynibo.best().is_some() {
+                rust_peers.push(format!(
+                    "| {robot} | {op} | {} | {} | {} | {} | {} |",
+                    ns(next_to_them.best()),
+                    ns(k.best()),
+                    ns(dynibo.best()),
+                    ratio(&k, &next_to_them),
+                    ratio(&dynibo, &next_to_them),
+                ));
+            }
         }
     }
     println!();
-    let timed = match rounds.len() {
+    let timed = match default.rounds.len() {
         1 => "criterion's median".to_string(),
         k => format!("criterion's median in the fastest of {k} rounds; the peers' too: the fastest of their runs"),
     };
-    println!("ns per call ({timed}; Pinocchio: {pin_from}; CasADi: its `cse` variant, `casadi/results/bench*.tsv`). Ratios above 1: the generated code is that many times faster.");
-    println!("`generated` and `engine`: `benches/generated.rs`; `k` and `dynibo`: `benches/peers.rs`, their ratios against the generated code timed there.");
+    let native_from = match &native {
+        Some(b) => format!("`generated, native`: `{}`", b.dir.display()),
+        None => "no native build (`NATIVE_TARGET_DIR`)".to_string(),
+    };
+    println!("ns per call ({timed}; Pinocchio: {pin_from}; CasADi: its `cse` variant, `casadi/results/bench*.tsv`; {native_from}). Ratios above 1: the generated code is that many times faster.");
     if let Some(mid) = median(drift.clone()) {
         let lo = drift.iter().copied().fold(f64::INFINITY, f64::min);
         let hi = drift.iter().copied().fold(0.0, f64::max);
@@ -352,12 +388,22 @@ fn main() {
             println!("; off by more than 25 %: {} (ns there/here).", off.join(", "));
         }
     }
-    for (spread, who) in [(ours, "The generated code's rounds"), (peer, "The peers' runs")] {
+    let spreads =
+        [(ours, "The generated code's rounds"), (ours_native, "The native build's rounds"), (peer, "The peers' runs")];
+    for (spread, who) in spreads {
         if let Some(spread) = spread.describe(who) {
             println!("{spread}");
         }
     }
-    floating_table(&dir, &rounds, &peers_dir.join("pinocchio/results/floating"));
+    println!();
+    println!("| robot | function | generated | k | dynibo | k / generated | dynibo / generated |");
+    println!("|---|---|---:|---:|---:|---:|---:|");
+    for row in rust_peers {
+        println!("{row}");
+    }
+    println!();
+    println!("`benches/peers.rs`: k and dynibo against the generated code timed there (criterion's latest run, default build).");
+    floating_table(&default, native.as_ref(), &peers_dir.join("pinocchio/results/floating"));
     if missing > 0 {
         eprintln!(
             "{missing} generated cell(s) missing: run `cargo bench --bench generated` (and `--bench peers`) first"
@@ -366,28 +412,32 @@ fn main() {
 }
 
 /// The floating-base table: `benches/floating.rs` and Pinocchio's `pin_bench_floating`.
-fn floating_table(dir: &Path, rounds: &[String], pinocchio_results: &Path) {
+fn floating_table(default: &Build, native: Option<&Build>, pinocchio_results: &Path) {
     let pin = pinocchio_runs(pinocchio_results, pinocchio_floating_op);
     let latest = ["new".to_string()];
-    let (mut ours, mut peer) = (Spread::default(), Spread::default());
+    let (mut ours, mut ours_native, mut peer) = (Spread::default(), Spread::default(), Spread::default());
     println!();
-    println!("| robot | operation | generated | engine | Pinocchio | engine / generated | Pinocchio / generated |");
-    println!("|---|---|---:|---:|---:|---:|---:|");
+    println!("| robot | function | generated | generated, native | engine | Pinocchio | engine / generated | Pinocchio / generated | Pinocchio / native |");
+    println!("|---|---|---:|---:|---:|---:|---:|---:|---:|");
     for robot in FLOATING_ROBOTS {
         let group = format!("floating_{robot}");
         for op in FLOATING_OPS {
-            let generated = criterion(dir, rounds, &group, op, "generated");
-            let engine = criterion(dir, &latest, &group, op, "engine");
+            let generated = default.generated(&group, op);
+            let generated_native = native.map_or(Timed(vec![]), |b| b.generated(&group, op));
+            let engine = criterion(&default.dir, &latest, &group, op, "engine");
             let pinocchio = Timed::peer(&pin, robot, op);
             ours.add(format!("{robot} {op}"), &generated);
+            ours_native.add(format!("{robot} {op}"), &generated_native);
             peer.add(format!("{robot} {op}"), &pinocchio);
             println!(
-                "| {robot} | {op} | {} | {} | {} | {} | {} |",
+                "| {robot} | {op} | {} | {} | {} | {} | {} | {} | {} |",
                 ns(generated.best()),
+                ns(generated_native.best()),
                 ns(engine.best()),
                 ns(pinocchio.best()),
                 ratio(&engine, &generated),
                 ratio(&pinocchio, &generated),
+                ratio(&pinocchio, &generated_native),
             );
         }
     }
@@ -397,7 +447,9 @@ fn floating_table(dir: &Path, rounds: &[String], pinocchio_results: &Path) {
         pin.len(),
         pinocchio_results.display()
     );
-    for (spread, who) in [(ours, "The generated code's rounds"), (peer, "Pinocchio's runs")] {
+    let spreads =
+        [(ours, "The generated code's rounds"), (ours_native, "The native build's rounds"), (peer, "Pinocchio's runs")];
+    for (spread, who) in spreads {
         if let Some(spread) = spread.describe(who) {
             println!("{spread}");
         }
