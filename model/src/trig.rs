@@ -93,9 +93,15 @@ fn reduced(x: Lanes) -> (Lanes, Lanes) {
     (sin, cos)
 }
 
-/// The largest |x| so far, `m`, with `x` folded in (NaN does not count: `max` skips it).
+/// The largest |x| so far, `m`, with `x` folded in (NaN does not count: it is
+/// not greater: one `max` instruction, where `f64::max`'s NaN rule costs three).
 fn largest(m: f64, x: f64) -> f64 {
-    m.max(x.abs())
+    let a = x.abs();
+    if a > m {
+        a
+    } else {
+        m
+    }
 }
 
 /// Whether the reduction takes angles whose largest |x| is `largest` (from 0).
@@ -124,15 +130,16 @@ pub fn sin_cos_f64<const N: usize>(x: [f64; N], scalar: impl Fn(f64) -> (f64, f6
 }
 
 /// `(sin xⱼ, cos xⱼ)` of `N` angles in each of four lanes (`x[j][l]`: angle `j`
-/// of state `l`), vectorised across lanes: lane `l` is bit for bit
+/// of state `l`) into `s` and `c`, vectorised across lanes: lane `l` is bit for bit
 /// [`sin_cos_f64`] of state `l`'s angles (the same reduction per angle, and
-/// `scalar` for a state with an angle beyond `REDUCTION_LIMIT`).
+/// `scalar` for a state with an angle beyond `REDUCTION_LIMIT`). Written in
+/// place: the caller's arrays, not a copy of the results.
 pub fn sin_cos_lanes<const N: usize>(
-    x: [[f64; LANES]; N],
+    x: &[[f64; LANES]; N],
+    s: &mut [[f64; LANES]; N],
+    c: &mut [[f64; LANES]; N],
     scalar: impl Fn(f64) -> (f64, f64),
-) -> ([[f64; LANES]; N], [[f64; LANES]; N]) {
-    let mut s = [[0.0; LANES]; N];
-    let mut c = [[0.0; LANES]; N];
+) {
     // each lane's largest |xⱼ|, folded as `sin_cos_f64` folds, across lanes at once
     let mut widest = [0.0; LANES];
     for j in 0..N {
@@ -146,7 +153,6 @@ pub fn sin_cos_lanes<const N: usize>(
             }
         }
     }
-    (s, c)
 }
 
 #[cfg(all(test, feature = "std"))]
@@ -300,7 +306,8 @@ mod tests {
             if k % 10 == 0 {
                 x[2][3] = 2e5;
             }
-            let (s, c) = sin_cos_lanes(x, f64::sin_cos);
+            let (mut s, mut c) = ([[0.0; LANES]; 7], [[0.0; LANES]; 7]);
+            sin_cos_lanes(&x, &mut s, &mut c, f64::sin_cos);
             for l in 0..LANES {
                 let (s1, c1) = sin_cos_f64(core::array::from_fn::<f64, 7, _>(|j| x[j][l]), f64::sin_cos);
                 for j in 0..7 {

@@ -11,8 +11,10 @@ pub use wide::f64x4;
 /// functions compute.
 #[inline]
 pub fn sin_cos<const N: usize>(x: [f64x4; N]) -> ([f64x4; N], [f64x4; N]) {
-    let (s, c) = articulate_model::trig::sin_cos_lanes::<N>(bytemuck::cast(x), <f64 as Real>::sin_cos);
-    (bytemuck::cast(s), bytemuck::cast(c))
+    let (mut s, mut c) = ([f64x4::ZERO; N], [f64x4::ZERO; N]);
+    let (x, lanes_s, lanes_c) = (bytemuck::cast_ref(&x), bytemuck::cast_mut(&mut s), bytemuck::cast_mut(&mut c));
+    articulate_model::trig::sin_cos_lanes::<N>(x, lanes_s, lanes_c, <f64 as Real>::sin_cos);
+    (s, c)
 }
 
 /// `a · b + c` in every lane, rounded as [`Real::mul_add`] of `f64` rounds
