@@ -1,6 +1,6 @@
 //! Generated code (`robot!`) against the generic engine, side by side, on the
 //! same robots and inputs, the derivatives of the dynamics included: `cargo bench --bench generated`.
-//! `cargo run --release --example bench_table` prints the README's table.
+//! `cargo run --release --example bench_table` prints the benchmarks guide's tables.
 //!
 //! Each call takes the next of 512 random states (q within the joint limits,
 //! q̇, q̈ and τ in [-2, 2]), as the Pinocchio peer benchmark does.

@@ -1,6 +1,6 @@
 //! Generated code (`robot!`) and the generic engine against the Rust peers, side
 //! by side, on the same robots and inputs: `cargo bench --bench peers`.
-//! `cargo run --release --example bench_table` prints the README's table.
+//! `cargo run --release --example bench_table` prints the benchmarks guide's tables.
 //!
 //! Peers: `k` 0.32 (kinematics only: tip pose, all poses, Jacobian) and
 //! `dynibo` 0.5 (poses, Jacobian, mass matrix, RNEA, gravity, forward dynamics;

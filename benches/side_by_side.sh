@@ -27,7 +27,7 @@ FLOATING=("$PIN"/models/floating/{anymal_c,g1}.txt)
 SHORT="--warm-up-time 0.3 --measurement-time 1 --noplot"
 DEFAULT_DIR="${CARGO_TARGET_DIR:-target}"
 NATIVE_DIR="${NATIVE_TARGET_DIR:-$DEFAULT_DIR/native}"
-default() { env -u RUSTFLAGS CARGO_TARGET_DIR="$DEFAULT_DIR" "$@"; }
+default() { env -u RUSTFLAGS -u CARGO_ENCODED_RUSTFLAGS CARGO_TARGET_DIR="$DEFAULT_DIR" "$@"; }
 native() { env CARGO_TARGET_DIR="$NATIVE_DIR" RUSTFLAGS="-C target-cpu=native" "$@"; }
 log() { echo "$(date -u +%H:%M:%S) $* (load $(cut -d' ' -f1-3 /proc/loadavg))" >&2; }
 

@@ -2,19 +2,20 @@
 //! CasADi, the Rust peers, floating base), from the saved benchmark results:
 //!
 //! ```sh
-//! cargo bench --bench generated && cargo bench --bench peers
+//! cargo bench --bench generated && cargo bench --bench floating && cargo bench --bench peers
 //! bash ../shared/peers/pinocchio/run.sh 3        # optional: Pinocchio's columns
 //! cargo run --release --example bench_table
 //! ```
+//! (or `bash benches/side_by_side.sh`: both builds in rounds, then this).
 //!
 //! Reads criterion's medians (`target/criterion/<group>/<id>/new/estimates.json`;
 //! `CARGO_TARGET_DIR` is honoured): `<robot>/<op>/{generated,engine}` of
 //! `benches/generated.rs` and `peers_<robot>/<op>/{generated,k,dynibo}` of
 //! `benches/peers.rs`; and, when present, Pinocchio's `run<k>.tsv` in
-//! `${ARTICULATE_PEERS_DIR:-/tmp/articulate-peers}/pinocchio/results/` (median
-//! over the runs; its `RESULTS.md` when there is no TSV) and CasADi-generated
-//! Pinocchio's `bench<k>.tsv` in `.../casadi/results/` (`bash
-//! ../shared/peers/casadi/run.sh`; its `cse` variant, median over the runs).
+//! `${ARTICULATE_PEERS_DIR:-/tmp/articulate-peers}/pinocchio/results/` (its
+//! `RESULTS.md` when there is no TSV) and CasADi-generated Pinocchio's
+//! `bench<k>.tsv` in `.../casadi/results/` (`bash ../shared/peers/casadi/run.sh`;
+//! its `cse` variant).
 //! With `ROUNDS=K` (what `benches/side_by_side.sh` runs), the generated code's
 //! times are criterion's baselines `round1` … `roundK`; with `NATIVE_TARGET_DIR`
 //! (the target directory of a `-C target-cpu=native` build timed the same way),
@@ -152,7 +153,7 @@ fn median(mut v: Vec<f64>) -> Option<f64> {
     }
 }
 
-/// One quantity's times, one per round (or a single time, which serves every round).
+/// One quantity's times, one per round (a peer's: one per run).
 #[derive(Clone)]
 struct Timed(Vec<Option<f64>>);
 
@@ -262,7 +263,7 @@ fn ns(x: Option<f64>) -> String {
     }
 }
 
-/// How many times faster `of` is than `other`, round by round.
+/// How many times faster `of` is than `other`, the fastest runs of each.
 fn ratio(other: &Timed, of: &Timed) -> String {
     match of.ratio(other) {
         Some(r) if r < 10.0 => format!("{r:.2}"),
@@ -300,7 +301,7 @@ fn main() {
     let rounds = baselines();
     // the native build's (`-C target-cpu=native`), when side_by_side.sh timed one
     let native = std::env::var_os("NATIVE_TARGET_DIR")
-        .map(|t| Build { dir: PathBuf::from(t).join("criterion"), rounds: rounds.clone() });
+        .map(|t| Build { dir: root.join(t).join("criterion"), rounds: rounds.clone() });
     let default = Build { dir, rounds };
     let peers_dir =
         std::env::var_os("ARTICULATE_PEERS_DIR").map_or_else(|| PathBuf::from("/tmp/articulate-peers"), PathBuf::from);

@@ -578,10 +578,11 @@ impl Target {
 
 /// The level of each node's statement: as late as possible, one level before
 /// its earliest user (the outputs at the graph's depth), which keeps values
-/// live for the shortest span; the sines and cosines all at one level, the
-/// earliest any of them is needed, so that one call computes them together.
-/// There are as many levels as the graph is deep (unless an angle's operands
-/// need more room before that level: then the levels after it move on).
+/// live for the shortest span; the sines and cosines all at one level, so
+/// that one call computes them together: the earliest any of them is needed,
+/// or later if an angle is computed deeper than that (then the users of the
+/// sines and cosines, and theirs, move on: more levels than the graph's depth,
+/// at most twice as many).
 fn latest_levels(nodes: &[Node]) -> Vec<usize> {
     let mut depth = vec![0usize; nodes.len()];
     for (i, n) in nodes.iter().enumerate() {
@@ -603,7 +604,9 @@ fn latest_levels(nodes: &[Node]) -> Vec<usize> {
         level
     };
     let unconstrained = latest(None);
-    let mut level = latest((0..nodes.len()).filter(|&i| is_trig(i)).map(|i| unconstrained[i]).min());
+    let trig = || (0..nodes.len()).filter(|&i| is_trig(i));
+    let needed = trig().map(|i| unconstrained[i]).min();
+    let mut level = latest(needed.map(|l| trig().map(|i| depth[i]).fold(l, usize::max)));
     for i in 0..nodes.len() {
         if let Some(after) = nodes[i].operands().map(|e| level[e.0 as usize] + 1).max() {
             level[i] = level[i].max(after);
@@ -617,6 +620,19 @@ mod tests {
     use super::*;
     use crate::expr::record;
     use articulate_model::Real;
+
+    /// [`latest_levels`] of `nodes`, checked: every node after its operands,
+    /// every sine and cosine at one level (returned).
+    fn checked_levels(nodes: &[Node]) -> (Vec<usize>, usize) {
+        let level = latest_levels(nodes);
+        for (i, n) in nodes.iter().enumerate() {
+            assert!(n.operands().all(|e| level[e.0 as usize] < level[i]), "node {i} before its operands");
+        }
+        let mut trig = (0..nodes.len()).filter(|&i| matches!(nodes[i], Node::Sin(_) | Node::Cos(_))).map(|i| level[i]);
+        let first = trig.next().expect("a sine or a cosine");
+        assert!(trig.all(|l| l == first), "one level for the sines and cosines");
+        (level, first)
+    }
 
     #[test]
     fn values_bound_as_late_as_their_users_allow() {
@@ -632,15 +648,25 @@ mod tests {
             let _ = chain + product + c;
             product
         });
-        let nodes = g.nodes();
-        let level = latest_levels(nodes);
-        for (i, n) in nodes.iter().enumerate() {
-            assert!(n.operands().all(|e| level[e.0 as usize] < level[i]), "node {i} before its operands");
-        }
-        let trig: Vec<usize> = (0..nodes.len()).filter(|&i| matches!(nodes[i], Node::Sin(_) | Node::Cos(_))).collect();
-        assert!(trig.iter().all(|&i| level[i] == level[trig[0]]), "one level for the sines and cosines");
+        let (level, trig) = checked_levels(g.nodes());
         let deepest = level.iter().copied().max().unwrap();
         assert_eq!(level[product.0 as usize], deepest - 2, "the product just before the sums that read it");
-        assert_eq!(level[trig[0]], 2, "the sines and cosines where the first is needed, after x + y");
+        assert_eq!(trig, 2, "the sines and cosines where the first is needed, after x + y");
+    }
+
+    #[test]
+    fn one_level_for_the_sines_and_cosines_of_a_deep_angle() {
+        let (g, ()) = record(|| {
+            let (x, y) = (Expr::input(0, 0), Expr::input(0, 1));
+            let (s, _) = x.sin_cos(); // needed at once
+            let mut angle = y;
+            for k in 2..6 {
+                angle = angle * Expr::constant(k as f64) + x; // computed late
+            }
+            let (_, c) = angle.sin_cos();
+            let _ = (s * y + c) * x;
+        });
+        let (_, trig) = checked_levels(g.nodes());
+        assert!(trig > 8, "after the angle's eight operations");
     }
 }
