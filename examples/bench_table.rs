@@ -281,6 +281,20 @@ fn baselines() -> Vec<String> {
     }
 }
 
+/// A Markdown table row: the robot, the operation, then `cells`.
+fn row<const K: usize>(robot: &str, op: &str, cells: [String; K]) -> String {
+    format!("| {robot} | {op} | {} |", cells.join(" | "))
+}
+
+/// One line per set of runs that spread: how far (see [`Spread::describe`]).
+fn describe<const K: usize>(spreads: [(Spread, &str); K]) {
+    for (spread, who) in spreads {
+        if let Some(spread) = spread.describe(who) {
+            println!("{spread}");
+        }
+    }
+}
+
 /// A build's criterion results (`<target>/criterion`) and the baselines its
 /// generated code was timed in.
 struct Build {
@@ -345,25 +359,34 @@ fn main() {
             peer.add(format!("{robot} {op} CasADi"), &casadi);
             missing += usize::from(generated.best().is_none());
             println!(
-                "| {robot} | {op} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
-                ns(generated.best()),
-                ns(generated_native.best()),
-                ns(engine.best()),
-                ns(pinocchio.best()),
-                ns(casadi.best()),
-                ratio(&pinocchio, &generated),
-                ratio(&pinocchio, &generated_native),
-                ratio(&casadi, &generated),
-                ratio(&casadi, &generated_native),
+                "{}",
+                row(
+                    robot,
+                    op,
+                    [
+                        ns(generated.best()),
+                        ns(generated_native.best()),
+                        ns(engine.best()),
+                        ns(pinocchio.best()),
+                        ns(casadi.best()),
+                        ratio(&pinocchio, &generated),
+                        ratio(&pinocchio, &generated_native),
+                        ratio(&casadi, &generated),
+                        ratio(&casadi, &generated_native),
+                    ]
+                )
             );
             if k.best().is_some() || dynibo.best().is_some() {
-                rust_peers.push(format!(
-                    "| {robot} | {op} | {} | {} | {} | {} | {} |",
-                    ns(next_to_them.best()),
-                    ns(k.best()),
-                    ns(dynibo.best()),
-                    ratio(&k, &next_to_them),
-                    ratio(&dynibo, &next_to_them),
+                rust_peers.push(row(
+                    robot,
+                    op,
+                    [
+                        ns(next_to_them.best()),
+                        ns(k.best()),
+                        ns(dynibo.best()),
+                        ratio(&k, &next_to_them),
+                        ratio(&dynibo, &next_to_them),
+                    ],
                 ));
             }
         }
@@ -391,11 +414,7 @@ fn main() {
     }
     let spreads =
         [(ours, "The generated code's rounds"), (ours_native, "The native build's rounds"), (peer, "The peers' runs")];
-    for (spread, who) in spreads {
-        if let Some(spread) = spread.describe(who) {
-            println!("{spread}");
-        }
-    }
+    describe(spreads);
     println!();
     println!("| robot | function | generated | k | dynibo | k / generated | dynibo / generated |");
     println!("|---|---|---:|---:|---:|---:|---:|");
@@ -431,14 +450,20 @@ fn floating_table(default: &Build, native: Option<&Build>, pinocchio_results: &P
             ours_native.add(format!("{robot} {op}"), &generated_native);
             peer.add(format!("{robot} {op}"), &pinocchio);
             println!(
-                "| {robot} | {op} | {} | {} | {} | {} | {} | {} | {} |",
-                ns(generated.best()),
-                ns(generated_native.best()),
-                ns(engine.best()),
-                ns(pinocchio.best()),
-                ratio(&engine, &generated),
-                ratio(&pinocchio, &generated),
-                ratio(&pinocchio, &generated_native),
+                "{}",
+                row(
+                    robot,
+                    op,
+                    [
+                        ns(generated.best()),
+                        ns(generated_native.best()),
+                        ns(engine.best()),
+                        ns(pinocchio.best()),
+                        ratio(&engine, &generated),
+                        ratio(&pinocchio, &generated),
+                        ratio(&pinocchio, &generated_native),
+                    ]
+                )
             );
         }
     }
@@ -450,9 +475,5 @@ fn floating_table(default: &Build, native: Option<&Build>, pinocchio_results: &P
     );
     let spreads =
         [(ours, "The generated code's rounds"), (ours_native, "The native build's rounds"), (peer, "Pinocchio's runs")];
-    for (spread, who) in spreads {
-        if let Some(spread) = spread.describe(who) {
-            println!("{spread}");
-        }
-    }
+    describe(spreads);
 }
