@@ -378,11 +378,11 @@ fn expand_prints_the_generated_code_and_its_operation_counts() {
     // the counts of every function, the derivatives' with them
     assert!(
         code.contains(
-            "// rnea_derivatives                  20      12     3     0        2  forward mode of classical"
+            "// rnea_derivatives                  21      12     3     0        2  forward mode of classical"
         ),
         "{code}"
     );
-    assert!(code.contains("// forward_dynamics_derivatives      58      46     4     4        5"), "{code}");
+    assert!(code.contains("// forward_dynamics_derivatives      59      46     4     4        5"), "{code}");
     assert!(code.contains("pub fn inverse_mass_matrix(") && code.contains("pub fn gravity_derivatives("), "{code}");
     let bad = std::process::Command::new(env!("CARGO_BIN_EXE_articulate"))
         .args(["expand", &root("robots/descriptions/planar2r.toml"), "--functions", "fly"])

@@ -11,8 +11,11 @@
 //!   `ω`, angular acceleration `ω̇` and the classical acceleration `v̇` of each
 //!   frame's origin, no linear velocities:
 //!   `ωᵢ = Rᵢᵀ ω_λ + a q̇ᵢ`, `ω̇ᵢ = Rᵢᵀ ω̇_λ + (Rᵢᵀ ω_λ) × a q̇ᵢ + a q̈ᵢ` (revolute),
-//!   `v̇ᵢ = Rᵢᵀ (v̇_λ + ω̇_λ × pᵢ + ω_λ × (ω_λ × pᵢ))` (`+ 2 ωᵢ × a q̇ᵢ + a q̈ᵢ` prismatic),
-//!   `fᵢ = [Ī ω̇ᵢ + ωᵢ × Ī ωᵢ + h × v̇ᵢ; m v̇ᵢ + ω̇ᵢ × h + ωᵢ × (ωᵢ × h)]`.
+//!   `v̇ᵢ = Rᵢᵀ (v̇_λ + U_λ pᵢ)` (`+ 2 ωᵢ × a q̇ᵢ + a q̈ᵢ` prismatic),
+//!   `fᵢ = [Ī ω̇ᵢ + ωᵢ × Ī ωᵢ + h × v̇ᵢ; m v̇ᵢ + Uᵢ h]`, where
+//!   `U = ω̇^ + ω^ ω^` gives `U p = ω̇ × p + ω × (ω × p)` from products of
+//!   `ω`'s components shared by every point (Khalil & Kleinfinger's
+//!   customised Newton–Euler).
 //!
 //! Both give the same `τ`; the compiler traces both and keeps the cheaper.
 
@@ -20,7 +23,7 @@ use super::{check, gravity_acceleration, joint_effort, motions, placements};
 use crate::model::{Error, Model};
 use crate::spatial::{Force, Inertia};
 use crate::{Data, Real};
-use nalgebra::{DVector, Vector3};
+use nalgebra::{DVector, Matrix3, Vector3};
 
 /// How [`newton_euler`] represents the bodies' motion.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -113,7 +116,7 @@ fn classical_forces<T: Real>(
             None => (Vector3::zeros(), Vector3::zeros(), base_acceleration),
         };
         let p = &x.trans;
-        let mut dv = x.rot.tr_mul(&(dv_parent + dw_parent.cross(p) + w_parent.cross(&w_parent.cross(p))));
+        let mut dv = x.rot.tr_mul(&(dv_parent + acceleration_tensor(&w_parent, &dw_parent) * p));
         let mut w = x.rot.tr_mul(&w_parent);
         let mut dw = x.rot.tr_mul(&dw_parent);
         let axis = crate::spatial::vector::<T>(&joint.axis);
@@ -139,13 +142,22 @@ fn classical_forces<T: Real>(
         let h = &inertia.first_moment;
         data.f[i] = Force {
             ang: inertia.rot * dw + w.cross(&(inertia.rot * w)) + h.cross(&dv),
-            lin: dv * inertia.mass + dw.cross(h) + w.cross(&w.cross(h)),
+            lin: dv * inertia.mass + acceleration_tensor(&w, &dw) * h,
         };
         data.v[i].ang = w;
         data.a[i].ang = dw;
         data.a[i].lin = dv;
     }
     Ok(())
+}
+
+/// `U = ω̇^ + ω^ ω^`, so that `U p = ω̇ × p + ω × (ω × p)` (Khalil's
+/// customised Newton–Euler): the products of `ω`'s components computed once
+/// for every point of the body.
+fn acceleration_tensor<T: Real>(w: &Vector3<T>, dw: &Vector3<T>) -> Matrix3<T> {
+    let (x, y, z) = (w.x, w.y, w.z);
+    let (xx, yy, zz, xy, xz, yz) = (x * x, y * y, z * z, x * y, x * z, y * z);
+    Matrix3::new(-(yy + zz), xy - dw.z, xz + dw.y, xy + dw.z, -(xx + zz), yz - dw.x, xz - dw.y, yz + dw.x, -(xx + yy))
 }
 
 /// Torques from the tip to the base: `τᵢ = Sᵢᵀ fᵢ`, `f_λ += ˡXᵢ* fᵢ`.
