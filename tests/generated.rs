@@ -292,6 +292,14 @@ impl PandaLanes {
     }
 }
 
+/// The four results of a lane-parallel function `f`, which stores them in
+/// its `out` (first filled with `zero`).
+fn lanes<R: Copy>(zero: R, f: impl FnOnce(&mut [R; 4])) -> [R; 4] {
+    let mut out = [zero; 4];
+    f(&mut out);
+    out
+}
+
 impl Robot<7> for PandaLanes {
     type Scalar = f64;
     fn joint_names(&self) -> [&str; 7] {
@@ -299,7 +307,7 @@ impl Robot<7> for PandaLanes {
     }
     fn fk(&self, q: &[f64; 7]) -> Transform<f64> {
         let (l, [q]) = self.args([q]);
-        robots::Panda::fk_lanes(&q)[l]
+        lanes(Transform::identity(), |o| robots::Panda::fk_lanes(&q, o))[l]
     }
     fn frame_poses(&self, q: &[f64; 7], out: &mut [Transform<f64>]) {
         let (l, [q]) = self.args([q]);
@@ -309,46 +317,48 @@ impl Robot<7> for PandaLanes {
     }
     fn jacobian(&self, q: &[f64; 7]) -> nalgebra::SMatrix<f64, 6, 7> {
         let (l, [q]) = self.args([q]);
-        robots::Panda::jacobian_lanes(&q)[l]
+        lanes(nalgebra::SMatrix::zeros(), |o| robots::Panda::jacobian_lanes(&q, o))[l]
     }
     fn jacobian_dot_times_qd(&self, q: &[f64; 7], qd: &[f64; 7]) -> nalgebra::SVector<f64, 6> {
         let (l, [q, qd]) = self.args([q, qd]);
-        robots::Panda::jacobian_dot_times_qd_lanes(&q, &qd)[l]
+        lanes(nalgebra::SVector::zeros(), |o| robots::Panda::jacobian_dot_times_qd_lanes(&q, &qd, o))[l]
     }
     fn mass_matrix(&self, q: &[f64; 7]) -> nalgebra::SMatrix<f64, 7, 7> {
         let (l, [q]) = self.args([q]);
-        robots::Panda::mass_matrix_lanes(&q)[l]
+        lanes(nalgebra::SMatrix::zeros(), |o| robots::Panda::mass_matrix_lanes(&q, o))[l]
     }
     fn rnea(&self, q: &[f64; 7], qd: &[f64; 7], qdd: &[f64; 7]) -> nalgebra::SVector<f64, 7> {
         let (l, [q, qd, qdd]) = self.args([q, qd, qdd]);
-        robots::Panda::rnea_lanes(&q, &qd, &qdd)[l]
+        lanes(nalgebra::SVector::zeros(), |o| robots::Panda::rnea_lanes(&q, &qd, &qdd, o))[l]
     }
     fn gravity(&self, q: &[f64; 7]) -> nalgebra::SVector<f64, 7> {
         let (l, [q]) = self.args([q]);
-        robots::Panda::gravity_lanes(&q)[l]
+        lanes(nalgebra::SVector::zeros(), |o| robots::Panda::gravity_lanes(&q, o))[l]
     }
     fn coriolis(&self, q: &[f64; 7], qd: &[f64; 7]) -> nalgebra::SMatrix<f64, 7, 7> {
         let (l, [q, qd]) = self.args([q, qd]);
-        robots::Panda::coriolis_lanes(&q, &qd)[l]
+        lanes(nalgebra::SMatrix::zeros(), |o| robots::Panda::coriolis_lanes(&q, &qd, o))[l]
     }
     fn forward_dynamics(&self, q: &[f64; 7], qd: &[f64; 7], tau: &[f64; 7]) -> nalgebra::SVector<f64, 7> {
         let (l, [q, qd, tau]) = self.args([q, qd, tau]);
-        robots::Panda::forward_dynamics_lanes(&q, &qd, &tau)[l]
+        lanes(nalgebra::SVector::zeros(), |o| robots::Panda::forward_dynamics_lanes(&q, &qd, &tau, o))[l]
     }
     fn kinetic_energy(&self, q: &[f64; 7], qd: &[f64; 7]) -> f64 {
         let (l, [q, qd]) = self.args([q, qd]);
-        robots::Panda::kinetic_energy_lanes(&q, &qd)[l]
+        lanes(0.0, |o| robots::Panda::kinetic_energy_lanes(&q, &qd, o))[l]
     }
     fn potential_energy(&self, q: &[f64; 7]) -> f64 {
         let (l, [q]) = self.args([q]);
-        robots::Panda::potential_energy_lanes(&q)[l]
+        lanes(0.0, |o| robots::Panda::potential_energy_lanes(&q, o))[l]
     }
 }
 
 impl Derivatives<7> for PandaLanes {
     fn rnea_derivatives(&self, q: &[f64; 7], qd: &[f64; 7], qdd: &[f64; 7]) -> RneaDerivatives<f64, 7> {
         let (l, [q, qd, qdd]) = self.args([q, qd, qdd]);
-        robots::Panda::rnea_derivatives_lanes(&q, &qd, &qdd)[l]
+        lanes(RneaDerivatives { dtau_dq: nalgebra::SMatrix::zeros(), dtau_dqd: nalgebra::SMatrix::zeros() }, |o| {
+            robots::Panda::rnea_derivatives_lanes(&q, &qd, &qdd, o)
+        })[l]
     }
     fn forward_dynamics_derivatives(
         &self,
@@ -357,15 +367,23 @@ impl Derivatives<7> for PandaLanes {
         tau: &[f64; 7],
     ) -> ForwardDynamicsDerivatives<f64, 7> {
         let (l, [q, qd, tau]) = self.args([q, qd, tau]);
-        robots::Panda::forward_dynamics_derivatives_lanes(&q, &qd, &tau)[l]
+        lanes(
+            ForwardDynamicsDerivatives {
+                qdd: nalgebra::SVector::zeros(),
+                dqdd_dq: nalgebra::SMatrix::zeros(),
+                dqdd_dqd: nalgebra::SMatrix::zeros(),
+                minv: nalgebra::SMatrix::zeros(),
+            },
+            |o| robots::Panda::forward_dynamics_derivatives_lanes(&q, &qd, &tau, o),
+        )[l]
     }
     fn gravity_derivatives(&self, q: &[f64; 7]) -> nalgebra::SMatrix<f64, 7, 7> {
         let (l, [q]) = self.args([q]);
-        robots::Panda::gravity_derivatives_lanes(&q)[l]
+        lanes(nalgebra::SMatrix::zeros(), |o| robots::Panda::gravity_derivatives_lanes(&q, o))[l]
     }
     fn inverse_mass_matrix(&self, q: &[f64; 7]) -> nalgebra::SMatrix<f64, 7, 7> {
         let (l, [q]) = self.args([q]);
-        robots::Panda::inverse_mass_matrix_lanes(&q)[l]
+        lanes(nalgebra::SMatrix::zeros(), |o| robots::Panda::inverse_mass_matrix_lanes(&q, o))[l]
     }
 }
 

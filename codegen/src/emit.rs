@@ -316,10 +316,13 @@ impl Target {
                 };
             },
             (Kind::ForwardDynamicsDerivatives, Width::Lanes) => quote! {
-                let qdd = Self::forward_dynamics_lanes(q, qd, tau);
+                let (mut qdd, mut minv) = ([#krate::nalgebra::SVector::<#t, #n>::zeros(); #LANES], [#krate::nalgebra::SMatrix::<#t, #n, #n>::zeros(); #LANES]);
+                let zero = #krate::nalgebra::SMatrix::<#t, #n, #n>::zeros();
+                let mut r = [#krate::RneaDerivatives { dtau_dq: zero, dtau_dqd: zero }; #LANES];
+                Self::forward_dynamics_lanes(q, qd, tau, &mut qdd);
                 let q_ddot: [[#t; #n]; #LANES] = core::array::from_fn(|l| qdd[l].into());
-                let r = Self::rnea_derivatives_lanes(q, qd, &q_ddot);
-                let minv = Self::inverse_mass_matrix_lanes(q);
+                Self::rnea_derivatives_lanes(q, qd, &q_ddot, &mut r);
+                Self::inverse_mass_matrix_lanes(q, &mut minv);
                 #product
                 let fd: [#krate::ForwardDynamicsDerivatives<#t, #n>; #LANES] =
                     core::array::from_fn(|l| #krate::ForwardDynamicsDerivatives {
@@ -430,7 +433,10 @@ impl Target {
         });
         let packed = match f.shape {
             Shape::Poses(_) => quote!(#(#per_lane)*),
-            _ => quote!([#(#per_lane),*]),
+            _ => {
+                let l = 0..LANES;
+                quote!(#(out[#l] = #per_lane;)*)
+            }
         };
         quote!({
             let o = [#(#groups),*];
@@ -509,10 +515,9 @@ impl Target {
         let (name, ret, prelude) = match w {
             Width::One => (f.kind.name().to_string(), self.return_type(f), None),
             Width::Lanes => {
-                let (krate, ret) = (&self.krate, self.return_type(f));
-                let ret = if matches!(f.shape, Shape::Poses(_)) { ret } else { quote!([#ret; #LANES]) };
+                let krate = &self.krate;
                 let prelude = quote!(type V = #krate::lanes::f64x4;);
-                (format!("{}_lanes", f.kind.name()), ret, Some(prelude))
+                (format!("{}_lanes", f.kind.name()), quote!(()), Some(prelude))
             }
         };
         let name = Ident::new(&name, Span::call_site());
@@ -548,7 +553,7 @@ impl Target {
             },
         );
         let (body, result) = match f.calls().is_empty() {
-            false => (self.composed_statements(f, w), quote!(fd)),
+            false => (self.composed_statements(f, w), if w == Width::Lanes { quote!(*out = fd;) } else { quote!(fd) }),
             true => (self.statements(f, w), self.result(f, w)),
         };
         let out = match (f.shape, w) {
@@ -559,6 +564,11 @@ impl Target {
             (Shape::Poses(k), Width::Lanes) => {
                 let krate = &self.krate;
                 Some(quote!(out: &mut [[#krate::spatial::Transform<#t>; #k]; #LANES]))
+            }
+            // every lane's result stored straight into the caller's array
+            (_, Width::Lanes) => {
+                let r = self.return_type(f);
+                Some(quote!(out: &mut [#r; #LANES]))
             }
             _ => None,
         };

@@ -350,25 +350,32 @@ fn lanes_impl(name: &Ident, n: usize, krate: &TokenStream) -> TokenStream {
     let lanes = emit::LANES;
     let v = quote!(&[[f64; #n]; #lanes]);
     let na = quote!(#krate::nalgebra);
+    let out = |r: TokenStream| quote!(out: &mut [#r; #lanes]);
+    let (pose, jacobian, matrix, vector) = (
+        out(quote!(#krate::spatial::Transform<f64>)),
+        out(quote!(#na::SMatrix<f64, 6, #n>)),
+        out(quote!(#na::SMatrix<f64, #n, #n>)),
+        out(quote!(#na::SVector<f64, #n>)),
+    );
     quote! {
         impl #krate::batch::Lanes<#n> for #name {
-            fn fk_lanes(&self, q: #v) -> [#krate::spatial::Transform<f64>; #lanes] {
-                Self::fk_lanes(q)
+            fn fk_lanes(&self, q: #v, #pose) {
+                Self::fk_lanes(q, out)
             }
-            fn jacobian_lanes(&self, q: #v) -> [#na::SMatrix<f64, 6, #n>; #lanes] {
-                Self::jacobian_lanes(q)
+            fn jacobian_lanes(&self, q: #v, #jacobian) {
+                Self::jacobian_lanes(q, out)
             }
-            fn mass_matrix_lanes(&self, q: #v) -> [#na::SMatrix<f64, #n, #n>; #lanes] {
-                Self::mass_matrix_lanes(q)
+            fn mass_matrix_lanes(&self, q: #v, #matrix) {
+                Self::mass_matrix_lanes(q, out)
             }
-            fn rnea_lanes(&self, q: #v, qd: #v, qdd: #v) -> [#na::SVector<f64, #n>; #lanes] {
-                Self::rnea_lanes(q, qd, qdd)
+            fn rnea_lanes(&self, q: #v, qd: #v, qdd: #v, #vector) {
+                Self::rnea_lanes(q, qd, qdd, out)
             }
-            fn gravity_lanes(&self, q: #v) -> [#na::SVector<f64, #n>; #lanes] {
-                Self::gravity_lanes(q)
+            fn gravity_lanes(&self, q: #v, #vector) {
+                Self::gravity_lanes(q, out)
             }
-            fn forward_dynamics_lanes(&self, q: #v, qd: #v, tau: #v) -> [#na::SVector<f64, #n>; #lanes] {
-                Self::forward_dynamics_lanes(q, qd, tau)
+            fn forward_dynamics_lanes(&self, q: #v, qd: #v, tau: #v, #vector) {
+                Self::forward_dynamics_lanes(q, qd, tau, out)
             }
         }
     }

@@ -37,31 +37,34 @@ impl core::fmt::Display for LengthMismatch {
 #[cfg(feature = "std")]
 impl std::error::Error for LengthMismatch {}
 
-/// Four states at once, state `l` in lane `l`: what `robot!(.., lanes = 4)`
-/// implements (each method is the type's `*_lanes` function).
+/// Four states at once, state `l` in lane `l`, result `l` stored in
+/// `out[l]`: what `robot!(.., lanes = 4)` implements (each method is the
+/// type's `*_lanes` function).
 pub trait Lanes<const N: usize> {
     /// Pose of the tip frame, per state.
-    fn fk_lanes(&self, q: &[[f64; N]; LANES]) -> [Transform<f64>; LANES];
+    fn fk_lanes(&self, q: &[[f64; N]; LANES], out: &mut [Transform<f64>; LANES]);
     /// Geometric Jacobian of the tip, per state.
-    fn jacobian_lanes(&self, q: &[[f64; N]; LANES]) -> [SMatrix<f64, 6, N>; LANES];
+    fn jacobian_lanes(&self, q: &[[f64; N]; LANES], out: &mut [SMatrix<f64, 6, N>; LANES]);
     /// The mass matrix `M(q)`, per state.
-    fn mass_matrix_lanes(&self, q: &[[f64; N]; LANES]) -> [SMatrix<f64, N, N>; LANES];
+    fn mass_matrix_lanes(&self, q: &[[f64; N]; LANES], out: &mut [SMatrix<f64, N, N>; LANES]);
     /// Inverse dynamics `τ = M q̈ + C q̇ + g`, per state.
     fn rnea_lanes(
         &self,
         q: &[[f64; N]; LANES],
         qd: &[[f64; N]; LANES],
         qdd: &[[f64; N]; LANES],
-    ) -> [SVector<f64, N>; LANES];
+        out: &mut [SVector<f64, N>; LANES],
+    );
     /// Gravity torques `g(q)`, per state.
-    fn gravity_lanes(&self, q: &[[f64; N]; LANES]) -> [SVector<f64, N>; LANES];
+    fn gravity_lanes(&self, q: &[[f64; N]; LANES], out: &mut [SVector<f64, N>; LANES]);
     /// Forward dynamics `q̈ = M⁻¹ (τ − C q̇ − g)`, per state.
     fn forward_dynamics_lanes(
         &self,
         q: &[[f64; N]; LANES],
         qd: &[[f64; N]; LANES],
         tau: &[[f64; N]; LANES],
-    ) -> [SVector<f64, N>; LANES];
+        out: &mut [SVector<f64, N>; LANES],
+    );
 }
 
 /// Each function over a slice of states: `out[i]` is the one-state function
@@ -107,36 +110,39 @@ fn check<const N: usize, const K: usize>(args: &Args<N, K>, len: usize) -> Resul
     }
 }
 
-/// `out[i] = f(states i … i + 3)` in groups of [`LANES`]; the last, partial
-/// group padded with copies of its first state (their results dropped).
+/// `f(states i … i + 3, out[i … i + 3])` in groups of [`LANES`], each group
+/// stored straight into `out`; the last, partial group padded with copies of
+/// its first state (their results dropped).
 fn in_lanes<const N: usize, const K: usize, R: Copy>(
     args: Args<N, K>,
     out: &mut [R],
-    f: impl Fn([&[[f64; N]; LANES]; K]) -> [R; LANES],
+    f: impl Fn([&[[f64; N]; LANES]; K], &mut [R; LANES]),
 ) -> Result<(), LengthMismatch> {
     check(&args, out.len())?;
     let start = out.len() / LANES * LANES;
     let (groups, rest) = out.as_chunks_mut::<LANES>();
     for (g, o) in groups.iter_mut().enumerate() {
-        *o = f(args.map(|(_, a)| &a.as_chunks::<LANES>().0[g]));
+        f(args.map(|(_, a)| &a.as_chunks::<LANES>().0[g]), o);
     }
-    if !rest.is_empty() {
+    if let Some(&first) = rest.first() {
         let padded = args.map(|(_, a)| core::array::from_fn(|l| a[start + if start + l < a.len() { l } else { 0 }]));
-        let r = f(core::array::from_fn(|k| &padded[k]));
-        rest.copy_from_slice(&r[..rest.len()]);
+        let mut r = [first; LANES];
+        f(core::array::from_fn(|k| &padded[k]), &mut r);
+        let n = rest.len();
+        rest.copy_from_slice(&r[..n]);
     }
     Ok(())
 }
 
 impl<const N: usize, L: Lanes<N>> Batch<N> for L {
     fn fk_batch(&self, q: &[[f64; N]], out: &mut [Transform<f64>]) -> Result<(), LengthMismatch> {
-        in_lanes([("q", q)], out, |[q]| self.fk_lanes(q))
+        in_lanes([("q", q)], out, |[q], o| self.fk_lanes(q, o))
     }
     fn jacobian_batch(&self, q: &[[f64; N]], out: &mut [SMatrix<f64, 6, N>]) -> Result<(), LengthMismatch> {
-        in_lanes([("q", q)], out, |[q]| self.jacobian_lanes(q))
+        in_lanes([("q", q)], out, |[q], o| self.jacobian_lanes(q, o))
     }
     fn mass_matrix_batch(&self, q: &[[f64; N]], out: &mut [SMatrix<f64, N, N>]) -> Result<(), LengthMismatch> {
-        in_lanes([("q", q)], out, |[q]| self.mass_matrix_lanes(q))
+        in_lanes([("q", q)], out, |[q], o| self.mass_matrix_lanes(q, o))
     }
     fn rnea_batch(
         &self,
@@ -145,10 +151,10 @@ impl<const N: usize, L: Lanes<N>> Batch<N> for L {
         qdd: &[[f64; N]],
         out: &mut [SVector<f64, N>],
     ) -> Result<(), LengthMismatch> {
-        in_lanes([("q", q), ("qd", qd), ("qdd", qdd)], out, |[q, qd, qdd]| self.rnea_lanes(q, qd, qdd))
+        in_lanes([("q", q), ("qd", qd), ("qdd", qdd)], out, |[q, qd, qdd], o| self.rnea_lanes(q, qd, qdd, o))
     }
     fn gravity_batch(&self, q: &[[f64; N]], out: &mut [SVector<f64, N>]) -> Result<(), LengthMismatch> {
-        in_lanes([("q", q)], out, |[q]| self.gravity_lanes(q))
+        in_lanes([("q", q)], out, |[q], o| self.gravity_lanes(q, o))
     }
     fn forward_dynamics_batch(
         &self,
@@ -157,7 +163,9 @@ impl<const N: usize, L: Lanes<N>> Batch<N> for L {
         tau: &[[f64; N]],
         out: &mut [SVector<f64, N>],
     ) -> Result<(), LengthMismatch> {
-        in_lanes([("q", q), ("qd", qd), ("tau", tau)], out, |[q, qd, tau]| self.forward_dynamics_lanes(q, qd, tau))
+        in_lanes([("q", q), ("qd", qd), ("tau", tau)], out, |[q, qd, tau], o| {
+            self.forward_dynamics_lanes(q, qd, tau, o)
+        })
     }
 }
 
