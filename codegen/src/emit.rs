@@ -324,13 +324,14 @@ impl Target {
                 Self::rnea_derivatives_lanes(q, qd, &q_ddot, &mut r);
                 Self::inverse_mass_matrix_lanes(q, &mut minv);
                 #product
-                let fd: [#krate::ForwardDynamicsDerivatives<#t, #n>; #LANES] =
-                    core::array::from_fn(|l| #krate::ForwardDynamicsDerivatives {
+                for (l, o) in out.iter_mut().enumerate() {
+                    *o = #krate::ForwardDynamicsDerivatives {
                         qdd: qdd[l],
                         dqdd_dq: product(&minv[l], &r[l].dtau_dq),
                         dqdd_dqd: product(&minv[l], &r[l].dtau_dqd),
                         minv: minv[l],
-                    });
+                    };
+                }
             },
             (Kind::ForwardDynamics, Width::One) => {
                 let (nv, nn) = (f.args[1].len, f.args[1].len * f.args[1].len);
@@ -410,9 +411,10 @@ impl Target {
         }
     }
 
-    /// The expression that packs the outputs: across lanes, the outputs in
-    /// groups of four transposed (`o[g][l]`: outputs `4g … 4g + 3` of lane
-    /// `l`, whole vectors that store as such), then packed per lane.
+    /// The expression that packs the outputs (one state); across lanes, the
+    /// statements that store them: the outputs in groups of four transposed
+    /// (`o[g][l]`: outputs `4g … 4g + 3` of lane `l`, whole vectors that store
+    /// as such), then packed per lane into `out[l]`.
     fn result(&self, f: &Function, w: Width) -> TokenStream {
         let outs: Vec<TokenStream> = f.outputs.iter().map(|e| self.operand(f, *e, w)).collect();
         if w == Width::One {
@@ -504,8 +506,9 @@ impl Target {
         self.emit(f, Width::One)
     }
 
-    /// `pub fn name_lanes(q: &[[f64; N]; LANES], ...) -> [R; LANES]`: `f` for
-    /// [`LANES`] states at once, state `l` in lane `l` (for `f64` only).
+    /// `pub fn name_lanes(q: &[[f64; N]; LANES], ..., out: &mut [R; LANES])`:
+    /// `f` for [`LANES`] states at once, state `l` in lane `l`, its result
+    /// stored in `out[l]` (for `f64` only).
     pub fn lane_function(&self, f: &Function) -> TokenStream {
         self.emit(f, Width::Lanes)
     }
@@ -513,11 +516,14 @@ impl Target {
     fn emit(&self, f: &Function, w: Width) -> TokenStream {
         let t = self.scalar.tokens();
         let (name, ret, prelude) = match w {
-            Width::One => (f.kind.name().to_string(), self.return_type(f), None),
+            Width::One => {
+                let ret = self.return_type(f);
+                (f.kind.name().to_string(), quote!(-> #ret), None)
+            }
             Width::Lanes => {
                 let krate = &self.krate;
                 let prelude = quote!(type V = #krate::lanes::f64x4;);
-                (format!("{}_lanes", f.kind.name()), quote!(()), Some(prelude))
+                (format!("{}_lanes", f.kind.name()), quote!(), Some(prelude))
             }
         };
         let name = Ident::new(&name, Span::call_site());
@@ -536,7 +542,7 @@ impl Target {
             if f.floating { f.kind.floating_doc() } else { f.kind.doc() },
             match w {
                 Width::One => "",
-                Width::Lanes => " For four states at once: state `l` is entry `l` of each argument and of the result, computed in lane `l` of `f64x4` by the same operations, in the same order, as the one-state function's.",
+                Width::Lanes => " For four states at once: state `l` is entry `l` of each argument and of `out`, computed in lane `l` of `f64x4` by the same operations, in the same order, as the one-state function's.",
             },
             c.mul,
             c.add,
@@ -553,7 +559,7 @@ impl Target {
             },
         );
         let (body, result) = match f.calls().is_empty() {
-            false => (self.composed_statements(f, w), if w == Width::Lanes { quote!(*out = fd;) } else { quote!(fd) }),
+            false => (self.composed_statements(f, w), if w == Width::Lanes { quote!() } else { quote!(fd) }),
             true => (self.statements(f, w), self.result(f, w)),
         };
         let out = match (f.shape, w) {
@@ -576,7 +582,7 @@ impl Target {
         quote! {
             #[doc = #doc]
             #[allow(unused_variables, clippy::all)]
-            pub fn #name(#(#args),*) -> #ret {
+            pub fn #name(#(#args),*) #ret {
                 #prelude
                 #check
                 #body

@@ -351,7 +351,7 @@ fn lanes_impl(name: &Ident, n: usize, krate: &TokenStream) -> TokenStream {
     let v = quote!(&[[f64; #n]; #lanes]);
     let na = quote!(#krate::nalgebra);
     let out = |r: TokenStream| quote!(out: &mut [#r; #lanes]);
-    let (pose, jacobian, matrix, vector) = (
+    let (out_pose, out_jacobian, out_matrix, out_vector) = (
         out(quote!(#krate::spatial::Transform<f64>)),
         out(quote!(#na::SMatrix<f64, 6, #n>)),
         out(quote!(#na::SMatrix<f64, #n, #n>)),
@@ -359,22 +359,22 @@ fn lanes_impl(name: &Ident, n: usize, krate: &TokenStream) -> TokenStream {
     );
     quote! {
         impl #krate::batch::Lanes<#n> for #name {
-            fn fk_lanes(&self, q: #v, #pose) {
+            fn fk_lanes(&self, q: #v, #out_pose) {
                 Self::fk_lanes(q, out)
             }
-            fn jacobian_lanes(&self, q: #v, #jacobian) {
+            fn jacobian_lanes(&self, q: #v, #out_jacobian) {
                 Self::jacobian_lanes(q, out)
             }
-            fn mass_matrix_lanes(&self, q: #v, #matrix) {
+            fn mass_matrix_lanes(&self, q: #v, #out_matrix) {
                 Self::mass_matrix_lanes(q, out)
             }
-            fn rnea_lanes(&self, q: #v, qd: #v, qdd: #v, #vector) {
+            fn rnea_lanes(&self, q: #v, qd: #v, qdd: #v, #out_vector) {
                 Self::rnea_lanes(q, qd, qdd, out)
             }
-            fn gravity_lanes(&self, q: #v, #vector) {
+            fn gravity_lanes(&self, q: #v, #out_vector) {
                 Self::gravity_lanes(q, out)
             }
-            fn forward_dynamics_lanes(&self, q: #v, qd: #v, tau: #v, #vector) {
+            fn forward_dynamics_lanes(&self, q: #v, qd: #v, tau: #v, #out_vector) {
                 Self::forward_dynamics_lanes(q, qd, tau, out)
             }
         }

@@ -110,9 +110,10 @@ fn check<const N: usize, const K: usize>(args: &Args<N, K>, len: usize) -> Resul
     }
 }
 
-/// `f(states i … i + 3, out[i … i + 3])` in groups of [`LANES`], each group
-/// stored straight into `out`; the last, partial group padded with copies of
-/// its first state (their results dropped).
+/// `f(states i … i + 3, out[i … i + 3])` in groups of [`LANES`], each whole
+/// group stored straight into `out`; the last, partial group padded with
+/// copies of its first state, evaluated into a temporary and its states'
+/// results copied (the padding's dropped).
 fn in_lanes<const N: usize, const K: usize, R: Copy>(
     args: Args<N, K>,
     out: &mut [R],
@@ -128,8 +129,7 @@ fn in_lanes<const N: usize, const K: usize, R: Copy>(
         let padded = args.map(|(_, a)| core::array::from_fn(|l| a[start + if start + l < a.len() { l } else { 0 }]));
         let mut r = [first; LANES];
         f(core::array::from_fn(|k| &padded[k]), &mut r);
-        let n = rest.len();
-        rest.copy_from_slice(&r[..n]);
+        rest.copy_from_slice(&r[..rest.len()]);
     }
     Ok(())
 }

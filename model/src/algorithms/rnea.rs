@@ -151,9 +151,10 @@ fn classical_forces<T: Real>(
     Ok(())
 }
 
-/// `U = ω̇^ + ω^ ω^`, so that `U p = ω̇ × p + ω × (ω × p)` (Khalil's
-/// customised Newton–Euler): the products of `ω`'s components computed once
-/// for every point of the body.
+/// `U = ω̇^ + ω^ ω^`, so that `U p = ω̇ × p + ω × (ω × p)` (Khalil &
+/// Kleinfinger's customised Newton–Euler): the products of `ω`'s components
+/// shared by every point of the body (in traced code, where equal
+/// expressions are one, computed once per body).
 fn acceleration_tensor<T: Real>(w: &Vector3<T>, dw: &Vector3<T>) -> Matrix3<T> {
     let (x, y, z) = (w.x, w.y, w.z);
     let (xx, yy, zz, xy, xz, yz) = (x * x, y * y, z * z, x * y, x * z, y * z);
