@@ -255,7 +255,9 @@ impl Target {
                 _ => {}
             }
         }
-        let level = latest_levels(nodes);
+        let stores = self.lane_stores(f, w);
+        let early = if stores.is_some() { &f.outputs[..] } else { &[] };
+        let level = latest_levels(nodes, early);
         let levels = level.iter().copied().max().unwrap_or(0);
         let fused = fused_products(f);
         let mut groups: Vec<Vec<(TokenStream, TokenStream)>> = vec![vec![]; levels + 1];
@@ -269,25 +271,62 @@ impl Target {
             let l = level[s.or(c).expect("a sine or a cosine").0 as usize];
             trig_groups[l].push((a, s, c));
         }
+        // each group of four outputs stored once its last is computed
+        let mut stored: Vec<Vec<TokenStream>> = vec![vec![]; levels + 1];
+        for (outputs, store) in f.outputs.chunks(LANES).zip(stores.into_iter().flatten()) {
+            stored[outputs.iter().map(|e| level[e.0 as usize]).max().unwrap_or(0)].push(store);
+        }
         let mut out = TokenStream::new();
-        for (group, trig) in groups.into_iter().zip(trig_groups) {
+        for ((group, trig), stores) in groups.into_iter().zip(trig_groups).zip(stored) {
             if !trig.is_empty() {
                 out.extend(self.trig_statement(f, &trig, w));
             }
-            let stmt = match group.len() {
-                0 => continue,
+            match group.len() {
+                0 => {}
                 1 => {
                     let (p, v) = &group[0];
-                    quote!(let #p = #v;)
+                    out.extend(quote!(let #p = #v;));
                 }
                 _ => {
                     let (p, v): (Vec<_>, Vec<_>) = group.into_iter().unzip();
-                    quote!(let [#(#p),*] = [#(#v),*];)
+                    out.extend(quote!(let [#(#p),*] = [#(#v),*];));
                 }
-            };
-            out.extend(stmt);
+            }
+            out.extend(stores);
         }
         out
+    }
+
+    /// Across lanes, for a matrix, the statement that stores each group of four
+    /// outputs (column-major: adjacent in a state's matrix), transposed (a vector
+    /// per lane), each lane's in one store. With these, [`Target::statements`]
+    /// computes each entry as early as it can be and stores each group as it
+    /// completes (a Jacobian's first columns need the first joints only): fewer
+    /// values live at once. `None` for one state or another shape (stored by
+    /// [`Target::result`]).
+    fn lane_stores(&self, f: &Function, w: Width) -> Option<Vec<TokenStream>> {
+        if !stored_as_computed(f, w) {
+            return None;
+        }
+        let outs: Vec<TokenStream> = f.outputs.iter().map(|e| self.operand(f, *e, w)).collect();
+        let stores = outs.chunks(LANES).enumerate().map(|(g, group)| {
+            let transposed = self.transposed(group);
+            let (start, n) = (g * LANES, group.len());
+            let end = start + n;
+            let l = 0..LANES;
+            quote!({
+                let o = #transposed;
+                #(out[#l].as_mut_slice()[#start..#end].copy_from_slice(&o[#l][..#n]);)*
+            })
+        });
+        Some(stores.collect())
+    }
+
+    /// Up to four outputs across lanes, transposed: `[l][i]`, output `i` of lane `l`.
+    fn transposed(&self, group: &[TokenStream]) -> TokenStream {
+        let krate = &self.krate;
+        let padding = (group.len()..LANES).map(|_| quote!(V::ZERO));
+        quote!(#krate::lanes::transpose([#(#group,)* #(#padding),*]))
     }
 
     /// The body of a function that calls others ([`Function::calls`]), binding `fd`
@@ -412,23 +451,24 @@ impl Target {
     }
 
     /// The expression that packs the outputs (one state); across lanes, the
-    /// statements that store them: the outputs in groups of four transposed
-    /// (`o[g][l]`: outputs `4g … 4g + 3` of lane `l`, whole vectors that store
-    /// as such), then packed per lane into `out[l]`.
+    /// statements that store them (a matrix's: none, stored by
+    /// [`Target::statements`]): the outputs in groups of four transposed
+    /// (`o[g][l]`: outputs `4g … 4g + 3` of lane `l`), then packed per lane
+    /// into `out[l]`.
     fn result(&self, f: &Function, w: Width) -> TokenStream {
         let outs: Vec<TokenStream> = f.outputs.iter().map(|e| self.operand(f, *e, w)).collect();
         if w == Width::One {
             return self.pack(f, &outs, quote!(out));
         }
-        let groups = outs.chunks(LANES).map(|g| {
-            let padding = (g.len()..LANES).map(|_| quote!(V::ZERO));
-            quote!(V::transpose([#(#g,)* #(#padding),*]))
-        });
+        if stored_as_computed(f, w) {
+            return quote!(); // stored by the statements
+        }
+        let groups = outs.chunks(LANES).map(|g| self.transposed(g));
         let per_lane = (0..LANES).map(|l| {
             let entries: Vec<TokenStream> = (0..outs.len())
                 .map(|k| {
                     let (g, i) = (k / LANES, k % LANES);
-                    quote!(o[#g][#l].as_array()[#i])
+                    quote!(o[#g][#l][#i])
                 })
                 .collect();
             self.pack(f, &entries, quote!(out[#l]))
@@ -592,14 +632,20 @@ impl Target {
     }
 }
 
+/// Whether the statements store `f`'s outputs as they complete ([`Target::lane_stores`]).
+fn stored_as_computed(f: &Function, w: Width) -> bool {
+    w == Width::Lanes && matches!(f.shape, Shape::Matrix(..))
+}
+
 /// The level of each node's statement: as late as possible, one level before
-/// its earliest user (the outputs at the graph's depth), which keeps values
+/// its earliest user (the outputs at the graph's depth, those in `early` at
+/// their own depth: as early as their operands allow), which keeps values
 /// live for the shortest span; the sines and cosines all at one level, so
 /// that one call computes them together: the earliest any of them is needed,
 /// or later if an angle is computed deeper than that (then the users of the
 /// sines and cosines, and theirs, move on: more levels than the graph's depth,
 /// at most twice as many).
-fn latest_levels(nodes: &[Node]) -> Vec<usize> {
+fn latest_levels(nodes: &[Node], early: &[Expr]) -> Vec<usize> {
     let mut depth = vec![0usize; nodes.len()];
     for (i, n) in nodes.iter().enumerate() {
         depth[i] = n.operands().map(|e| depth[e.0 as usize] + 1).max().unwrap_or(0);
@@ -608,6 +654,9 @@ fn latest_levels(nodes: &[Node]) -> Vec<usize> {
     let is_trig = |i: usize| matches!(nodes[i], Node::Sin(_) | Node::Cos(_));
     let latest = |trig_level: Option<usize>| {
         let mut level = vec![deepest; nodes.len()];
+        for e in early {
+            level[e.0 as usize] = depth[e.0 as usize];
+        }
         for i in (0..nodes.len()).rev() {
             if let (Some(l), true) = (trig_level, is_trig(i)) {
                 level[i] = l;
@@ -639,8 +688,8 @@ mod tests {
 
     /// [`latest_levels`] of `nodes`, checked: every node after its operands,
     /// every sine and cosine at one level (returned).
-    fn checked_levels(nodes: &[Node]) -> (Vec<usize>, usize) {
-        let level = latest_levels(nodes);
+    fn checked_levels(nodes: &[Node], early: &[Expr]) -> (Vec<usize>, usize) {
+        let level = latest_levels(nodes, early);
         for (i, n) in nodes.iter().enumerate() {
             assert!(n.operands().all(|e| level[e.0 as usize] < level[i]), "node {i} before its operands");
         }
@@ -664,10 +713,30 @@ mod tests {
             let _ = chain + product + c;
             product
         });
-        let (level, trig) = checked_levels(g.nodes());
+        let (level, trig) = checked_levels(g.nodes(), &[]);
         let deepest = level.iter().copied().max().unwrap();
         assert_eq!(level[product.0 as usize], deepest - 2, "the product just before the sums that read it");
         assert_eq!(trig, 2, "the sines and cosines where the first is needed, after x + y");
+    }
+
+    #[test]
+    fn early_outputs_as_soon_as_their_operands_are_computed() {
+        let (g, (first, last)) = record(|| {
+            let (x, y) = (Expr::input(0, 0), Expr::input(0, 1));
+            let first = x * y; // an output ready at once
+            let mut chain = x;
+            for k in 2..6 {
+                chain = chain * Expr::constant(k as f64) + y;
+            }
+            let (s, c) = chain.sin_cos();
+            (first, s * c)
+        });
+        let (late, _) = checked_levels(g.nodes(), &[]);
+        let (early, _) = checked_levels(g.nodes(), &[first, last]);
+        let deepest = late.iter().copied().max().unwrap();
+        assert_eq!(late[first.0 as usize], deepest, "an output without users at the end");
+        assert_eq!(early[first.0 as usize], 1, "an early one right after its inputs");
+        assert_eq!(early[last.0 as usize], deepest, "the deepest output stays last");
     }
 
     #[test]
@@ -682,7 +751,7 @@ mod tests {
             let (_, c) = angle.sin_cos();
             let _ = (s * y + c) * x;
         });
-        let (_, trig) = checked_levels(g.nodes());
+        let (_, trig) = checked_levels(g.nodes(), &[]);
         assert!(trig > 8, "after the angle's eight operations");
     }
 }

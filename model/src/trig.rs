@@ -84,9 +84,8 @@ fn reduced(x: Lanes) -> (Lanes, Lanes) {
         let s = Real::mul_add(r[i] * z[i], ps[i], r[i]);
         let c = Real::mul_add(z[i] * z[i], pc[i], Real::mul_add(-0.5, z[i], 1.0));
         let q = shifted[i].to_bits();
-        let swap = (q & 1).wrapping_neg(); // all ones when k is odd
+        let (s, c) = if q & 1 == 1 { (c, s) } else { (s, c) };
         let (s, c) = (s.to_bits(), c.to_bits());
-        let (s, c) = ((s & !swap) | (c & swap), (c & !swap) | (s & swap));
         sin[i] = f64::from_bits(s ^ ((q & 2) << 62));
         cos[i] = f64::from_bits(c ^ (((q + 1) & 2) << 62));
     }
@@ -130,10 +129,9 @@ pub fn sin_cos_f64<const N: usize>(x: [f64; N], scalar: impl Fn(f64) -> (f64, f6
 }
 
 /// `(sin xⱼ, cos xⱼ)` of `N` angles in each of four lanes (`x[j][l]`: angle `j`
-/// of state `l`) into `s` and `c`, vectorised across lanes: lane `l` is bit for bit
+/// of state `l`), vectorised across lanes: lane `l` is bit for bit
 /// [`sin_cos_f64`] of state `l`'s angles (the same reduction per angle, and
-/// `scalar` for a state with an angle beyond `REDUCTION_LIMIT`). Written in
-/// place: the caller's arrays, not a copy of the results.
+/// `scalar` for a state with an angle beyond `REDUCTION_LIMIT`).
 pub fn sin_cos_lanes<const N: usize>(
     x: &[[f64; LANES]; N],
     s: &mut [[f64; LANES]; N],

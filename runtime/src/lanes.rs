@@ -28,3 +28,34 @@ pub fn mul_add(a: f64x4, b: f64x4, c: f64x4) -> f64x4 {
         a * b + c
     }
 }
+
+/// Outputs `k` of four lanes, `v[k]`, regrouped per lane: `[l][k]` is output
+/// `k` of state `l`, four of a state's outputs adjacent, as they are stored.
+/// On AVX by four unpacks and four 128-bit permutes, written out: LLVM's own
+/// lowering of the portable form moves pairs through 128-bit halves (19–24
+/// instructions a state more for the Panda's M and Jacobian lanes).
+#[inline(always)]
+pub fn transpose(v: [f64x4; 4]) -> [[f64; 4]; 4] {
+    #[cfg(all(target_arch = "x86_64", target_feature = "avx"))]
+    {
+        use core::arch::x86_64::*;
+        let [r0, r1, r2, r3]: [__m256d; 4] = v.map(bytemuck::cast);
+        // SAFETY: the build targets AVX (the `cfg` above): these instructions exist.
+        let lanes = unsafe {
+            let (t0, t1) = (_mm256_unpacklo_pd(r0, r1), _mm256_unpackhi_pd(r0, r1));
+            let (t2, t3) = (_mm256_unpacklo_pd(r2, r3), _mm256_unpackhi_pd(r2, r3));
+            [
+                _mm256_permute2f128_pd::<0x20>(t0, t2),
+                _mm256_permute2f128_pd::<0x20>(t1, t3),
+                _mm256_permute2f128_pd::<0x31>(t0, t2),
+                _mm256_permute2f128_pd::<0x31>(t1, t3),
+            ]
+        };
+        lanes.map(bytemuck::cast)
+    }
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "avx")))]
+    {
+        let a = v.map(f64x4::to_array);
+        core::array::from_fn(|l| [a[0][l], a[1][l], a[2][l], a[3][l]])
+    }
+}
