@@ -129,7 +129,7 @@ pub fn sin_cos_f64<const N: usize>(x: [f64; N], scalar: impl Fn(f64) -> (f64, f6
 }
 
 /// `(sin xⱼ, cos xⱼ)` of `N` angles in each of four lanes (`x[j][l]`: angle `j`
-/// of state `l`), vectorised across lanes: lane `l` is bit for bit
+/// of state `l`) into `s` and `c`, vectorised across lanes: lane `l` is bit for bit
 /// [`sin_cos_f64`] of state `l`'s angles (the same reduction per angle, and
 /// `scalar` for a state with an angle beyond `REDUCTION_LIMIT`).
 pub fn sin_cos_lanes<const N: usize>(
@@ -145,10 +145,23 @@ pub fn sin_cos_lanes<const N: usize>(
         widest = zip(largest, widest, x[j]);
     }
     if !widest.iter().all(|&m| reducible(m)) {
-        for l in (0..LANES).filter(|&l| !reducible(widest[l])) {
-            for j in 0..N {
-                (s[j][l], c[j][l]) = scalar(x[j][l]);
-            }
+        beyond_reduction(x, s, c, widest, scalar);
+    }
+}
+
+/// The lanes whose largest angle is `widest[l]` beyond the reduction, by `scalar`.
+#[cold]
+#[inline(never)]
+fn beyond_reduction<const N: usize>(
+    x: &[[f64; LANES]; N],
+    s: &mut [[f64; LANES]; N],
+    c: &mut [[f64; LANES]; N],
+    widest: Lanes,
+    scalar: impl Fn(f64) -> (f64, f64),
+) {
+    for l in (0..LANES).filter(|&l| !reducible(widest[l])) {
+        for j in 0..N {
+            (s[j][l], c[j][l]) = scalar(x[j][l]);
         }
     }
 }
