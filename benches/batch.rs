@@ -1,7 +1,8 @@
 //! Batches of states on the Panda, side by side: the one-state generated
 //! function called state after state, the lane-parallel functions
 //! (`robot!(.., lanes = 4)`) through `Batch`, the same split over two threads
-//! (`Parallel`), and the generic engine per state (one and two threads).
+//! (`Parallel`, called from the bench's thread, which takes one block, with
+//! rayon's global pool of two taking the other), and the generic engine per state.
 //! Criterion reports time per batch and states per second (throughput).
 //!
 //! `cargo bench --bench batch`; with AVX (one register per f64x4, see
@@ -32,7 +33,6 @@ fn sides<T: Copy + Send>(
     g: &mut BenchmarkGroup<criterion::measurement::WallTime>,
     name: &str,
     zero: T,
-    pool: &rayon::ThreadPool,
     one: impl Fn(usize) -> T,
     batch: impl Fn(&dyn BatchOf, &mut [T]) + Sync,
 ) {
@@ -46,9 +46,7 @@ fn sides<T: Copy + Send>(
         })
     });
     g.bench_function(format!("{name}/lanes"), |b| b.iter(|| batch(&Panda, black_box(&mut out))));
-    g.bench_function(format!("{name}/lanes_2_threads"), |b| {
-        b.iter(|| pool.install(|| batch(&Parallel(Panda), black_box(&mut out))))
-    });
+    g.bench_function(format!("{name}/lanes_2_threads"), |b| b.iter(|| batch(&Parallel(Panda), black_box(&mut out))));
     let engine = GenericRobot::<7>::new(models::panda()).unwrap();
     g.bench_function(format!("{name}/engine"), |b| b.iter(|| batch(&engine, black_box(&mut out))));
 }
@@ -61,17 +59,18 @@ fn all(c: &mut Criterion) {
     let s = common::states::<7>(&models::panda());
     let cycle = |v: &Vec<[f64; 7]>| v.iter().cycle().take(BATCH).copied().collect::<Vec<_>>();
     let x = Inputs { q: cycle(&s.q), qd: cycle(&s.qd), u: cycle(&s.u) };
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+    // two threads: this one and a worker (a `pool.install` per batch would
+    // add a wake-up: 1.73–1.77× where calling from here gives 1.82–1.84×)
+    rayon::ThreadPoolBuilder::new().num_threads(2).build_global().unwrap();
     let mut g = c.benchmark_group("batch_panda");
     g.throughput(Throughput::Elements(BATCH as u64));
     let (q, qd, u) = (&x.q, &x.qd, &x.u);
     let v = SVector::<f64, 7>::zeros();
-    sides(&mut g, "rnea", v, &pool, |i| Panda::rnea(&q[i], &qd[i], &u[i]), |b, o| b.rnea_batch(q, qd, u, o).unwrap());
+    sides(&mut g, "rnea", v, |i| Panda::rnea(&q[i], &qd[i], &u[i]), |b, o| b.rnea_batch(q, qd, u, o).unwrap());
     sides(
         &mut g,
         "mass_matrix",
         SMatrix::<f64, 7, 7>::zeros(),
-        &pool,
         |i| Panda::mass_matrix(&q[i]),
         |b, o| b.mass_matrix_batch(q, o).unwrap(),
     );
@@ -79,7 +78,6 @@ fn all(c: &mut Criterion) {
         &mut g,
         "forward_dynamics",
         v,
-        &pool,
         |i| Panda::forward_dynamics(&q[i], &qd[i], &u[i]),
         |b, o| b.forward_dynamics_batch(q, qd, u, o).unwrap(),
     );
@@ -87,11 +85,10 @@ fn all(c: &mut Criterion) {
         &mut g,
         "jacobian",
         SMatrix::<f64, 6, 7>::zeros(),
-        &pool,
         |i| Panda::jacobian(&q[i]),
         |b, o| b.jacobian_batch(q, o).unwrap(),
     );
-    sides(&mut g, "fk", Transform::identity(), &pool, |i| Panda::fk(&q[i]), |b, o| b.fk_batch(q, o).unwrap());
+    sides(&mut g, "fk", Transform::identity(), |i| Panda::fk(&q[i]), |b, o| b.fk_batch(q, o).unwrap());
     g.finish();
 }
 

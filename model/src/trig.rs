@@ -69,7 +69,7 @@ fn polynomial(z: Lanes, c: &[f64; 6]) -> Lanes {
 
 /// `(sin x, cos x)` for |x| ≤ [`REDUCTION_LIMIT`], without branches: x = kπ/2 + r
 /// with |r| ≤ π/4, the polynomials at r, then the quadrant k mod 4 swaps the pair
-/// (k odd) and flips signs (sin for k = 2, 3; cos for k = 1, 2) by bit masks.
+/// (k odd, a select) and flips signs (sin for k = 2, 3; cos for k = 1, 2) by bit masks.
 #[inline(always)]
 fn reduced(x: Lanes) -> (Lanes, Lanes) {
     let shifted = map(|x| Real::mul_add(x, FRAC_2_PI, ROUND), x);
