@@ -131,7 +131,8 @@ pub fn sin_cos_f64<const N: usize>(x: [f64; N], scalar: impl Fn(f64) -> (f64, f6
 /// `(sin xⱼ, cos xⱼ)` of `N` angles in each of four lanes (`x[j][l]`: angle `j`
 /// of state `l`) into `s` and `c`, vectorised across lanes: lane `l` is bit for bit
 /// [`sin_cos_f64`] of state `l`'s angles (the same reduction per angle, and
-/// `scalar` for a state with an angle beyond `REDUCTION_LIMIT`).
+/// `scalar` for a state with an angle beyond `REDUCTION_LIMIT`). Written in
+/// place: the caller's arrays, not a copy of the results.
 pub fn sin_cos_lanes<const N: usize>(
     x: &[[f64; LANES]; N],
     s: &mut [[f64; LANES]; N],
