@@ -59,8 +59,7 @@ fn all(c: &mut Criterion) {
     let s = common::states::<7>(&models::panda());
     let cycle = |v: &Vec<[f64; 7]>| v.iter().cycle().take(BATCH).copied().collect::<Vec<_>>();
     let x = Inputs { q: cycle(&s.q), qd: cycle(&s.qd), u: cycle(&s.u) };
-    // two threads: this one and a worker (a `pool.install` per batch would
-    // add a wake-up: 1.73–1.77× where calling from here gives 1.82–1.84×)
+    // two threads: this one (its block) and a worker, as a caller would run them
     rayon::ThreadPoolBuilder::new().num_threads(2).build_global().unwrap();
     let mut g = c.benchmark_group("batch_panda");
     g.throughput(Throughput::Elements(BATCH as u64));

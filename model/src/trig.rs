@@ -150,7 +150,8 @@ pub fn sin_cos_lanes<const N: usize>(
     }
 }
 
-/// The lanes whose largest angle is `widest[l]` beyond the reduction, by `scalar`.
+/// The sines and cosines, by `scalar`, of the lanes whose largest |angle|,
+/// `widest[l]`, is beyond the reduction.
 #[cold]
 #[inline(never)]
 fn beyond_reduction<const N: usize>(

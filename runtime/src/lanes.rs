@@ -31,7 +31,7 @@ pub fn mul_add(a: f64x4, b: f64x4, c: f64x4) -> f64x4 {
 
 /// Outputs `k` of four lanes, `v[k]`, regrouped per lane: `[l][k]` is output
 /// `k` of state `l`, four of a state's outputs adjacent, as they are stored.
-/// Where the build targets AVX, by [`avx::transpose`]: LLVM's own lowering of
+/// On x86_64 with AVX by four unpacks and four permutes: LLVM's own lowering of
 /// the portable form moves pairs through 128-bit halves (19–24 instructions a
 /// state more for the Panda's M and Jacobian lanes).
 #[inline(always)]
