@@ -256,7 +256,7 @@ impl Target {
             }
         }
         let stores = self.lane_stores(f, w);
-        let early = if stores.is_some() { &f.outputs[..] } else { &[] };
+        let early = if stored_as_computed(f, w) { &f.outputs[..] } else { &[] };
         let level = latest_levels(nodes, early);
         let levels = level.iter().copied().max().unwrap_or(0);
         let fused = fused_products(f);
@@ -456,12 +456,12 @@ impl Target {
     /// (`o[g][l]`: outputs `4g … 4g + 3` of lane `l`), then packed per lane
     /// into `out[l]`.
     fn result(&self, f: &Function, w: Width) -> TokenStream {
+        if stored_as_computed(f, w) {
+            return quote!(); // stored by the statements
+        }
         let outs: Vec<TokenStream> = f.outputs.iter().map(|e| self.operand(f, *e, w)).collect();
         if w == Width::One {
             return self.pack(f, &outs, quote!(out));
-        }
-        if stored_as_computed(f, w) {
-            return quote!(); // stored by the statements
         }
         let groups = outs.chunks(LANES).map(|g| self.transposed(g));
         let per_lane = (0..LANES).map(|l| {
