@@ -179,7 +179,7 @@ impl Target {
                     Width::One => quote!(#a[#k]),
                     Width::Lanes => {
                         let lanes = (0..LANES).map(|l| quote!(#a[#l][#k]));
-                        quote!(V::new([#(#lanes),*]))
+                        quote!(V::from([#(#lanes),*]))
                     }
                 }
             }

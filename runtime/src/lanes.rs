@@ -82,7 +82,7 @@ mod tests {
 
     #[test]
     fn transposes_agree() {
-        let v: [f64x4; 4] = core::array::from_fn(|k| f64x4::new(core::array::from_fn(|l| (10 * k + l) as f64)));
+        let v: [f64x4; 4] = core::array::from_fn(|k| f64x4::from(core::array::from_fn(|l| (10 * k + l) as f64)));
         let expected: [[f64; 4]; 4] = core::array::from_fn(|l| core::array::from_fn(|k| (10 * k + l) as f64));
         assert_eq!(portable_transpose(v), expected);
         assert_eq!(transpose(v), expected);
