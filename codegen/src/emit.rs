@@ -86,10 +86,9 @@ fn var(e: Expr) -> Ident {
 /// The products rounded together with the sum or difference that reads them
 /// (`Real::mul_add`, one fused operation where the build targets FMA): those
 /// that sum or difference is the only use of. `fused[i]`: product `i` is.
-fn fused_products(f: &Function) -> Vec<bool> {
-    let nodes = f.graph.nodes();
+fn fused_products(nodes: &[Node], outputs: &[Expr]) -> Vec<bool> {
     let mut uses = vec![0u32; nodes.len()];
-    for e in nodes.iter().flat_map(Node::operands).chain(f.outputs.iter().copied()) {
+    for e in nodes.iter().flat_map(Node::operands).chain(outputs.iter().copied()) {
         uses[e.0 as usize] += 1;
     }
     let single_product = |e: Expr| matches!(nodes[e.0 as usize], Node::Mul(..)) && uses[e.0 as usize] == 1;
@@ -257,9 +256,17 @@ impl Target {
         }
         let stores = self.lane_stores(f, w);
         let early = if stored_as_computed(f, w) { &f.outputs[..] } else { &[] };
-        let level = latest_levels(nodes, early);
+        let fused = fused_products(nodes, &f.outputs);
+        // the Coriolis matrix entry by entry: each of its n² entries reads a few
+        // of the vectors every joint contributes, all live at once level by
+        // level (the Panda's: 4.6 % fewer instructions, 9 % faster natively)
+        let level = match (w, f.kind) {
+            (Width::One, Kind::Coriolis) => {
+                depth_first_levels(nodes, &f.outputs, &fused).unwrap_or_else(|| latest_levels(nodes, early))
+            }
+            _ => latest_levels(nodes, early),
+        };
         let levels = level.iter().copied().max().unwrap_or(0);
-        let fused = fused_products(f);
         let mut groups: Vec<Vec<(TokenStream, TokenStream)>> = vec![vec![]; levels + 1];
         for (i, l) in level.iter().enumerate() {
             if let Some(b) = self.binding(f, i, w, &fused) {
@@ -680,6 +687,73 @@ fn latest_levels(nodes: &[Node], early: &[Expr]) -> Vec<usize> {
     level
 }
 
+/// The level of each node's statement in depth-first order from the outputs
+/// (each output's operands just before it, the outputs in order), so that
+/// each output is computed in turn; consecutive statements share a level while
+/// none reads another's value; the sines and cosines all at one level, after
+/// every angle, when the first is needed. Constants at level 0; a product
+/// fused into its sum (`fused`) at its operands' level (it is bound with the
+/// sum). `None` if an angle depends on a sine or cosine (then they cannot be
+/// one call). Many more levels than [`latest_levels`] (the Panda's Coriolis
+/// matrix: 1445 against 38), each a nested scope for rustc.
+fn depth_first_levels(nodes: &[Node], outputs: &[Expr], fused: &[bool]) -> Option<Vec<usize>> {
+    const UNSET: usize = usize::MAX;
+    let is_trig = |i: usize| matches!(nodes[i], Node::Sin(_) | Node::Cos(_));
+    let mut reads_trig = vec![false; nodes.len()];
+    for (i, n) in nodes.iter().enumerate() {
+        reads_trig[i] = n.operands().any(|e| is_trig(e.0 as usize) || reads_trig[e.0 as usize]);
+    }
+    if (0..nodes.len()).any(|i| is_trig(i) && reads_trig[i]) {
+        return None;
+    }
+    let mut level = vec![UNSET; nodes.len()];
+    let mut current = 0;
+    // the level after the operands of `i`, constants aside
+    let after = |level: &[usize], i: usize| {
+        nodes[i]
+            .operands()
+            .filter(|e| !matches!(nodes[e.0 as usize], Node::Const(_)))
+            .map(|e| level[e.0 as usize] + 1)
+            .max()
+    };
+    let trig: Vec<usize> = (0..nodes.len()).filter(|&i| is_trig(i)).collect();
+    let mut stack: Vec<(usize, bool)> = Vec::new();
+    let roots = outputs.iter().map(|e| e.0 as usize).chain(0..nodes.len());
+    for root in roots {
+        stack.push((root, false));
+        while let Some((i, operands_placed)) = stack.pop() {
+            if level[i] != UNSET {
+                continue;
+            }
+            if !operands_placed {
+                stack.push((i, true));
+                // a sine or cosine waits for every angle
+                let needed: Vec<usize> = if is_trig(i) { trig.clone() } else { vec![i] };
+                for n in needed.into_iter().rev() {
+                    let ops: Vec<usize> = nodes[n].operands().map(|e| e.0 as usize).collect();
+                    stack.extend(ops.into_iter().rev().filter(|&e| level[e] == UNSET).map(|e| (e, false)));
+                }
+            } else if is_trig(i) {
+                let l = trig.iter().filter_map(|&t| after(&level, t)).max().unwrap_or(0).max(current);
+                for &t in &trig {
+                    level[t] = l;
+                }
+                current = l;
+            } else {
+                level[i] = match nodes[i] {
+                    Node::Const(_) => 0,
+                    _ if fused[i] => after(&level, i).map_or(0, |l| l - 1),
+                    _ => {
+                        current = after(&level, i).unwrap_or(0).max(current);
+                        current
+                    }
+                };
+            }
+        }
+    }
+    Some(level)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -693,10 +767,29 @@ mod tests {
         for (i, n) in nodes.iter().enumerate() {
             assert!(n.operands().all(|e| level[e.0 as usize] < level[i]), "node {i} before its operands");
         }
+        trig_level(nodes, &level)
+    }
+
+    /// The one level of the sines and cosines, checked.
+    fn trig_level(nodes: &[Node], level: &[usize]) -> (Vec<usize>, usize) {
         let mut trig = (0..nodes.len()).filter(|&i| matches!(nodes[i], Node::Sin(_) | Node::Cos(_))).map(|i| level[i]);
         let first = trig.next().expect("a sine or a cosine");
         assert!(trig.all(|l| l == first), "one level for the sines and cosines");
-        (level, first)
+        (level.to_vec(), first)
+    }
+
+    /// [`depth_first_levels`] of `nodes` with `outputs`, checked: every node
+    /// bound after its operands (a fused product with its sum), constants aside.
+    fn checked_depth_first(nodes: &[Node], outputs: &[Expr]) -> (Vec<usize>, usize) {
+        let fused = fused_products(nodes, outputs);
+        let level = depth_first_levels(nodes, outputs, &fused).expect("no angle reads a sine");
+        for (i, n) in nodes.iter().enumerate() {
+            for e in n.operands().filter(|e| nodes[e.0 as usize].constant().is_none()) {
+                let (before, after) = (level[e.0 as usize], level[i]);
+                assert!(before < after || fused[i] && before <= after, "node {i} before its operand {}", e.0);
+            }
+        }
+        trig_level(nodes, &level)
     }
 
     #[test]
@@ -740,6 +833,26 @@ mod tests {
     }
 
     #[test]
+    fn depth_first_each_output_in_turn() {
+        let (g, (first, chain, last)) = record(|| {
+            let (x, y) = (Expr::input(0, 0), Expr::input(0, 1));
+            let first = x * y + x; // an output ready at once (a fused product)
+            let mut chain = x;
+            for k in 2..6 {
+                chain = chain * Expr::constant(k as f64) + y;
+            }
+            let (s, c) = chain.sin_cos();
+            (first, chain, s * c)
+        });
+        let (level, trig) = checked_depth_first(g.nodes(), &[first, last]);
+        assert_eq!(level[first.0 as usize], 1, "the first output right after its inputs");
+        assert_eq!(trig, level[chain.0 as usize] + 1, "the sines and cosines right after their angle");
+        assert_eq!(level[last.0 as usize], trig + 1);
+        let (reversed, _) = checked_depth_first(g.nodes(), &[last, first]);
+        assert_eq!(reversed[first.0 as usize], reversed[last.0 as usize], "after the other, in its level");
+    }
+
+    #[test]
     fn one_level_for_the_sines_and_cosines_of_a_deep_angle() {
         let (g, ()) = record(|| {
             let (x, y) = (Expr::input(0, 0), Expr::input(0, 1));
@@ -753,5 +866,19 @@ mod tests {
         });
         let (_, trig) = checked_levels(g.nodes(), &[]);
         assert!(trig > 8, "after the angle's eight operations");
+        let output = Expr(g.nodes().len() as u32 - 1);
+        let (level, trig) = checked_depth_first(g.nodes(), &[output]);
+        assert!(trig > 4 && level[output.0 as usize] > trig, "depth first too: after the angle's four sums");
+    }
+
+    #[test]
+    fn no_depth_first_order_where_an_angle_reads_a_sine() {
+        let (g, out) = record(|| {
+            let (s, _) = Expr::input(0, 0).sin_cos();
+            let (s2, _) = s.sin_cos();
+            s2
+        });
+        let fused = fused_products(g.nodes(), &[out]);
+        assert!(depth_first_levels(g.nodes(), &[out], &fused).is_none());
     }
 }
