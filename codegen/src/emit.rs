@@ -259,7 +259,7 @@ impl Target {
         let fused = fused_products(nodes, &f.outputs);
         // the Coriolis matrix entry by entry: each of its n² entries reads a few
         // of the vectors every joint contributes, all live at once level by
-        // level (the Panda's: 4.6 % fewer instructions, 9 % faster natively)
+        // level (the Panda's: 4.6 % fewer instructions, 7–10 % faster natively)
         let level = match (w, f.kind) {
             (Width::One, Kind::Coriolis) => {
                 depth_first_levels(nodes, &f.outputs, &fused).unwrap_or_else(|| latest_levels(nodes, early))
