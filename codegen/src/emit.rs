@@ -658,7 +658,7 @@ fn latest_levels(nodes: &[Node], early: &[Expr]) -> Vec<usize> {
         depth[i] = n.operands().map(|e| depth[e.0 as usize] + 1).max().unwrap_or(0);
     }
     let deepest = depth.iter().copied().max().unwrap_or(0);
-    let is_trig = |i: usize| matches!(nodes[i], Node::Sin(_) | Node::Cos(_));
+    let is_trig = |i: usize| nodes[i].is_trig();
     let latest = |trig_level: Option<usize>| {
         let mut level = vec![deepest; nodes.len()];
         for e in early {
@@ -698,7 +698,7 @@ fn latest_levels(nodes: &[Node], early: &[Expr]) -> Vec<usize> {
 /// matrix: 1445 against 38), each a nested scope for rustc.
 fn depth_first_levels(nodes: &[Node], outputs: &[Expr], fused: &[bool]) -> Option<Vec<usize>> {
     const UNSET: usize = usize::MAX;
-    let is_trig = |i: usize| matches!(nodes[i], Node::Sin(_) | Node::Cos(_));
+    let is_trig = |i: usize| nodes[i].is_trig();
     let mut reads_trig = vec![false; nodes.len()];
     for (i, n) in nodes.iter().enumerate() {
         reads_trig[i] = n.operands().any(|e| is_trig(e.0 as usize) || reads_trig[e.0 as usize]);
@@ -710,11 +710,7 @@ fn depth_first_levels(nodes: &[Node], outputs: &[Expr], fused: &[bool]) -> Optio
     let mut current = 0;
     // the level after the operands of `i`, constants aside
     let after = |level: &[usize], i: usize| {
-        nodes[i]
-            .operands()
-            .filter(|e| !matches!(nodes[e.0 as usize], Node::Const(_)))
-            .map(|e| level[e.0 as usize] + 1)
-            .max()
+        nodes[i].operands().filter(|e| nodes[e.0 as usize].constant().is_none()).map(|e| level[e.0 as usize] + 1).max()
     };
     let trig: Vec<usize> = (0..nodes.len()).filter(|&i| is_trig(i)).collect();
     let mut stack: Vec<(usize, bool)> = Vec::new();
@@ -728,8 +724,8 @@ fn depth_first_levels(nodes: &[Node], outputs: &[Expr], fused: &[bool]) -> Optio
             if !operands_placed {
                 stack.push((i, true));
                 // a sine or cosine waits for every angle
-                let needed: Vec<usize> = if is_trig(i) { trig.clone() } else { vec![i] };
-                for n in needed.into_iter().rev() {
+                let needed = if is_trig(i) { &trig[..] } else { core::slice::from_ref(&i) };
+                for &n in needed.iter().rev() {
                     let ops: Vec<usize> = nodes[n].operands().map(|e| e.0 as usize).collect();
                     stack.extend(ops.into_iter().rev().filter(|&e| level[e] == UNSET).map(|e| (e, false)));
                 }
@@ -772,7 +768,7 @@ mod tests {
 
     /// The one level of the sines and cosines, checked.
     fn trig_level(nodes: &[Node], level: &[usize]) -> (Vec<usize>, usize) {
-        let mut trig = (0..nodes.len()).filter(|&i| matches!(nodes[i], Node::Sin(_) | Node::Cos(_))).map(|i| level[i]);
+        let mut trig = (0..nodes.len()).filter(|&i| nodes[i].is_trig()).map(|i| level[i]);
         let first = trig.next().expect("a sine or a cosine");
         assert!(trig.all(|l| l == first), "one level for the sines and cosines");
         (level.to_vec(), first)

@@ -52,6 +52,11 @@ pub enum Node {
 }
 
 impl Node {
+    /// Whether it is a sine or a cosine.
+    pub fn is_trig(&self) -> bool {
+        matches!(self, Node::Sin(_) | Node::Cos(_))
+    }
+
     /// The value of a constant node.
     pub fn constant(&self) -> Option<f64> {
         match self {
