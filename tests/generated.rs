@@ -88,7 +88,7 @@ fn same_within<const N: usize, R: Derivatives<N> + Robot<N, Scalar = f64>>(
             outputs(generated, frames, &q, &qd, &u).into_iter().zip(outputs(&engine, frames, &q, &qd, &u))
         {
             // what M⁻¹ makes: κ(M) times the rounding of M (the engine's and the generated
-            // code's L D Lᵀ round differently)
+            // code's Lᵀ D L round differently)
             let inverts = what.starts_with("forward_dynamics_derivatives") || what == "inverse_mass_matrix";
             let tol = if inverts { inverting * kappa } else { tol };
             let scale = expected.iter().fold(1.0f64, |m, x| m.max(x.abs()));

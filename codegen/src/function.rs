@@ -4,6 +4,7 @@
 
 use crate::expr::{record, Expr, Graph, Node, Unnegated};
 use articulate_model::algorithms as alg;
+use articulate_model::algorithms::ldlt;
 pub use articulate_model::algorithms::Formulation;
 use articulate_model::floating::{self as fl, FloatingData};
 use articulate_model::model::{Model, Problem};
@@ -254,7 +255,7 @@ impl Kind {
             Kind::Gravity => "Gravity torques `g(q)`.",
             Kind::Coriolis => "Coriolis matrix `C(q, q̇)` of the Christoffel symbols, with `Ṁ = C + Cᵀ`.",
             Kind::ForwardDynamics => {
-                "Forward dynamics `q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − g(q))` (an unrolled `L D Lᵀ` solve of the mass matrix)."
+                "Forward dynamics `q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − g(q))` (an unrolled `Lᵀ D L` solve of the mass matrix)."
             }
             Kind::KineticEnergy => "Kinetic energy `½ q̇ᵀ M(q) q̇`.",
             Kind::PotentialEnergy => "Potential energy `−Σᵢ mᵢ gᵀ cᵢ(q)`.",
@@ -268,7 +269,7 @@ impl Kind {
                 "Forward dynamics `q̈` and its derivatives `∂q̈/∂q = −M⁻¹ ∂τ/∂q`, `∂q̈/∂q̇ = −M⁻¹ ∂τ/∂q̇` (RNEA's at `q̈`), `∂q̈/∂τ = M⁻¹`: `forward_dynamics`, `rnea_derivatives` and `inverse_mass_matrix`, and the two products."
             }
             Kind::GravityDerivatives => "`∂g/∂q` of the gravity torques.",
-            Kind::InverseMassMatrix => "The inverse of the joint-space inertia matrix, `M(q)⁻¹` (an unrolled `L D Lᵀ`).",
+            Kind::InverseMassMatrix => "The inverse of the joint-space inertia matrix, `M(q)⁻¹` (an unrolled `Lᵀ D L`).",
             Kind::NonlinearEffects => "Nonlinear effects `C(q, v) v + g(q)`: RNEA at `a = 0`.",
             Kind::FrameJacobians => {
                 "Jacobians of the contact frames, `[ṗ; ω] = J(q) v` (linear velocity of each frame's origin, then angular velocity, world axes), in `FRAME_NAMES` order."
@@ -699,8 +700,8 @@ fn evaluate(
 /// eliminates from the leaves to the base so that `M`'s zeros between
 /// branches stay zeros (they fold): one division per degree of freedom.
 /// Traced, it costs fewer operations than the articulated-body algorithm
-/// (`fl::aba`), mul + add: ANYmal C 2893 + 2493 against 4234 + 3543, G1
-/// 8206 + 6908 against 9210 + 7646 (counts in `codegen/tests/floating.rs`).
+/// (`fl::aba`), mul + add: ANYmal C 2893 + 2493 against 4199 + 3543, G1
+/// 8206 + 6908 against 9175 + 7646 (counts in `codegen/tests/floating.rs`).
 fn floating_forward_dynamics<'d>(
     model: &Model,
     data: &'d mut FloatingData<Expr>,
@@ -714,87 +715,37 @@ fn floating_forward_dynamics<'d>(
     Ok(&data.qdd)
 }
 
-/// `M⁻¹ b` by `M = Lᵀ D L` (`L` unit lower triangular), eliminating from the
-/// last degree of freedom to the first: `M`'s lower triangle is read.
+/// `M⁻¹ b` by `M = Lᵀ D L` ([`ldlt`]).
 fn solve_floating_mass_matrix(m: nalgebra::DMatrix<Expr>, b: &[Expr]) -> Result<Vec<Expr>, Error> {
     let (l, inv_d) = factor_floating_mass_matrix(m)?;
-    let n = l.nrows();
     let mut x = b.to_vec();
-    for k in (0..n).rev() {
-        for i in 0..k {
-            let lx = l[(k, i)] * x[k];
-            x[i] -= lx;
-        }
-    }
-    for k in 0..n {
-        x[k] *= inv_d[k];
-    }
-    for k in 0..n {
-        for i in 0..k {
-            let lx = l[(k, i)] * x[i];
-            x[k] -= lx;
-        }
-    }
+    ldlt::solve_in_place(&l, &inv_d, &mut x);
     Ok(x)
 }
 
-/// `M = Lᵀ D L`, eliminating from the last degree of freedom to the first: `L`
-/// (unit lower triangular, its strict lower triangle) and `D⁻¹`. On a tree
-/// `Lₖᵢ` vanishes unless `i` is an ancestor of `k`: the zeros fold.
-fn factor_floating_mass_matrix(mut m: nalgebra::DMatrix<Expr>) -> Result<(nalgebra::DMatrix<Expr>, Vec<Expr>), Error> {
+/// `M = Lᵀ D L` ([`ldlt::factor_into`]): its factors and `D⁻¹`; an `Err`
+/// where a pivot is the constant 0.
+fn factor_floating_mass_matrix(m: nalgebra::DMatrix<Expr>) -> Result<(nalgebra::DMatrix<Expr>, Vec<Expr>), Error> {
     let n = m.nrows();
-    let mut inv_d = vec![Expr::constant(0.0); n];
-    for k in (0..n).rev() {
-        if m[(k, k)].value() == Some(0.0) {
-            return Err(Problem::SingularBase { pivot: 0.0 }.into());
-        }
-        inv_d[k] = Expr::constant(1.0) / m[(k, k)];
-        for i in (0..k).rev() {
-            let l = m[(k, i)] * inv_d[k];
-            for j in 0..=i {
-                let update = l * m[(k, j)];
-                m[(i, j)] -= update;
-            }
-            m[(k, i)] = l;
-        }
-    }
-    Ok((m, inv_d))
+    let (mut l, mut inv_d) = (m.clone(), vec![Expr::constant(0.0); n]);
+    ldlt::factor_into(&m, &mut l, &mut inv_d, |_, d: Expr, _| match d.value() {
+        Some(0.0) => Err(Problem::SingularBase { pivot: 0.0 }.into()),
+        _ => Ok(()),
+    })?;
+    Ok((l, inv_d))
 }
 
-/// `M⁻¹ = L⁻¹ D⁻¹ L⁻ᵀ` from `M = Lᵀ D L` (column-major): `W = L⁻¹` keeps `L`'s
-/// pattern on a tree, and `(M⁻¹)ᵢⱼ = Σₖ Wᵢₖ D⁻¹ₖ Wⱼₖ` runs over the common
-/// ancestors `k` of `i` and `j`; the lower triangle, mirrored.
+/// `M⁻¹` from `M = Lᵀ D L` ([`ldlt::inverse_in_place`]), column-major.
 fn floating_mass_matrix_inverse(m: nalgebra::DMatrix<Expr>) -> Result<Vec<Expr>, Error> {
     let (l, inv_d) = factor_floating_mass_matrix(m)?;
-    let n = l.nrows();
-    let (zero, one) = (Expr::constant(0.0), Expr::constant(1.0));
-    let mut w = nalgebra::DMatrix::from_element(n, n, zero);
-    for j in 0..n {
-        w[(j, j)] = one;
-        for k in j + 1..n {
-            let mut s = zero;
-            for i in j..k {
-                s -= l[(k, i)] * w[(i, j)];
-            }
-            w[(k, j)] = s;
-        }
-    }
-    let mut inverse = nalgebra::DMatrix::from_element(n, n, zero);
-    for j in 0..n {
-        for i in j..n {
-            let mut s = zero;
-            for k in 0..=j {
-                s += w[(i, k)] * inv_d[k] * w[(j, k)];
-            }
-            (inverse[(i, j)], inverse[(j, i)]) = (s, s);
-        }
-    }
+    let mut inverse = l.clone();
+    ldlt::inverse_in_place(&l, &inv_d, &mut inverse);
     Ok(inverse.as_slice().to_vec())
 }
 
-/// `q̈ = M⁻¹ (τ − h)` by an unrolled `L D Lᵀ` of the generated `M` (CRBA) and
+/// `q̈ = M⁻¹ (τ − h)` by an unrolled `Lᵀ D L` of the generated `M` (CRBA) and
 /// `h = C q̇ + g` (RNEA at `q̈ = 0`). Measured against the symbolic ABA on the
-/// Panda: 246 ns against 375 ns a call (ABA's 38 divisions become 7).
+/// Panda: 246 ns against 375 ns a call (ABA's 38 divisions become 6).
 fn forward_dynamics<'d>(
     model: &Model,
     data: &'d mut Data<Expr>,

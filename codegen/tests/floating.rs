@@ -294,7 +294,7 @@ fn live_counts(graph: &articulate_codegen::expr::Graph, outputs: &[articulate_co
 fn the_floating_forward_dynamics_costs_less_than_aba() {
     use articulate_codegen::expr::{record, Expr};
     let expected =
-        [("anymal_c", (2893, 2493), (4234, 3543), (1141, 970)), ("g1", (8206, 6908), (9210, 7646), (2507, 2070))];
+        [("anymal_c", (2893, 2493), (4199, 3543), (1141, 970)), ("g1", (8206, 6908), (9175, 7646), (2507, 2070))];
     for (name, ltdl, aba, momentum) in expected {
         let model = robot(name);
         let c = |f: &Function| (f.graph_counts().mul, f.graph_counts().add);

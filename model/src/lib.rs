@@ -7,7 +7,7 @@
 //! - [`model`] (with `std`): the [`Model`], read from URDF (urdf-rs) or DH
 //!   tables, validated, angles optionally snapped;
 //! - [`algorithms`] (with `std`): forward kinematics, Jacobians, CRBA, RNEA,
-//!   ABA, `L D Lᵀ` of `M`, Coriolis, Christoffel symbols, energies, the
+//!   ABA, `Lᵀ D L` of `M`, Coriolis, Christoffel symbols, energies, the
 //!   derivatives of RNEA, gravity and forward dynamics, over any [`Real`], with their
 //!   scratch [`Data`];
 //! - [`floating`] (with `std`): the same algorithms on a free-flying base

@@ -75,7 +75,7 @@ pub struct AbaDerivatives<'d, T: Real> {
     pub minv: &'d DMatrix<T>,
 }
 
-/// Forward dynamics `q̈ = M⁻¹ (τ − C q̇ − g)` (an `L D Lᵀ` solve) and its
+/// Forward dynamics `q̈ = M⁻¹ (τ − C q̇ − g)` (an `Lᵀ D L` solve) and its
 /// derivatives `∂q̈/∂q = −M⁻¹ ∂τ/∂q`, `∂q̈/∂q̇ = −M⁻¹ ∂τ/∂q̇` (RNEA's at that
 /// `q̈`), `∂q̈/∂τ = M⁻¹`; an `Err` naming the joint where `M(q)` is singular.
 /// `∂τ/∂q`, `∂τ/∂q̇` stay in `data.dtau_dq`, `data.dtau_dqd`.

@@ -1,63 +1,99 @@
-//! `M = L D Lᵀ` and solves with it: `M⁻¹` (symmetric, one triangle computed) and `M⁻¹ b`, in place.
+//! `M = Lᵀ D L` (Featherstone, RBDA §6.5: `L` unit lower triangular) and
+//! solves with it: `M⁻¹` (symmetric, one triangle computed) and `M⁻¹ b`, in
+//! place. Eliminating from the last degree of freedom to the first, the
+//! pivots are the articulated-body algorithm's `Dᵢ`; on a tree `Lₖᵢ` vanishes
+//! unless `i` is an ancestor of `k`, and at a chain's tip `M_nn` is constant:
+//! traced, those zeros and constants fold.
 
 use super::{check, check_pivot, crba};
 use crate::model::{Error, Model};
 use crate::{Data, Real};
 use nalgebra::{DMatrix, DVector};
 
-/// Factors the mass matrix in `data` into `data.ldlt` (`D` on the diagonal,
-/// unit-lower `L` below it; `D⁻¹` in `data.ldlt_inv_d`):
-/// `D_j = M_jj − Σ_k L_jk² D_k`, `L_ij = (M_ij − Σ_k L_ik L_jk D_k) D_j⁻¹`,
-/// one division per column; an `Err` naming the joint whose pivot `D_j`
-/// vanishes next to `M_jj` (a singular `M`).
+/// Factors the mass matrix in `data` into `data.ldlt` and `data.ldlt_inv_d`,
+/// as [`factor_into`]; an `Err` naming the joint whose pivot `D_k` vanishes
+/// next to `M_kk` (a singular `M`).
 pub(crate) fn factor<T: Real>(model: &Model, data: &mut Data<T>) -> Result<(), Error> {
-    factor_into(&data.mass_matrix, &mut data.ldlt, &mut data.ldlt_inv_d, |j, d, m_jj| check_pivot(model, j, d, m_jj))
+    factor_into(&data.mass_matrix, &mut data.ldlt, &mut data.ldlt_inv_d, |k, d, m_kk| check_pivot(model, k, d, m_kk))
 }
 
-/// The factors of the symmetric `m` into `f` and `D⁻¹` into `inv`, as [`factor`];
-/// `pivot(j, D_j, M_jj)` checks each pivot.
-pub(crate) fn factor_into<T: Real>(
+/// The factors of the symmetric `m` (its lower triangle read) into `f` (`D`
+/// on the diagonal, `L` below it) and `D⁻¹` into `inv`, one division per
+/// degree of freedom: for `k` from the last, `D_k = M'_kk`,
+/// `L_ki = M'_ki D_k⁻¹` and `M'_ij −= L_ki M'_kj` (`j ≤ i < k`), `M'` the
+/// matrix as eliminated so far; `pivot(k, D_k, M_kk)` checks each pivot.
+pub fn factor_into<T: Real>(
     m: &DMatrix<T>,
     f: &mut DMatrix<T>,
     inv: &mut [T],
     pivot: impl Fn(usize, T, T) -> Result<(), Error>,
 ) -> Result<(), Error> {
-    let n = m.nrows();
-    for j in 0..n {
-        let mut d = m[(j, j)];
-        for k in 0..j {
-            d -= f[(j, k)] * f[(j, k)] * f[(k, k)];
-        }
-        pivot(j, d, m[(j, j)])?;
-        f[(j, j)] = d;
-        inv[j] = T::one() / d;
-        for i in j + 1..n {
-            let mut l = m[(i, j)];
-            for k in 0..j {
-                l -= f[(i, k)] * f[(j, k)] * f[(k, k)];
+    f.copy_from(m);
+    for k in (0..m.nrows()).rev() {
+        let d = f[(k, k)];
+        pivot(k, d, m[(k, k)])?;
+        inv[k] = T::one() / d;
+        for i in (0..k).rev() {
+            let l = f[(k, i)] * inv[k];
+            for j in 0..=i {
+                let update = l * f[(k, j)];
+                f[(i, j)] -= update;
             }
-            f[(i, j)] = l * inv[j];
+            f[(k, i)] = l;
         }
     }
     Ok(())
 }
 
-/// Overwrites `x` with `(L D Lᵀ)⁻¹ x`.
-pub(crate) fn solve_in_place<T: Real>(f: &DMatrix<T>, inv_d: &[T], x: &mut [T]) {
+/// Overwrites `x` with `(Lᵀ D L)⁻¹ x`: `Lᵀ` from the last row, `D⁻¹`, then `L`.
+pub fn solve_in_place<T: Real>(f: &DMatrix<T>, inv_d: &[T], x: &mut [T]) {
     let n = x.len();
-    for i in 0..n {
-        for k in 0..i {
-            let lx = f[(i, k)] * x[k];
+    for k in (0..n).rev() {
+        for i in 0..k {
+            let lx = f[(k, i)] * x[k];
             x[i] -= lx;
         }
     }
-    for i in 0..n {
-        x[i] *= inv_d[i];
+    for k in 0..n {
+        x[k] *= inv_d[k];
     }
-    for i in (0..n).rev() {
-        for k in i + 1..n {
-            let lx = f[(k, i)] * x[k];
-            x[i] -= lx;
+    for k in 0..n {
+        for i in 0..k {
+            let lx = f[(k, i)] * x[i];
+            x[k] -= lx;
+        }
+    }
+}
+
+/// `out = (Lᵀ D L)⁻¹ = W D⁻¹ Wᵀ` with `W = L⁻¹` (unit lower triangular, on a
+/// tree `L`'s pattern): `(M⁻¹)ᵢⱼ = Σ_{k ≤ j} Wᵢₖ D⁻¹ₖ Wⱼₖ` for `i ≥ j`, mirrored.
+pub fn inverse_in_place<T: Real>(f: &DMatrix<T>, inv_d: &[T], out: &mut DMatrix<T>) {
+    let n = inv_d.len();
+    // W, built in `out`'s lower triangle column by column: W_kj = −Σ_{j ≤ i < k} L_ki W_ij
+    for j in 0..n {
+        out[(j, j)] = T::one();
+        for k in j + 1..n {
+            let mut s = T::zero();
+            for i in j..k {
+                s -= f[(k, i)] * out[(i, j)];
+            }
+            out[(k, j)] = s;
+        }
+    }
+    // M⁻¹ into the upper triangle and the diagonal (W's unit diagonal is not read)
+    let w = |out: &DMatrix<T>, i: usize, k: usize| if i == k { T::one() } else { out[(i, k)] };
+    for j in 0..n {
+        for i in j..n {
+            let mut s = T::zero();
+            for k in 0..=j {
+                s += w(out, i, k) * inv_d[k] * w(out, j, k);
+            }
+            out[(j, i)] = s;
+        }
+    }
+    for j in 0..n {
+        for i in j + 1..n {
+            out[(i, j)] = out[(j, i)];
         }
     }
 }
@@ -72,39 +108,6 @@ pub fn mass_matrix_inverse<'d, T: Real>(
     factor(model, data)?;
     inverse_in_place(&data.ldlt, &data.ldlt_inv_d, &mut data.minv);
     Ok(&data.minv)
-}
-
-/// `out = (L D Lᵀ)⁻¹`, symmetric: column `j` below the diagonal only (`L⁻¹ eⱼ`
-/// vanishes above row `j`, and `Lᵀ`'s back substitution for the rows from `j`
-/// down reads only them), mirrored: a third of `n` full solves.
-pub(crate) fn inverse_in_place<T: Real>(f: &DMatrix<T>, inv_d: &[T], out: &mut DMatrix<T>) {
-    let n = inv_d.len();
-    for j in 0..n {
-        let mut col = out.column_mut(j);
-        let x = col.as_mut_slice();
-        x[j] = T::one();
-        for i in j + 1..n {
-            let mut s = -(f[(i, j)]);
-            for k in j + 1..i {
-                s -= f[(i, k)] * x[k];
-            }
-            x[i] = s;
-        }
-        for i in j..n {
-            x[i] *= inv_d[i];
-        }
-        for i in (j..n).rev() {
-            for k in i + 1..n {
-                let lx = f[(k, i)] * x[k];
-                x[i] -= lx;
-            }
-        }
-    }
-    for j in 0..n {
-        for i in 0..j {
-            out[(i, j)] = out[(j, i)];
-        }
-    }
 }
 
 /// `M(q)⁻¹ b`, into `data.qdd`; an `Err` naming the joint where `M` is singular.

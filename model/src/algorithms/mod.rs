@@ -12,7 +12,7 @@ pub(crate) mod derivatives;
 mod energy;
 pub(crate) mod jacobian;
 pub(crate) mod kinematics;
-pub(crate) mod ldlt;
+pub mod ldlt;
 pub(crate) mod rnea;
 
 pub use aba::aba;
@@ -45,7 +45,7 @@ pub(crate) fn check<T>(model: &Model, what: &'static str, x: &[T]) -> Result<(),
 pub const PIVOT_TOLERANCE: f64 = 1000.0;
 
 /// `Err` naming joint `j` when its pivot `d` of `M` vanishes next to `scale`,
-/// an upper bound of what it could be (`M_jj` for `L D Lᵀ`, the trace of the
+/// an upper bound of what it could be (`M_jj` for `Lᵀ D L`, the trace of the
 /// articulated inertia's block that the joint's axis reads for ABA): zero,
 /// negative, not finite, or `d ≤ PIVOT_TOLERANCE · ε · scale`. A symbolic
 /// pivot vanishes only when it is the constant 0.

@@ -4,7 +4,7 @@
 //! hand their articulated inertias and biases to the base body:
 //! `IA₀ = I_b + Σ_roots ᵇXᵣ* Iaᵣ ᵇXᵣ*ᵀ`, `pA₀ = v₀ ×* I_b v₀ + Σ_roots ᵇXᵣ* paᵣ`.
 //! The base then accelerates at `a₀' = IA₀⁻¹ (f_base − pA₀)` (gravity folded in
-//! as `a₀' = a₀ − [0; Rᵀ g]`, `IA₀` by `L D Lᵀ`), and the joints follow.
+//! as `a₀' = a₀ − [0; Rᵀ g]`, `IA₀` by `Lᵀ D L`), and the joints follow.
 
 use super::{gravity_acceleration, placements, read_force, write_base, FloatingData, Velocity};
 use crate::algorithms::aba::{accelerations, articulate, bodies};

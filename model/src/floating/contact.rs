@@ -10,7 +10,7 @@
 //! [Jc  0 ] [−λ] = [  −J̇c v    ]
 //! ```
 //!
-//! solved by the Schur complement on `M = L D Lᵀ`: `a₀ = M⁻¹ (τ − C v − g)`,
+//! solved by the Schur complement on `M = Lᵀ D L`: `a₀ = M⁻¹ (τ − C v − g)`,
 //! `(Jc M⁻¹ Jcᵀ) λ = −(J̇c v + Jc a₀)`, `q̈ = a₀ + M⁻¹ Jcᵀ λ`.
 
 use super::{crba, frame_jacobian, frame_jacobian_dot_times_v, nonlinear_effects, FloatingData};
@@ -145,7 +145,7 @@ fn contact_rows<T: Real>(
     Ok(())
 }
 
-/// `M = L D Lᵀ` into the contact scratch; an `Err` naming where `M` is singular.
+/// `M = Lᵀ D L` into the contact scratch; an `Err` naming where `M` is singular.
 fn factor_mass<T: Real>(model: &Model, m: &DMatrix<T>, c: &mut ContactData<T>) -> Result<(), Error> {
     factor_into(m, &mut c.mass_ldlt, &mut c.mass_inv_d, |j, d, m_jj| match pivot_vanishes(d, m_jj) {
         false => Ok(()),

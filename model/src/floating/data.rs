@@ -50,7 +50,7 @@ pub struct FloatingData<T: Real> {
     pub(crate) base_articulated: DMatrix<T>,
     pub(crate) base_ldlt: DMatrix<T>,
     pub(crate) base_inv_d: Vec<T>,
-    /// `M = L D Lᵀ` (forward dynamics' derivatives) and `D⁻¹`.
+    /// `M = Lᵀ D L` (forward dynamics' derivatives) and `D⁻¹`.
     pub(crate) ldlt: DMatrix<T>,
     pub(crate) ldlt_inv_d: Vec<T>,
 }

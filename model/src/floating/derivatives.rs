@@ -106,7 +106,7 @@ pub fn aba_derivatives<'d, T: Real>(
     Ok(AbaDerivatives { qdd: &data.qdd, dqdd_dq: &data.da_dq, dqdd_dqd: &data.da_dv, minv: &data.minv })
 }
 
-/// `M(q)⁻¹` (nv × nv, into `data.minv`) by a dense `L D Lᵀ` of the mass matrix; an
+/// `M(q)⁻¹` (nv × nv, into `data.minv`) by a dense `Lᵀ D L` of the mass matrix; an
 /// `Err` naming the joint (or the base) where `M` is singular.
 pub fn mass_matrix_inverse<'d, T: Real>(
     model: &Model,
