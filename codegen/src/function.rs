@@ -381,7 +381,7 @@ fn pose_entries(x: &Transform<Expr>, out: &mut Vec<Expr>) {
 /// forward dynamics in either Newton–Euler formulation; the derivatives of
 /// RNEA and gravity by the analytical recursions or by [`forward_mode`] over
 /// the traced function; the Coriolis matrix by Echeandia & Wensing's sums or
-/// as `½ ∂h/∂q̇`, the forward mode of `h = C q̇ + g` (on the UR5 637
+/// as `½ ∂h/∂q̇`, the forward mode of `h = C q̇ + g` (on the UR5 629
 /// operations against 1390, on the Panda 3044 against 2775). An `Err` where
 /// the engine finds the model singular (a pivot of `M` that is the constant 0).
 pub fn trace(model: &Model, kind: Kind) -> Result<Function, Error> {

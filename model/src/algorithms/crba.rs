@@ -4,7 +4,7 @@
 //! `M_ii = Sᵢᵀ Fᵢ`, and `M_ij = Sⱼᵀ (ʲXᵢ* Fᵢ)` for every ancestor `j` of `i`.
 
 use super::{joint_effort, placements, subspace};
-use crate::model::{Error, Joint, Model};
+use crate::model::{coordinate_axis, Error, Joint, Model};
 use crate::spatial::{Inertia, Transform};
 use crate::{Data, Real};
 use nalgebra::DMatrix;
@@ -39,10 +39,9 @@ pub fn crba<'d, T: Real>(model: &Model, data: &'d mut Data<T>, q: &[T]) -> Resul
 /// joint's motion `X_J` and then its fixed placement. A rotation about a
 /// coordinate axis (every DH joint, most URDF joints) costs half a general one.
 fn to_parent<T: Real>(joint: &Joint, motion: &Transform<T>, inertia: &Inertia<T>) -> Inertia<T> {
-    // a coordinate axis exactly: ±1 in one component and 0 in the others (a
-    // tilt of 1e-12 still leaves that component at ±1.0 in f64)
-    let axis = (0..3).find(|&k| joint.axis[k].abs() == 1.0 && joint.axis.iter().filter(|a| **a == 0.0).count() == 2);
-    let moved = match axis {
+    // a coordinate axis exactly (a tilt of 1e-12 still leaves that component
+    // at ±1.0 in f64, but not the others at 0)
+    let moved = match coordinate_axis(&joint.axis) {
         Some(k) if joint.kind.is_rotational() => {
             let (i, j) = ((k + 1) % 3, (k + 2) % 3);
             inertia.rotated_about(k, motion.rot[(j, i)], motion.rot[(i, i)])

@@ -169,8 +169,7 @@ fn parallel_parent(model: &Model, j: usize) -> Option<(usize, bool)> {
 fn summed_rotation<T: Real>(model: &Model, data: &Data<T>, q: &[T], i: usize) -> Option<Matrix3<T>> {
     let ((s, c), _, b) = run_angle(model, q, i);
     let first = &model.joints[b];
-    let permutation = first.placement.rot.iter().all(|x| *x == 0.0 || x.abs() == 1.0);
-    if b == i || !permutation {
+    if b == i || !first.placement_permutes_axes() {
         return None;
     }
     let mut after = Matrix3::<f64>::identity();

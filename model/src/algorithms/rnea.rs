@@ -20,7 +20,7 @@
 //! Both give the same `τ`; the compiler traces both and keeps the cheaper.
 
 use super::{check, gravity_acceleration, joint_effort, motions, placements};
-use crate::model::{Error, Model};
+use crate::model::{coordinate_axis, Error, Model};
 use crate::spatial::{Force, Inertia};
 use crate::{Data, Real};
 use nalgebra::{DVector, Matrix3, Vector3};
@@ -111,12 +111,11 @@ fn classical_forces<T: Real>(
     let base_acceleration = gravity_acceleration::<T>(model).lin;
     for (i, joint) in model.joints.iter().enumerate() {
         let x = &data.local[i];
-        let (w_parent, dw_parent, dv_parent) = match joint.parent {
-            Some(p) => (data.v[p].ang, data.a[p].ang, data.a[p].lin),
-            None => (Vector3::zeros(), Vector3::zeros(), base_acceleration),
+        let (w_parent, dw_parent, dv_parent, u_parent) = match joint.parent {
+            Some(p) => (data.v[p].ang, data.a[p].ang, data.a[p].lin, acceleration_tensor(model, data, p)),
+            None => (Vector3::zeros(), Vector3::zeros(), base_acceleration, Matrix3::zeros()),
         };
-        let p = &x.trans;
-        let mut dv = x.rot.tr_mul(&(dv_parent + acceleration_tensor(&w_parent, &dw_parent) * p));
+        let mut dv = x.rot.tr_mul(&(dv_parent + u_parent * x.trans));
         let mut w = x.rot.tr_mul(&w_parent);
         let mut dw = x.rot.tr_mul(&dw_parent);
         let axis = crate::spatial::vector::<T>(&joint.axis);
@@ -138,27 +137,68 @@ fn classical_forces<T: Real>(
                 dv += s;
             }
         }
-        let inertia = Inertia::from_f64(&joint.inertia);
-        let h = &inertia.first_moment;
-        data.f[i] = Force {
-            ang: inertia.rot * dw + w.cross(&(inertia.rot * w)) + h.cross(&dv),
-            lin: dv * inertia.mass + acceleration_tensor(&w, &dw) * h,
-        };
         data.v[i].ang = w;
         data.a[i].ang = dw;
         data.a[i].lin = dv;
+        let inertia = Inertia::from_f64(&joint.inertia);
+        let h = &inertia.first_moment;
+        data.f[i] = Force {
+            ang: inertia.rot * dw + gyroscopic(model, i, &inertia.rot, &w) + h.cross(&dv),
+            lin: dv * inertia.mass + acceleration_tensor(model, data, i) * h,
+        };
     }
     Ok(())
 }
 
-/// `U = ω̇^ + ω^ ω^`, so that `U p = ω̇ × p + ω × (ω × p)` (Khalil &
-/// Kleinfinger's customised Newton–Euler): the products of `ω`'s components
-/// shared by every point of the body (in traced code, where equal
-/// expressions are one, computed once per body).
-fn acceleration_tensor<T: Real>(w: &Vector3<T>, dw: &Vector3<T>) -> Matrix3<T> {
+/// Body `i`'s `U = ω̇^ + ω^ ω^` (from `data`), so that
+/// `U p = ω̇ × p + ω × (ω × p)` (Khalil & Kleinfinger's customised
+/// Newton–Euler): the products of `ω`'s components shared by every point of
+/// the body (in traced code, where equal expressions are one, computed once
+/// per body). About a revolute joint's coordinate axis `k`, the sum of the
+/// other two squares is taken from before the joint's rotation, which keeps
+/// it ([`perpendicular_square`]).
+fn acceleration_tensor<T: Real>(model: &Model, data: &Data<T>, i: usize) -> Matrix3<T> {
+    let (w, dw) = (&data.v[i].ang, &data.a[i].ang);
     let (x, y, z) = (w.x, w.y, w.z);
     let (xx, yy, zz, xy, xz, yz) = (x * x, y * y, z * z, x * y, x * z, y * z);
-    Matrix3::new(-(yy + zz), xy - dw.z, xz + dw.y, xy + dw.z, -(xx + zz), yz - dw.x, xz - dw.y, yz + dw.x, -(xx + yy))
+    let mut across = [yy + zz, xx + zz, xx + yy];
+    if let Some((k, s)) = perpendicular_square(model, data, i) {
+        across[k] = s;
+    }
+    Matrix3::new(-across[0], xy - dw.z, xz + dw.y, xy + dw.z, -across[1], yz - dw.x, xz - dw.y, yz + dw.x, -across[2])
+}
+
+/// `ω × Ī ω`. For a diagonal `Ī = diag(a, b, c)` of a body whose `U` is
+/// formed anyway (it has a first moment, or a child away from its origin),
+/// from `U`'s products: `((c − b) ω_y ω_z, (a − c) ω_z ω_x, (b − a) ω_x ω_y)`,
+/// three multiplications where `Ī ω` and the cross product take up to nine
+/// and three additions.
+fn gyroscopic<T: Real>(model: &Model, i: usize, inertia: &Matrix3<T>, w: &Vector3<T>) -> Vector3<T> {
+    let body = &model.joints[i].inertia;
+    let diagonal = (0..3).all(|r| (0..3).all(|c| r == c || body.rot[(r, c)] == 0.0));
+    let offset_child = model.joints.iter().any(|j| j.parent == Some(i) && j.placement.trans != Vector3::zeros());
+    if !diagonal || (body.first_moment == Vector3::zeros() && !offset_child) {
+        return w.cross(&(inertia * w));
+    }
+    let [a, b, c] = [0, 1, 2].map(|k| inertia[(k, k)]);
+    Vector3::new((c - b) * (w.y * w.z), (a - c) * (w.x * w.z), (b - a) * (w.x * w.y))
+}
+
+/// `(k, |ω⊥|²)` for a revolute joint about the coordinate axis `k` whose
+/// fixed placement is a signed permutation, when `T` traces: `ωᵢ`'s
+/// components across the axis are those of `u = R_fixedᵀ ω_λ` turned about
+/// it, so `|ω⊥|²` is the sum of two of the parent's squares, shared with its
+/// own `U` (the placement's rotation folds).
+fn perpendicular_square<T: Real>(model: &Model, data: &Data<T>, i: usize) -> Option<(usize, T)> {
+    let joint = &model.joints[i];
+    let k = coordinate_axis(&joint.axis)?;
+    if !T::SYMBOLIC || !joint.kind.is_rotational() || !joint.placement_permutes_axes() {
+        return None;
+    }
+    let w_parent = data.v[joint.parent?].ang;
+    let u = joint.placement.rot.map(T::from_f64).tr_mul(&w_parent);
+    let (a, b) = (u[(k + 1) % 3], u[(k + 2) % 3]);
+    Some((k, a * a + b * b))
 }
 
 /// Torques from the tip to the base: `τᵢ = Sᵢᵀ fᵢ`, `f_λ += ˡXᵢ* fᵢ`.

@@ -120,7 +120,19 @@ pub struct Joint {
     pub inertia: Inertia<f64>,
 }
 
+/// `k` when `axis` is exactly `±e_k`.
+pub(crate) fn coordinate_axis(axis: &Vector3<f64>) -> Option<usize> {
+    (0..3).find(|&k| axis[k].abs() == 1.0 && axis.iter().enumerate().all(|(i, x)| i == k || *x == 0.0))
+}
+
 impl Joint {
+    /// Is its placement's rotation a signed permutation (entries 0 or ±1
+    /// exactly, as snapped angles give), so that turning a vector by it
+    /// costs no arithmetic?
+    pub(crate) fn placement_permutes_axes(&self) -> bool {
+        self.placement.rot.iter().all(|x| *x == 0.0 || x.abs() == 1.0)
+    }
+
     /// The pose of the joint frame in its parent joint's frame at position `q`.
     pub fn transform<T: Real>(&self, q: T) -> Transform<T> {
         Transform::from_f64(&self.placement).compose(&self.kind.motion(&self.axis, q))

@@ -21,7 +21,7 @@
 //! momenta and forces. The compiler traces the joint-space functions on the
 //! regrouped model, where the zeros fold away.
 
-use super::{Base, Model};
+use super::{coordinate_axis, Base, Model};
 use crate::spatial::Inertia;
 use nalgebra::{Matrix3, Vector3};
 
@@ -65,11 +65,6 @@ fn movable_part(rotational: bool, axis: &Vector3<f64>, inertia: &Inertia<f64>) -
         first_moment: axis * axis.dot(&inertia.first_moment),
         rot: (Matrix3::identity() - axis * axis.transpose()) * beta,
     }
-}
-
-/// `k` when `axis` is exactly `±e_k`.
-fn coordinate_axis(axis: &Vector3<f64>) -> Option<usize> {
-    (0..3).find(|&k| axis[k].abs() == 1.0 && axis.iter().enumerate().all(|(i, x)| i == k || *x == 0.0))
 }
 
 /// What a body hanging from the fixed base contributes to its joint's
