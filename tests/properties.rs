@@ -386,6 +386,18 @@ proptest! {
     }
 
     #[test]
+    fn both_floating_newton_euler_formulations_agree((model, q, v, a) in floating_model_and_state()) {
+        use articulate::runtime::algorithms::Formulation;
+        let (mut x, mut y) = (fl::FloatingData::new(&model), fl::FloatingData::new(&model));
+        let column = |t: &DVector<f64>| DMatrix::from_column_slice(t.len(), 1, t.as_slice());
+        for (v, a) in [(Some(&v[..]), Some(&a[..])), (Some(&v[..]), None), (None, Some(&a[..])), (None, None)] {
+            let spatial = column(fl::newton_euler(&model, &mut x, Formulation::Spatial, &q, v, a).unwrap());
+            let classical = column(fl::newton_euler(&model, &mut y, Formulation::Classical, &q, v, a).unwrap());
+            prop_assert!(rel_err(&classical, &spatial) <= 1e-12, "{classical} against {spatial}");
+        }
+    }
+
+    #[test]
     fn floating_rnea_is_m_a_plus_nonlinear_effects((model, q, v, a) in floating_model_and_state()) {
         let mut data = fl::FloatingData::new(&model);
         let m = fl::crba(&model, &mut data, &q).unwrap().clone();

@@ -470,6 +470,19 @@ impl Function {
 /// # Panics
 /// For a kind in neither [`Kind::FLOATING`] nor [`Kind::FLOATING_DERIVATIVES`].
 pub fn trace_floating(model: &Model, kind: Kind, frames: &[usize]) -> Result<Function, Error> {
+    match kind {
+        Kind::Rnea | Kind::NonlinearEffects | Kind::Gravity | Kind::ForwardDynamics => {
+            let spatial = trace_floating_in(model, kind, frames, Formulation::Spatial)?;
+            let classical = trace_floating_in(model, kind, frames, Formulation::Classical)?;
+            let cheaper = classical.counts().operations() < spatial.counts().operations();
+            Ok(if cheaper { classical } else { spatial })
+        }
+        _ => trace_floating_in(model, kind, frames, Formulation::Spatial),
+    }
+}
+
+/// [`trace_floating`] with RNEA in `formulation`.
+fn trace_floating_in(model: &Model, kind: Kind, frames: &[usize], formulation: Formulation) -> Result<Function, Error> {
     assert!(
         Kind::FLOATING.contains(&kind) || Kind::FLOATING_DERIVATIVES.contains(&kind),
         "{kind:?} has no floating-base form"
@@ -506,10 +519,11 @@ pub fn trace_floating(model: &Model, kind: Kind, frames: &[usize]) -> Result<Fun
                 *m = Expr::constant(*c);
             }
         }
-        evaluate_floating(traced_on, kind, frames, &mut FloatingData::new(traced_on), &inputs)
+        evaluate_floating(traced_on, kind, frames, formulation, &mut FloatingData::new(traced_on), &inputs)
     });
     let (outputs, shape) = result?;
-    Ok(Function::new(kind, model.dof(), args, true, graph, outputs, shape, None))
+    let newton_euler = matches!(kind, Kind::Rnea | Kind::NonlinearEffects | Kind::Gravity | Kind::ForwardDynamics);
+    Ok(Function::new(kind, model.dof(), args, true, graph, outputs, shape, newton_euler.then_some(formulation)))
 }
 
 /// The outputs of the floating-base `kind`.
@@ -517,6 +531,7 @@ fn evaluate_floating(
     model: &Model,
     kind: Kind,
     frames: &[usize],
+    formulation: Formulation,
     data: &mut FloatingData<Expr>,
     args: &[Vec<Expr>],
 ) -> Result<(Vec<Expr>, Shape), Error> {
@@ -545,11 +560,12 @@ fn evaluate_floating(
             Shape::Matrix(nv, nv)
         }
         Kind::Rnea | Kind::Gravity | Kind::NonlinearEffects | Kind::ForwardDynamics => {
+            let (q, v, a) = (&args[0], args.get(1).map(|v| v.as_slice()), args.get(2).map(|a| a.as_slice()));
             let r = match kind {
-                Kind::Rnea => fl::rnea(model, data, &args[0], &args[1], &args[2]),
-                Kind::Gravity => fl::gravity(model, data, &args[0]),
-                Kind::NonlinearEffects => fl::nonlinear_effects(model, data, &args[0], &args[1]),
-                _ => floating_forward_dynamics(model, data, args),
+                Kind::Rnea => fl::newton_euler(model, data, formulation, q, v, a),
+                Kind::Gravity => fl::newton_euler(model, data, formulation, q, None, None),
+                Kind::NonlinearEffects => fl::newton_euler(model, data, formulation, q, v, None),
+                _ => floating_forward_dynamics(model, data, formulation, args),
             };
             out.extend(r?.iter().copied());
             Shape::Vector(nv)
@@ -700,14 +716,15 @@ fn evaluate(
 /// eliminates from the leaves to the base so that `M`'s zeros between
 /// branches stay zeros (they fold): one division per degree of freedom.
 /// Traced, it costs fewer operations than the articulated-body algorithm
-/// (`fl::aba`), mul + add: ANYmal C 2893 + 2493 against 4199 + 3543, G1
-/// 8206 + 6908 against 9175 + 7646 (counts in `codegen/tests/floating.rs`).
+/// (`fl::aba`), mul + add: ANYmal C 2641 + 2326 against 4199 + 3543, G1
+/// 7644 + 6528 against 9175 + 7646 (counts in `codegen/tests/floating.rs`).
 fn floating_forward_dynamics<'d>(
     model: &Model,
     data: &'d mut FloatingData<Expr>,
+    formulation: Formulation,
     args: &[Vec<Expr>],
 ) -> Result<&'d nalgebra::DVector<Expr>, Error> {
-    let h = fl::nonlinear_effects(model, data, &args[0], &args[1])?.clone();
+    let h = fl::newton_euler(model, data, formulation, &args[0], Some(&args[1]), None)?.clone();
     let m = fl::crba(model, data, &args[0])?.clone();
     let b: Vec<Expr> = args[2].iter().zip(h.iter()).map(|(t, h)| *t - *h).collect();
     let x = solve_floating_mass_matrix(m, &b)?;

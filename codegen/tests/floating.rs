@@ -112,10 +112,10 @@ const FLOATING_COUNTS: [(&str, [(usize, usize); 15]); 2] = [
             (526, 390),
             (871, 642),
             (946, 904),
-            (1397, 1150),
+            (1119, 964),
             (278, 183),
-            (1317, 1052),
-            (2953, 2539),
+            (1065, 883),
+            (2701, 2370),
             (364, 306),
             (573, 428),
             (1263, 1254),
@@ -132,10 +132,10 @@ const FLOATING_COUNTS: [(&str, [(usize, usize); 15]); 2] = [
             (1168, 812),
             (1410, 963),
             (2907, 2466),
-            (2701, 2201),
-            (435, 282),
-            (2654, 2125),
-            (8256, 6971),
+            (2124, 1813),
+            (435, 277),
+            (2092, 1740),
+            (7694, 6586),
             (807, 639),
             (1367, 956),
             (2638, 2500),
@@ -154,6 +154,7 @@ const FRAMES: [(&str, [&str; 4]); 2] = [
 
 #[test]
 fn the_floating_functions_of_anymal_and_g1_equal_the_engine() {
+    let mut failed = false;
     for ((name, frames), (_, counts)) in FRAMES.iter().zip(&FLOATING_COUNTS) {
         let model = robot(name);
         let frames: Vec<usize> = frames.iter().map(|f| model.frame_id(f).unwrap()).collect();
@@ -167,15 +168,17 @@ fn the_floating_functions_of_anymal_and_g1_equal_the_engine() {
             }
         }
         let got: Vec<(usize, usize)> = fs.iter().map(|f| f.counts()).map(|c: Counts| (c.mul, c.add)).collect();
-        assert_eq!(&got[..], &counts[..], "{name}: operation counts (mul, add) in Kind::FLOATING order");
+        println!("    (\"{name}\", {got:?}),");
+        failed |= got[..] != counts[..];
     }
+    assert!(!failed, "the operation counts (mul, add) in Kind::FLOATING order changed: printed above");
 }
 
 /// Multiplications and additions of the floating-base derivatives, in
 /// [`Kind::FLOATING_DERIVATIVES`] order (forward dynamics' composed: the
 /// functions it calls and its two `nv × nv` products), asserted exactly.
 const FLOATING_DERIVATIVE_COUNTS: [(usize, usize); 6] =
-    [(4493, 4741), (16636, 16158), (2494, 2182), (13786, 13800), (73765, 71114), (10318, 8938)];
+    [(4493, 4741), (16384, 15989), (2494, 2182), (13786, 13800), (73203, 70729), (10318, 8938)];
 
 /// `derivatives = true` on a floating base: RNEA's derivatives and `M⁻¹` equal
 /// the engine's at random states; forward dynamics' derivatives are composed of
@@ -294,7 +297,7 @@ fn live_counts(graph: &articulate_codegen::expr::Graph, outputs: &[articulate_co
 fn the_floating_forward_dynamics_costs_less_than_aba() {
     use articulate_codegen::expr::{record, Expr};
     let expected =
-        [("anymal_c", (2893, 2493), (4199, 3543), (1141, 970)), ("g1", (8206, 6908), (9175, 7646), (2507, 2070))];
+        [("anymal_c", (2641, 2326), (4199, 3543), (1141, 970)), ("g1", (7644, 6528), (9175, 7646), (2507, 2070))];
     for (name, ltdl, aba, momentum) in expected {
         let model = robot(name);
         let c = |f: &Function| (f.graph_counts().mul, f.graph_counts().add);

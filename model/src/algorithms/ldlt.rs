@@ -85,8 +85,8 @@ pub fn inverse_in_place<T: Real>(f: &DMatrix<T>, inv_d: &[T], out: &mut DMatrix<
     for j in 0..n {
         for i in j..n {
             let mut s = T::zero();
-            for k in 0..=j {
-                s += w(out, i, k) * inv_d[k] * w(out, j, k);
+            for (k, inv_d_k) in inv_d.iter().enumerate().take(j + 1) {
+                s += w(out, i, k) * *inv_d_k * w(out, j, k);
             }
             out[(j, i)] = s;
         }

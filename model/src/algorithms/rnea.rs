@@ -77,11 +77,32 @@ pub fn newton_euler<'d, T: Real>(
             backward(model, data);
         }
         Formulation::Classical => {
-            classical_forces(model, data, qd, qdd)?;
+            let base =
+                BaseMotion { w: Vector3::zeros(), dw: Vector3::zeros(), dv: gravity_acceleration::<T>(model).lin };
+            classical_forces(model, data, &base, qd, qdd)?;
             transmit(model, data);
         }
     }
     Ok(&data.tau)
+}
+
+/// The motion of the base frame that the classical recursion starts from, in
+/// its axes: angular velocity `ω₀`, angular acceleration `ω̇₀` and the
+/// classical acceleration `v̇₀` of its origin (gravity's `−g` included).
+pub(crate) struct BaseMotion<T: Real> {
+    /// `ω₀`.
+    pub w: Vector3<T>,
+    /// `ω̇₀`.
+    pub dw: Vector3<T>,
+    /// `v̇₀`.
+    pub dv: Vector3<T>,
+}
+
+impl<T: Real> BaseMotion<T> {
+    /// `U₀` ([`acceleration_tensor`]).
+    pub(crate) fn tensor(&self) -> Matrix3<T> {
+        tensor(&self.w, &self.dw, None)
+    }
 }
 
 /// `fᵢ = Iᵢ aᵢ + vᵢ ×* Iᵢ vᵢ` from the spatial motions in `data`, then the
@@ -97,9 +118,10 @@ pub(crate) fn backward<T: Real>(model: &Model, data: &mut Data<T>) {
 
 /// The classical recursion's motions (`ω` in `data.v[i].ang`, `ω̇` and `v̇`
 /// in `data.a[i]`) and forces.
-fn classical_forces<T: Real>(
+pub(crate) fn classical_forces<T: Real>(
     model: &Model,
     data: &mut Data<T>,
+    base: &BaseMotion<T>,
     qd: Option<&[T]>,
     qdd: Option<&[T]>,
 ) -> Result<(), Error> {
@@ -108,12 +130,11 @@ fn classical_forces<T: Real>(
             check(model, what, x)?;
         }
     }
-    let base_acceleration = gravity_acceleration::<T>(model).lin;
     for (i, joint) in model.joints.iter().enumerate() {
         let x = &data.local[i];
         let (w_parent, dw_parent, dv_parent, u_parent) = match joint.parent {
             Some(p) => (data.v[p].ang, data.a[p].ang, data.a[p].lin, acceleration_tensor(model, data, p)),
-            None => (Vector3::zeros(), Vector3::zeros(), base_acceleration, Matrix3::zeros()),
+            None => (base.w, base.dw, base.dv, base.tensor()),
         };
         let mut dv = x.rot.tr_mul(&(dv_parent + u_parent * x.trans));
         let mut w = x.rot.tr_mul(&w_parent);
@@ -140,14 +161,26 @@ fn classical_forces<T: Real>(
         data.v[i].ang = w;
         data.a[i].ang = dw;
         data.a[i].lin = dv;
-        let inertia = Inertia::from_f64(&joint.inertia);
-        let h = &inertia.first_moment;
-        data.f[i] = Force {
-            ang: inertia.rot * dw + gyroscopic(model, i, &inertia.rot, &w) + h.cross(&dv),
-            lin: dv * inertia.mass + acceleration_tensor(model, data, i) * h,
-        };
+        let u = acceleration_tensor(model, data, i);
+        data.f[i] = classical_force(&joint.inertia, &w, &dw, &dv, &u, |r, w| gyroscopic(model, i, r, w));
     }
     Ok(())
+}
+
+/// The wrench about a body's frame origin that gives it the motion `ω`, `ω̇`,
+/// `v̇` (`U` its [`acceleration_tensor`]):
+/// `[Ī ω̇ + ω × Ī ω + h × v̇; m v̇ + U h]`, `ω × Ī ω` by `gyroscopic`.
+pub(crate) fn classical_force<T: Real>(
+    body: &Inertia<f64>,
+    w: &Vector3<T>,
+    dw: &Vector3<T>,
+    dv: &Vector3<T>,
+    u: &Matrix3<T>,
+    gyroscopic: impl Fn(&Matrix3<T>, &Vector3<T>) -> Vector3<T>,
+) -> Force<T> {
+    let inertia = Inertia::from_f64(body);
+    let h = &inertia.first_moment;
+    Force { ang: inertia.rot * dw + gyroscopic(&inertia.rot, w) + h.cross(dv), lin: *dv * inertia.mass + u * h }
 }
 
 /// Body `i`'s `U = ω̇^ + ω^ ω^` (from `data`), so that
@@ -158,14 +191,19 @@ fn classical_forces<T: Real>(
 /// other two squares is taken from before the joint's rotation, which keeps
 /// it ([`perpendicular_square`]).
 fn acceleration_tensor<T: Real>(model: &Model, data: &Data<T>, i: usize) -> Matrix3<T> {
-    let (w, dw) = (&data.v[i].ang, &data.a[i].ang);
+    tensor(&data.v[i].ang, &data.a[i].ang, perpendicular_square(model, data, i))
+}
+
+/// `U = ω̇^ + ω^ ω^`; `across = Some((k, s))` gives the sum of the squares of
+/// `ω`'s components other than `k`.
+pub(crate) fn tensor<T: Real>(w: &Vector3<T>, dw: &Vector3<T>, across: Option<(usize, T)>) -> Matrix3<T> {
     let (x, y, z) = (w.x, w.y, w.z);
     let (xx, yy, zz, xy, xz, yz) = (x * x, y * y, z * z, x * y, x * z, y * z);
-    let mut across = [yy + zz, xx + zz, xx + yy];
-    if let Some((k, s)) = perpendicular_square(model, data, i) {
-        across[k] = s;
+    let mut sums = [yy + zz, xx + zz, xx + yy];
+    if let Some((k, s)) = across {
+        sums[k] = s;
     }
-    Matrix3::new(-across[0], xy - dw.z, xz + dw.y, xy + dw.z, -across[1], yz - dw.x, xz - dw.y, yz + dw.x, -across[2])
+    Matrix3::new(-sums[0], xy - dw.z, xz + dw.y, xy + dw.z, -sums[1], yz - dw.x, xz - dw.y, yz + dw.x, -sums[2])
 }
 
 /// `ω × Ī ω`. For a diagonal `Ī = diag(a, b, c)` of a body whose `U` is
@@ -173,7 +211,7 @@ fn acceleration_tensor<T: Real>(model: &Model, data: &Data<T>, i: usize) -> Matr
 /// from `U`'s products: `((c − b) ω_y ω_z, (a − c) ω_z ω_x, (b − a) ω_x ω_y)`,
 /// three multiplications where `Ī ω` and the cross product take up to nine
 /// and three additions.
-fn gyroscopic<T: Real>(model: &Model, i: usize, inertia: &Matrix3<T>, w: &Vector3<T>) -> Vector3<T> {
+pub(crate) fn gyroscopic<T: Real>(model: &Model, i: usize, inertia: &Matrix3<T>, w: &Vector3<T>) -> Vector3<T> {
     let body = &model.joints[i].inertia;
     let diagonal = (0..3).all(|r| (0..3).all(|c| r == c || body.rot[(r, c)] == 0.0));
     let offset_child = model.joints.iter().any(|j| j.parent == Some(i) && j.placement.trans != Vector3::zeros());
@@ -202,7 +240,7 @@ fn perpendicular_square<T: Real>(model: &Model, data: &Data<T>, i: usize) -> Opt
 }
 
 /// Torques from the tip to the base: `τᵢ = Sᵢᵀ fᵢ`, `f_λ += ˡXᵢ* fᵢ`.
-fn transmit<T: Real>(model: &Model, data: &mut Data<T>) {
+pub(crate) fn transmit<T: Real>(model: &Model, data: &mut Data<T>) {
     for i in (0..model.dof()).rev() {
         let joint = &model.joints[i];
         data.tau[i] = joint_effort(joint, &data.f[i]);

@@ -48,7 +48,7 @@ pub use derivatives::{aba_derivatives, mass_matrix_inverse, rnea_derivatives};
 pub use energy::{kinetic_energy, potential_energy};
 pub use jacobian::{frame_jacobian, frame_jacobian_dot_times_v};
 pub use kinematics::forward_kinematics;
-pub use rnea::{gravity, nonlinear_effects, rnea};
+pub use rnea::{gravity, newton_euler, nonlinear_effects, rnea};
 
 use crate::model::{Base, Error, Model, Problem};
 use crate::spatial::{vector, Force, Inertia, Motion, Transform};
