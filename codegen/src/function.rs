@@ -716,8 +716,8 @@ fn evaluate(
 /// eliminates from the leaves to the base so that `M`'s zeros between
 /// branches stay zeros (they fold): one division per degree of freedom.
 /// Traced, it costs fewer operations than the articulated-body algorithm
-/// (`fl::aba`), mul + add: ANYmal C 2641 + 2326 against 4199 + 3543, G1
-/// 7644 + 6528 against 9175 + 7646 (counts in `codegen/tests/floating.rs`).
+/// (`fl::aba`), mul + add: ANYmal C 2523 + 2248 against 4199 + 3543, G1
+/// 6960 + 6074 against 9175 + 7646 (counts in `codegen/tests/floating.rs`).
 fn floating_forward_dynamics<'d>(
     model: &Model,
     data: &'d mut FloatingData<Expr>,

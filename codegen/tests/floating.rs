@@ -111,11 +111,11 @@ const FLOATING_COUNTS: [(&str, [(usize, usize); 15]); 2] = [
             (442, 337),
             (526, 390),
             (871, 642),
-            (946, 904),
+            (828, 830),
             (1119, 964),
             (278, 183),
             (1065, 883),
-            (2701, 2370),
+            (2583, 2296),
             (364, 306),
             (573, 428),
             (1263, 1254),
@@ -131,11 +131,11 @@ const FLOATING_COUNTS: [(&str, [(usize, usize); 15]); 2] = [
             (669, 455),
             (1168, 812),
             (1410, 963),
-            (2907, 2466),
+            (2436, 2112),
             (2124, 1813),
             (435, 277),
             (2092, 1740),
-            (7694, 6586),
+            (7223, 6232),
             (807, 639),
             (1367, 956),
             (2638, 2500),
@@ -178,7 +178,7 @@ fn the_floating_functions_of_anymal_and_g1_equal_the_engine() {
 /// [`Kind::FLOATING_DERIVATIVES`] order (forward dynamics' composed: the
 /// functions it calls and its two `nv × nv` products), asserted exactly.
 const FLOATING_DERIVATIVE_COUNTS: [(usize, usize); 6] =
-    [(4493, 4741), (16384, 15989), (2494, 2182), (13786, 13800), (73203, 70729), (10318, 8938)];
+    [(4493, 4741), (16148, 15837), (2376, 2104), (13786, 13800), (72064, 69921), (9650, 8484)];
 
 /// `derivatives = true` on a floating base: RNEA's derivatives and `M⁻¹` equal
 /// the engine's at random states; forward dynamics' derivatives are composed of
@@ -297,7 +297,7 @@ fn live_counts(graph: &articulate_codegen::expr::Graph, outputs: &[articulate_co
 fn the_floating_forward_dynamics_costs_less_than_aba() {
     use articulate_codegen::expr::{record, Expr};
     let expected =
-        [("anymal_c", (2641, 2326), (4199, 3543), (1141, 970)), ("g1", (7644, 6528), (9175, 7646), (2507, 2070))];
+        [("anymal_c", (2523, 2248), (4199, 3543), (1141, 970)), ("g1", (6960, 6074), (9175, 7646), (2507, 2070))];
     for (name, ltdl, aba, momentum) in expected {
         let model = robot(name);
         let c = |f: &Function| (f.graph_counts().mul, f.graph_counts().add);

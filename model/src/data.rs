@@ -25,6 +25,8 @@ pub struct Data<T: Real> {
     pub f: Vec<Force<T>>,
     /// Composite inertia of each subtree, in the joint frame (CRBA).
     pub composite: Vec<Inertia<T>>,
+    /// `Iᶜᵢ Sᵢ` carried to the frame of joint `i`'s root joint (CRBA).
+    pub(crate) root_force: Vec<Force<T>>,
     /// Articulated-body inertia of each subtree (ABA).
     pub articulated: Vec<Matrix6<T>>,
     /// Articulated bias force of each subtree (ABA).
@@ -90,6 +92,7 @@ impl<T: Real> Data<T> {
             a: vec![Motion::zero(); n],
             f: vec![Force::zero(); n],
             composite: vec![Inertia::zero(); n],
+            root_force: vec![Force::zero(); n],
             articulated: vec![Matrix6::zeros(); n],
             bias: vec![Force::zero(); n],
             aba_u: vec![Motion::zero(); n],

@@ -1,7 +1,8 @@
 //! The composite-rigid-body algorithm: the joint-space inertia matrix `M(q)`.
 //!
 //! Backward over the tree: `Iᶜᵢ = Iᵢ + Σ_children ˡXⱼ* Iᶜⱼ`, `Fᵢ = Iᶜᵢ Sᵢ`,
-//! `M_ii = Sᵢᵀ Fᵢ`, and `M_ij = Sⱼᵀ (ʲXᵢ* Fᵢ)` for every ancestor `j` of `i`.
+//! `M_ii = Sᵢᵀ Fᵢ`, and `M_ij = Sⱼᵀ (ʲXᵢ* Fᵢ)` for every ancestor `j` of `i`;
+//! `Fᵢ` carried to `i`'s root joint is left in `data` (a floating base's column).
 
 use super::{joint_effort, placements, subspace};
 use crate::model::{coordinate_axis, Error, Joint, Model};
@@ -27,6 +28,7 @@ pub fn crba<'d, T: Real>(model: &Model, data: &'d mut Data<T>, q: &[T]) -> Resul
             data.mass_matrix[(i, j)] = m;
             data.mass_matrix[(j, i)] = m;
         }
+        data.root_force[i] = f;
         if let Some(p) = joint.parent {
             let ic = to_parent(joint, &data.joint_motions[i], &data.composite[i]);
             data.composite[p] += ic;

@@ -8,8 +8,9 @@
 //! frame (the base rows of `M` per unit velocity) moved to the centre of
 //! mass, in world axes: `h_g = [R L; R (K_o − c × L)]`.
 
-use super::{base_inertia, crba, placements, total_mass, FloatingData, Velocity};
-use crate::algorithms::motions_from;
+use super::crba::base_rows;
+use super::{base_inertia, placements, total_mass, FloatingData, Velocity};
+use crate::algorithms::{motions_from, subspace};
 use crate::model::{Error, Model};
 use crate::spatial::{skew, vector, Force, Inertia, Motion};
 use crate::Real;
@@ -54,7 +55,9 @@ pub fn centroidal_momentum_matrix<'d, T: Real>(
     data: &'d mut FloatingData<T>,
     q: &[T],
 ) -> Result<&'d Matrix6xX<T>, Error> {
-    crba(model, data, q)?;
+    base_rows(model, data, q, |d, i| {
+        d.joint_poses[i].act_force(&d.composite[i].mul_motion(&subspace(&model.joints[i])))
+    })?;
     let c = data.composite.first_moment * T::from_f64(1.0 / total_mass(model)?);
     data.com = data.base.act_point(&c);
     for col in 0..model.dof() + 6 {

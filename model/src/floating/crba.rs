@@ -7,23 +7,37 @@
 //! in the order `[linear; angular]`.
 
 use super::{read_configuration, FloatingData};
-use crate::algorithms::subspace;
 use crate::model::{Error, Model};
 use crate::spatial::{Force, Inertia};
-use crate::Real;
+use crate::{Data, Real};
 use nalgebra::DMatrix;
 
 /// The mass matrix at `q` (nv × nv, symmetric, both triangles filled).
 pub fn crba<'d, T: Real>(model: &Model, data: &'d mut FloatingData<T>, q: &[T]) -> Result<&'d DMatrix<T>, Error> {
+    // CRBA's `Fᵢ`, carried up to the root joint (M_ij's path), through it to the base
+    base_rows(model, data, q, |d, i| d.local[root_of(model, i)].act_force(&d.root_force[i]))?;
+    let n = model.dof();
+    data.mass_matrix.view_mut((6, 6), (n, n)).copy_from(&data.joints.mass_matrix);
+    Ok(&data.mass_matrix)
+}
+
+/// `M`'s base rows and columns at `q` (the joints' block left as it was) and
+/// the whole robot's composite inertia into `data.composite`, each joint's
+/// column from [`crate::algorithms::crba`]'s results by `column` (the
+/// centroidal momentum, which needs only these rows, reads `Fᵢ` through
+/// the joint's pose: no path up the tree to share there).
+pub(crate) fn base_rows<T: Real>(
+    model: &Model,
+    data: &mut FloatingData<T>,
+    q: &[T],
+    column: impl Fn(&Data<T>, usize) -> Force<T>,
+) -> Result<(), Error> {
     let (inertia, joints) = read_configuration(model, data, q)?;
     crate::algorithms::crba(model, &mut data.joints, joints)?;
-    let n = model.dof();
     let d = &data.joints;
-    data.mass_matrix.view_mut((6, 6), (n, n)).copy_from(&d.mass_matrix);
     let mut composite = Inertia::from_f64(inertia);
     for (i, joint) in model.joints.iter().enumerate() {
-        let f = d.joint_poses[i].act_force(&d.composite[i].mul_motion(&subspace(joint)));
-        set_base_column(&mut data.mass_matrix, 6 + i, &f);
+        set_base_column(&mut data.mass_matrix, 6 + i, &column(d, i));
         if joint.parent.is_none() {
             composite += d.composite[i].transformed(&d.joint_poses[i]);
         }
@@ -35,7 +49,15 @@ pub fn crba<'d, T: Real>(model: &Model, data: &'d mut FloatingData<T>, q: &[T]) 
         }
     }
     data.composite = composite;
-    Ok(&data.mass_matrix)
+    Ok(())
+}
+
+/// The root joint of joint `i`'s branch (its ancestor on the base).
+fn root_of(model: &Model, mut i: usize) -> usize {
+    while let Some(p) = model.joints[i].parent {
+        i = p;
+    }
+    i
 }
 
 /// Writes the base rows of column `c` (and of row `c`) of `m`: the force `f` as `[f; n]`.
