@@ -93,7 +93,7 @@ fn dependent_contacts_are_an_err() {
     let s = &samples()[0];
     let (q, v, tau) = (vector(&s["q"]), vector(&s["qd"]), vector(&s["aba_tau"]));
     let e = contact_dynamics(&model, &mut data, &mut contacts, &q, &v, &tau).unwrap_err();
-    assert!(matches!(&e.problem, Problem::DependentContact { frame, axis: 2, .. } if frame == "LF_FOOT"), "{e}");
+    assert!(matches!(&e.problem, Problem::DependentContact { frame, axis: 0, .. } if frame == "LF_FOOT"), "{e}");
     assert!(e.to_string().contains("rank-deficient"), "{e}");
     let e = ContactData::<f64>::new(&model, &[model.frames.len()]).unwrap_err();
     assert!(matches!(e.problem, Problem::UnknownFrameIndex { .. }), "{e}");

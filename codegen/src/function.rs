@@ -471,11 +471,16 @@ impl Function {
 /// For a kind in neither [`Kind::FLOATING`] nor [`Kind::FLOATING_DERIVATIVES`].
 pub fn trace_floating(model: &Model, kind: Kind, frames: &[usize]) -> Result<Function, Error> {
     match kind {
-        Kind::Rnea | Kind::NonlinearEffects | Kind::Gravity | Kind::ForwardDynamics => {
+        Kind::Rnea | Kind::NonlinearEffects | Kind::Gravity => {
             let spatial = trace_floating_in(model, kind, frames, Formulation::Spatial)?;
             let classical = trace_floating_in(model, kind, frames, Formulation::Classical)?;
             let cheaper = classical.counts().operations() < spatial.counts().operations();
             Ok(if cheaper { classical } else { spatial })
+        }
+        // generated as a call of `nonlinear_effects`: in its formulation
+        Kind::ForwardDynamics => {
+            let h = trace_floating(model, Kind::NonlinearEffects, frames)?;
+            trace_floating_in(model, kind, frames, h.formulation.unwrap_or(Formulation::Spatial))
         }
         _ => trace_floating_in(model, kind, frames, Formulation::Spatial),
     }
@@ -762,7 +767,8 @@ fn floating_mass_matrix_inverse(m: nalgebra::DMatrix<Expr>) -> Result<Vec<Expr>,
 
 /// `q̈ = M⁻¹ (τ − h)` by an unrolled `Lᵀ D L` of the generated `M` (CRBA) and
 /// `h = C q̇ + g` (RNEA at `q̈ = 0`). Measured against the symbolic ABA on the
-/// Panda: 246 ns against 375 ns a call (ABA's 38 divisions become 6).
+/// Panda: 246 ns against 375 ns a call when `L D Lᵀ` took 7 divisions to ABA's
+/// 38 (6 since `Lᵀ D L`).
 fn forward_dynamics<'d>(
     model: &Model,
     data: &'d mut Data<Expr>,

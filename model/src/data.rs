@@ -54,7 +54,7 @@ pub struct Data<T: Real> {
     pub qdd: DVector<T>,
     /// The joint-space inertia matrix `M(q)` (CRBA).
     pub mass_matrix: DMatrix<T>,
-    /// The `Lᵀ D L` factors of `M`: `D` on the diagonal, `L` below.
+    /// The `Lᵀ D L` factors of `M`: `D` on the diagonal, `L` below (above: `M`'s entries).
     pub ldlt: DMatrix<T>,
     /// `D⁻¹` of the factors.
     pub(crate) ldlt_inv_d: Vec<T>,

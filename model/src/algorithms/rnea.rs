@@ -208,10 +208,11 @@ pub(crate) fn tensor<T: Real>(w: &Vector3<T>, dw: &Vector3<T>, across: Option<(u
 
 /// `ω × Ī ω`. For a diagonal `Ī = diag(a, b, c)` of a body whose `U` is
 /// formed anyway (it has a first moment, or a child away from its origin),
-/// from `U`'s products: `((c − b) ω_y ω_z, (a − c) ω_z ω_x, (b − a) ω_x ω_y)`,
+/// from the products of `ω`'s components that `U` shares (those it does not
+/// form cost one multiplication each): `((c − b) ω_y ω_z, (a − c) ω_z ω_x, (b − a) ω_x ω_y)`,
 /// three multiplications where `Ī ω` and the cross product take up to nine
 /// and three additions.
-pub(crate) fn gyroscopic<T: Real>(model: &Model, i: usize, inertia: &Matrix3<T>, w: &Vector3<T>) -> Vector3<T> {
+fn gyroscopic<T: Real>(model: &Model, i: usize, inertia: &Matrix3<T>, w: &Vector3<T>) -> Vector3<T> {
     let body = &model.joints[i].inertia;
     let diagonal = (0..3).all(|r| (0..3).all(|c| r == c || body.rot[(r, c)] == 0.0));
     let offset_child = model.joints.iter().any(|j| j.parent == Some(i) && j.placement.trans != Vector3::zeros());

@@ -102,14 +102,16 @@ pub fn contact_dynamics<'c, T: Real>(
     }
     multiply(&c.jacobian, &c.minv_jt, &mut c.schur);
     factor_schur(model, c)?;
-    for r in 0..c.forces.len() {
+    let rows = c.forces.len();
+    for r in 0..rows {
         let mut jr = c.drift[r];
         for k in 0..c.qdd.len() {
             jr += c.jacobian[(r, k)] * c.qdd[k];
         }
-        c.forces[r] = -jr;
+        c.forces[rows - 1 - r] = -jr; // in the factors' reversed order
     }
     solve_in_place(&c.schur_ldlt, &c.schur_inv_d, c.forces.as_mut_slice());
+    c.forces.as_mut_slice().reverse();
     for k in 0..c.qdd.len() {
         for r in 0..c.forces.len() {
             let d = c.minv_jt[(k, r)] * c.forces[r];
@@ -157,11 +159,21 @@ fn factor_mass<T: Real>(model: &Model, m: &DMatrix<T>, c: &mut ContactData<T>) -
     })
 }
 
-/// `Jc M⁻¹ Jcᵀ = L D Lᵀ`; an `Err` naming the first dependent contact.
+/// `Jc M⁻¹ Jcᵀ = Lᵀ D L` with its rows and columns in reverse order, so that
+/// the elimination (from the last row) meets the contacts in the order given
+/// and names the later of dependent contacts; an `Err` naming its row.
 fn factor_schur<T: Real>(model: &Model, c: &mut ContactData<T>) -> Result<(), Error> {
-    let frames = &c.frames;
-    factor_into(&c.schur, &mut c.schur_ldlt, &mut c.schur_inv_d, |r, d, s_rr| match (d.value(), s_rr.value()) {
+    let (frames, n) = (&c.frames, c.schur.nrows());
+    for i in 0..n {
+        for j in 0..n {
+            if (i, j) < (n - 1 - i, n - 1 - j) {
+                c.schur.swap((i, j), (n - 1 - i, n - 1 - j));
+            }
+        }
+    }
+    factor_into(&c.schur, &mut c.schur_ldlt, &mut c.schur_inv_d, |k, d, s_kk| match (d.value(), s_kk.value()) {
         (Some(d), Some(s)) if d.is_nan() || d <= CONTACT_RANK_TOLERANCE * s => {
+            let r = n - 1 - k;
             let frame = model.frames[frames[r / 3]].name.clone();
             Err(Problem::DependentContact { frame, axis: r % 3, pivot: d }.into())
         }

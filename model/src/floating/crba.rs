@@ -16,16 +16,13 @@ use nalgebra::DMatrix;
 pub fn crba<'d, T: Real>(model: &Model, data: &'d mut FloatingData<T>, q: &[T]) -> Result<&'d DMatrix<T>, Error> {
     // CRBA's `Fᵢ`, carried up to the root joint (M_ij's path), through it to the base
     base_rows(model, data, q, |d, i| d.local[root_of(model, i)].act_force(&d.root_force[i]))?;
-    let n = model.dof();
-    data.mass_matrix.view_mut((6, 6), (n, n)).copy_from(&data.joints.mass_matrix);
     Ok(&data.mass_matrix)
 }
 
-/// `M`'s base rows and columns at `q` (the joints' block left as it was) and
-/// the whole robot's composite inertia into `data.composite`, each joint's
-/// column from [`crate::algorithms::crba`]'s results by `column` (the
-/// centroidal momentum, which needs only these rows, reads `Fᵢ` through
-/// the joint's pose: no path up the tree to share there).
+/// `M` at `q` and the whole robot's composite inertia into `data.composite`,
+/// the base's row of each joint from [`crate::algorithms::crba`]'s results by
+/// `column` (the centroidal momentum, which reads only the base's rows, takes
+/// `Fᵢ` through the joint's pose: traced, it has no path up the tree to share).
 pub(crate) fn base_rows<T: Real>(
     model: &Model,
     data: &mut FloatingData<T>,
@@ -34,7 +31,8 @@ pub(crate) fn base_rows<T: Real>(
 ) -> Result<(), Error> {
     let (inertia, joints) = read_configuration(model, data, q)?;
     crate::algorithms::crba(model, &mut data.joints, joints)?;
-    let d = &data.joints;
+    let (d, n) = (&data.joints, model.dof());
+    data.mass_matrix.view_mut((6, 6), (n, n)).copy_from(&d.mass_matrix);
     let mut composite = Inertia::from_f64(inertia);
     for (i, joint) in model.joints.iter().enumerate() {
         set_base_column(&mut data.mass_matrix, 6 + i, &column(d, i));

@@ -1,9 +1,10 @@
 //! Inverse dynamics on a floating base: `τ = M(q) a + C(q, v) v + g(q)`.
 //!
-//! The fixed-base RNEA from a base moving at `v_base` and accelerating at
-//! `a_base − [0; Rᵀ g]` (gravity as a fictitious acceleration, in base axes);
-//! the base's entries are the force that the base body and its root joints'
-//! subtrees need: `f_base = I_b a₀ + v₀ ×* I_b v₀ + Σ_roots ᵇXᵣ* fᵣ`.
+//! The fixed-base RNEA, in either formulation, from a base moving at `v_base`
+//! and accelerating at `a_base − [0; Rᵀ g]` (gravity as a fictitious
+//! acceleration, in base axes); the base's entries are the force that the base
+//! body and its root joints' subtrees need:
+//! `f_base = I_b a₀ + v₀ ×* I_b v₀ + Σ_roots ᵇXᵣ* fᵣ`.
 
 use super::{gravity_acceleration, placements, write_base, FloatingData, Velocity};
 use crate::algorithms::rnea::{backward, classical_force, classical_forces, transmit, BaseMotion};
