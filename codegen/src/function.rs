@@ -749,7 +749,7 @@ fn solve_floating_mass_matrix(m: nalgebra::DMatrix<Expr>, b: &[Expr]) -> Result<
 /// where a pivot is the constant 0.
 fn factor_floating_mass_matrix(m: nalgebra::DMatrix<Expr>) -> Result<(nalgebra::DMatrix<Expr>, Vec<Expr>), Error> {
     let n = m.nrows();
-    let (mut l, mut inv_d) = (m.clone(), vec![Expr::constant(0.0); n]);
+    let (mut l, mut inv_d) = (nalgebra::DMatrix::from_element(n, n, Expr::constant(0.0)), vec![Expr::constant(0.0); n]);
     ldlt::factor_into(&m, &mut l, &mut inv_d, |_, d: Expr, _| match d.value() {
         Some(0.0) => Err(Problem::SingularBase { pivot: 0.0 }.into()),
         _ => Ok(()),

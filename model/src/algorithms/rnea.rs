@@ -196,7 +196,7 @@ fn acceleration_tensor<T: Real>(model: &Model, data: &Data<T>, i: usize) -> Matr
 
 /// `U = ω̇^ + ω^ ω^`; `across = Some((k, s))` gives the sum of the squares of
 /// `ω`'s components other than `k`.
-pub(crate) fn tensor<T: Real>(w: &Vector3<T>, dw: &Vector3<T>, across: Option<(usize, T)>) -> Matrix3<T> {
+fn tensor<T: Real>(w: &Vector3<T>, dw: &Vector3<T>, across: Option<(usize, T)>) -> Matrix3<T> {
     let (x, y, z) = (w.x, w.y, w.z);
     let (xx, yy, zz, xy, xz, yz) = (x * x, y * y, z * z, x * y, x * z, y * z);
     let mut sums = [yy + zz, xx + zz, xx + yy];
@@ -230,10 +230,10 @@ fn gyroscopic<T: Real>(model: &Model, i: usize, inertia: &Matrix3<T>, w: &Vector
 /// own `U` (the placement's rotation folds).
 fn perpendicular_square<T: Real>(model: &Model, data: &Data<T>, i: usize) -> Option<(usize, T)> {
     let joint = &model.joints[i];
-    let k = coordinate_axis(&joint.axis)?;
     if !T::SYMBOLIC || !joint.kind.is_rotational() || !joint.placement_permutes_axes() {
         return None;
     }
+    let k = coordinate_axis(&joint.axis)?;
     let w_parent = data.v[joint.parent?].ang;
     let u = joint.placement.rot.map(T::from_f64).tr_mul(&w_parent);
     let (a, b) = (u[(k + 1) % 3], u[(k + 2) % 3]);
