@@ -65,25 +65,70 @@ fn zip(f: impl Fn(f64, f64) -> f64, a: Lanes, b: Lanes) -> Lanes {
     [f(a[0], b[0]), f(a[1], b[1]), f(a[2], b[2]), f(a[3], b[3])]
 }
 
+/// The constants of [`reduced`], each repeated in the four lanes, so that
+/// every step reads its constant as one full-width memory operand: LLVM
+/// lowers a splat constant with AVX2 to a broadcast, an instruction of its
+/// own each time it is reloaded (85 a call in the Panda's RNEA across lanes).
+#[repr(C, align(32))]
+struct Table {
+    frac_2_pi: Lanes,
+    round: Lanes,
+    pio2: [Lanes; 3],
+    half_pi: [Lanes; 2],
+    sin: [Lanes; 6],
+    cos: [Lanes; 6],
+    minus_half: Lanes,
+    one: Lanes,
+}
+
+const fn splat(x: f64) -> Lanes {
+    [x; LANES]
+}
+
+const fn splat6(c: [f64; 6]) -> [Lanes; 6] {
+    [splat(c[0]), splat(c[1]), splat(c[2]), splat(c[3]), splat(c[4]), splat(c[5])]
+}
+
+const TABLE: Table = Table {
+    frac_2_pi: splat(FRAC_2_PI),
+    round: splat(ROUND),
+    pio2: [splat(PIO2_1), splat(PIO2_2), splat(PIO2_3)],
+    half_pi: [splat(HALF_PI_HI), splat(HALF_PI_LO)],
+    sin: splat6(SIN),
+    cos: splat6(COS),
+    minus_half: splat(-0.5),
+    one: splat(1.0),
+};
+
+/// [`TABLE`] in memory, for the lanes.
+static LANE_TABLE: Table = TABLE;
+
+/// [`LANE_TABLE`], its address hidden from the optimiser (which would
+/// otherwise fold the constants back into broadcasts).
+#[inline(always)]
+fn lane_table() -> &'static Table {
+    core::hint::black_box(&LANE_TABLE)
+}
+
 /// `c₀ z⁵ + c₁ z⁴ + … + c₅` by Estrin's scheme, from `z`, `z²` and `z⁴`:
 /// `(c₀ z + c₁) z⁴ + ((c₂ z + c₃) z² + (c₄ z + c₅))`.
 #[inline(always)]
-fn polynomial(z: Lanes, z2: Lanes, z4: Lanes, c: &[f64; 6]) -> Lanes {
+fn polynomial(z: Lanes, z2: Lanes, z4: Lanes, c: &[Lanes; 6]) -> Lanes {
     let lane = |i: usize| {
-        let pair = |a: f64, b: f64| Real::mul_add(a, z[i], b);
-        let low = Real::mul_add(pair(c[2], c[3]), z2[i], pair(c[4], c[5]));
-        Real::mul_add(pair(c[0], c[1]), z4[i], low)
+        let pair = |a: &Lanes, b: &Lanes| Real::mul_add(a[i], z[i], b[i]);
+        let low = Real::mul_add(pair(&c[2], &c[3]), z2[i], pair(&c[4], &c[5]));
+        Real::mul_add(pair(&c[0], &c[1]), z4[i], low)
     };
     [lane(0), lane(1), lane(2), lane(3)]
 }
 
 /// `r = x − k π/2`: two fused steps, or three exact products (see the module docs).
 #[inline(always)]
-fn remainder(x: f64, k: f64) -> f64 {
+fn remainder(x: f64, k: f64, t: &Table, i: usize) -> f64 {
     if FUSED {
-        Real::mul_add(-k, HALF_PI_LO, Real::mul_add(-k, HALF_PI_HI, x))
+        Real::mul_add(-k, t.half_pi[1][i], Real::mul_add(-k, t.half_pi[0][i], x))
     } else {
-        Real::mul_add(-k, PIO2_3, Real::mul_add(-k, PIO2_2, Real::mul_add(-k, PIO2_1, x)))
+        Real::mul_add(-k, t.pio2[2][i], Real::mul_add(-k, t.pio2[1][i], Real::mul_add(-k, t.pio2[0][i], x)))
     }
 }
 
@@ -91,20 +136,20 @@ fn remainder(x: f64, k: f64) -> f64 {
 /// with |r| ≤ π/4, the polynomials at r, then the quadrant k mod 4 swaps the pair
 /// (k odd, a select) and flips signs (sin for k = 2, 3; cos for k = 1, 2) by bit masks.
 #[inline(always)]
-fn reduced(x: Lanes) -> (Lanes, Lanes) {
-    let shifted = map(|x| Real::mul_add(x, FRAC_2_PI, ROUND), x);
-    let k = map(|s| s - ROUND, shifted);
-    let r = zip(remainder, x, k);
+fn reduced(x: Lanes, t: &Table) -> (Lanes, Lanes) {
+    let shifted: Lanes = core::array::from_fn(|i| Real::mul_add(x[i], t.frac_2_pi[i], t.round[i]));
+    let k: Lanes = core::array::from_fn(|i| shifted[i] - t.round[i]);
+    let r: Lanes = core::array::from_fn(|i| remainder(x[i], k[i], t, i));
     let z = map(|r| r * r, r);
     let z2 = map(|z| z * z, z);
     let z4 = map(|z2| z2 * z2, z2);
-    let ps = polynomial(z, z2, z4, &SIN);
-    let pc = polynomial(z, z2, z4, &COS);
+    let ps = polynomial(z, z2, z4, &t.sin);
+    let pc = polynomial(z, z2, z4, &t.cos);
     let mut sin = [0.0; LANES];
     let mut cos = [0.0; LANES];
     for i in 0..LANES {
         let s = Real::mul_add(r[i] * z[i], ps[i], r[i]);
-        let c = Real::mul_add(z2[i], pc[i], Real::mul_add(-0.5, z[i], 1.0));
+        let c = Real::mul_add(z2[i], pc[i], Real::mul_add(t.minus_half[i], z[i], t.one[i]));
         let q = shifted[i].to_bits();
         let (s, c) = if q & 1 == 1 { (c, s) } else { (s, c) };
         let (s, c) = (s.to_bits(), c.to_bits());
@@ -137,9 +182,10 @@ pub fn sin_cos_f64<const N: usize>(x: [f64; N], scalar: impl Fn(f64) -> (f64, f6
     let mut s = [0.0; N];
     let mut c = [0.0; N];
     if reducible(x.iter().copied().fold(0.0, largest)) {
+        let t = &TABLE;
         for start in (0..N).step_by(LANES) {
             let lanes: Lanes = core::array::from_fn(|i| x.get(start + i).copied().unwrap_or(0.0));
-            let (ls, lc) = reduced(lanes);
+            let (ls, lc) = reduced(lanes, t);
             let n = LANES.min(N - start);
             s[start..start + n].copy_from_slice(&ls[..n]);
             c[start..start + n].copy_from_slice(&lc[..n]);
@@ -166,8 +212,9 @@ pub fn sin_cos_lanes<const N: usize>(
 ) {
     // each lane's largest |xⱼ|, folded as `sin_cos_f64` folds, across lanes at once
     let mut widest = [0.0; LANES];
+    let t = lane_table();
     for j in 0..N {
-        (s[j], c[j]) = reduced(x[j]);
+        (s[j], c[j]) = reduced(x[j], t);
         widest = zip(largest, widest, x[j]);
     }
     if !widest.iter().all(|&m| reducible(m)) {
