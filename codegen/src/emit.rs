@@ -348,18 +348,21 @@ impl Target {
             out
         };);
         match (f.kind, w) {
+            // built in place: a humanoid's four 35 × 35 matrices copied
+            // about cost 3 µs of its 25
             (Kind::ForwardDynamicsDerivatives, Width::One) => quote! {
                 let qdd = Self::forward_dynamics(q, #v, tau);
                 let q_ddot: [#t; #n] = qdd.into();
                 let r = Self::rnea_derivatives(q, #v, &q_ddot);
-                let minv = Self::inverse_mass_matrix(q);
-                #product
-                let fd = #krate::ForwardDynamicsDerivatives {
+                let zero = #krate::nalgebra::SMatrix::<#t, #n, #n>::zeros();
+                let mut fd = #krate::ForwardDynamicsDerivatives {
                     qdd,
-                    dqdd_dq: product(&minv, &r.dtau_dq),
-                    dqdd_dqd: product(&minv, &r.dtau_dqd),
-                    minv,
+                    dqdd_dq: zero,
+                    dqdd_dqd: zero,
+                    minv: Self::inverse_mass_matrix(q),
                 };
+                #krate::linalg::negated_product(#n, fd.minv.as_slice(), r.dtau_dq.as_slice(), fd.dqdd_dq.as_mut_slice());
+                #krate::linalg::negated_product(#n, fd.minv.as_slice(), r.dtau_dqd.as_slice(), fd.dqdd_dqd.as_mut_slice());
             },
             (Kind::ForwardDynamicsDerivatives, Width::Lanes) => quote! {
                 let (mut qdd, mut minv) = ([#krate::nalgebra::SVector::<#t, #n>::zeros(); #LANES], [#krate::nalgebra::SMatrix::<#t, #n, #n>::zeros(); #LANES]);
