@@ -4,10 +4,11 @@
 //! of two the other), then `Parallel` inside `pool.install` (one more thread
 //! wake-up a batch), then two threads that each evaluate half the batch the
 //! whole round and are joined once (no handoff: what the machine gives).
-//! Each figure is the fastest round, microseconds per 4096-state batch.
+//! Each figure is the fastest round, microseconds per batch of 4096 states,
+//! or of the number given (the same states per round: fewer batches).
 //!
 //! ```sh
-//! RUSTFLAGS="-C target-cpu=native" cargo run --release --example batch_threads
+//! RUSTFLAGS="-C target-cpu=native" cargo run --release --example batch_threads [STATES]
 //! ```
 
 use articulate::robots::Panda;
@@ -16,41 +17,43 @@ use nalgebra::{SMatrix, SVector};
 use std::hint::black_box;
 use std::time::Instant;
 
-const STATES: usize = 4096;
 const ROUNDS: usize = 15;
-const BATCHES: usize = 1000;
+/// States a round evaluates on each side: 1000 batches of 4096.
+const PER_ROUND: usize = 4_096_000;
 
-/// Microseconds a batch, the round's mean.
-fn time(mut batch: impl FnMut()) -> f64 {
+/// Microseconds a batch, the round's mean over `batches`.
+fn time(batches: usize, mut batch: impl FnMut()) -> f64 {
     let t = Instant::now();
-    for _ in 0..BATCHES {
+    for _ in 0..batches {
         batch();
     }
-    t.elapsed().as_secs_f64() / BATCHES as f64 * 1e6
+    t.elapsed().as_secs_f64() / batches as f64 * 1e6
 }
 
 /// The four ways over `ROUNDS` rounds for `f(robot, states a..b, out)`.
 fn compare<T: Copy + Send>(
+    states: usize,
     name: &str,
     zero: T,
     pool: &rayon::ThreadPool,
     f: impl Fn(&dyn Batch<7>, usize, usize, &mut [T]) + Sync,
 ) {
-    let mut out = vec![zero; STATES];
+    let batches = (PER_ROUND / states).max(1);
+    let mut out = vec![zero; states];
     let mut best = [f64::INFINITY; 4];
     for _ in 0..ROUNDS {
         let times = [
-            time(|| f(&Panda, 0, STATES, black_box(&mut out))),
-            time(|| f(&Parallel(Panda), 0, STATES, black_box(&mut out))),
-            time(|| pool.install(|| f(&Parallel(Panda), 0, STATES, black_box(&mut out)))),
+            time(batches, || f(&Panda, 0, states, black_box(&mut out))),
+            time(batches, || f(&Parallel(Panda), 0, states, black_box(&mut out))),
+            time(batches, || pool.install(|| f(&Parallel(Panda), 0, states, black_box(&mut out)))),
             {
-                let (first, second) = out.split_at_mut(STATES / 2);
+                let (first, second) = out.split_at_mut(states / 2);
                 let t = Instant::now();
                 std::thread::scope(|s| {
-                    s.spawn(|| (0..BATCHES).for_each(|_| f(&Panda, 0, STATES / 2, black_box(&mut *first))));
-                    (0..BATCHES).for_each(|_| f(&Panda, STATES / 2, STATES, black_box(&mut *second)));
+                    s.spawn(|| (0..batches).for_each(|_| f(&Panda, 0, states / 2, black_box(&mut *first))));
+                    (0..batches).for_each(|_| f(&Panda, states / 2, states, black_box(&mut *second)));
                 });
-                t.elapsed().as_secs_f64() / BATCHES as f64 * 1e6
+                t.elapsed().as_secs_f64() / batches as f64 * 1e6
             },
         ];
         for (b, t) in best.iter_mut().zip(times) {
@@ -67,19 +70,30 @@ fn compare<T: Copy + Send>(
 }
 
 fn main() {
+    let states: usize = match std::env::args().nth(1).map(|s| s.parse::<usize>()) {
+        None => 4096,
+        Some(Ok(n)) if n >= 2 => n,
+        _ => {
+            eprintln!("usage: batch_threads [STATES], STATES a number of states, at least 2");
+            std::process::exit(2);
+        }
+    };
     let state = |k: usize| -> [f64; 7] { core::array::from_fn(|j| ((k * 7 + j) as f64 * 0.618).sin() * 2.0) };
-    let (q, qd): (Vec<_>, Vec<_>) = (0..STATES).map(|k| (state(k), state(k + STATES))).unzip();
-    let u: Vec<_> = (0..STATES).map(|k| state(k + 2 * STATES)).collect();
+    let (q, qd): (Vec<_>, Vec<_>) = (0..states).map(|k| (state(k), state(k + states))).unzip();
+    let u: Vec<_> = (0..states).map(|k| state(k + 2 * states)).collect();
     rayon::ThreadPoolBuilder::new().num_threads(2).build_global().unwrap();
     let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+    println!("{states} states a batch");
     println!("µs per batch      one thread | Parallel from here | in pool.install | two halves, no handoff");
     let v = SVector::<f64, 7>::zeros();
-    compare("rnea", v, &pool, |r, a, b, o| r.rnea_batch(&q[a..b], &qd[a..b], &u[a..b], o).unwrap());
-    compare("mass_matrix", SMatrix::<f64, 7, 7>::zeros(), &pool, |r, a, b, o| {
+    compare(states, "rnea", v, &pool, |r, a, b, o| r.rnea_batch(&q[a..b], &qd[a..b], &u[a..b], o).unwrap());
+    compare(states, "mass_matrix", SMatrix::<f64, 7, 7>::zeros(), &pool, |r, a, b, o| {
         r.mass_matrix_batch(&q[a..b], o).unwrap()
     });
-    compare("forward_dynamics", v, &pool, |r, a, b, o| {
+    compare(states, "forward_dynamics", v, &pool, |r, a, b, o| {
         r.forward_dynamics_batch(&q[a..b], &qd[a..b], &u[a..b], o).unwrap()
     });
-    compare("jacobian", SMatrix::<f64, 6, 7>::zeros(), &pool, |r, a, b, o| r.jacobian_batch(&q[a..b], o).unwrap());
+    compare(states, "jacobian", SMatrix::<f64, 6, 7>::zeros(), &pool, |r, a, b, o| {
+        r.jacobian_batch(&q[a..b], o).unwrap()
+    });
 }
