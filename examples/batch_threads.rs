@@ -5,10 +5,10 @@
 //! wake-up a batch), then two threads that each evaluate half the batch the
 //! whole round and are joined once (no handoff: what the machine gives).
 //! Each figure is the fastest round, microseconds per batch of 4096 states,
-//! or of the number given (the same states per round: fewer batches).
+//! or of the number given (4 096 000 / STATES batches a round, at least one).
 //!
 //! ```sh
-//! RUSTFLAGS="-C target-cpu=native" cargo run --release --example batch_threads [STATES]
+//! RUSTFLAGS="-C target-cpu=native" cargo run --release --example batch_threads -- [STATES]
 //! ```
 
 use articulate::robots::Panda;
@@ -18,7 +18,7 @@ use std::hint::black_box;
 use std::time::Instant;
 
 const ROUNDS: usize = 15;
-/// States a round evaluates on each side: 1000 batches of 4096.
+/// States a round evaluates in each of the four ways: 1000 batches of 4096.
 const PER_ROUND: usize = 4_096_000;
 
 /// Microseconds a batch, the round's mean over `batches`.

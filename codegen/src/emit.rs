@@ -341,15 +341,9 @@ impl Target {
     fn composed_statements(&self, f: &Function, w: Width) -> TokenStream {
         let (t, n, krate) = (self.scalar.tokens(), f.args[1].len, &self.krate);
         let v = Ident::new(f.args[1].name, Span::call_site());
-        // `−M⁻¹ B`, skipping `B`'s zeros
-        let product = quote!(let product = |minv: &#krate::nalgebra::SMatrix<#t, #n, #n>, b: &#krate::nalgebra::SMatrix<#t, #n, #n>| {
-            let mut out = #krate::nalgebra::SMatrix::<#t, #n, #n>::zeros();
-            #krate::linalg::negated_product(#n, minv.as_slice(), b.as_slice(), out.as_mut_slice());
-            out
-        };);
         match (f.kind, w) {
-            // built in place: a humanoid's four 35 × 35 matrices copied
-            // about cost 3 µs of its 25
+            // `−M⁻¹ B` (`B`'s zeros skipped) straight into the result, built in
+            // place: the G1's 35 × 35 matrices copied cost about 0.5 µs of its 25
             (Kind::ForwardDynamicsDerivatives, Width::One) => quote! {
                 let qdd = Self::forward_dynamics(q, #v, tau);
                 let q_ddot: [#t; #n] = qdd.into();
@@ -364,24 +358,32 @@ impl Target {
                 #krate::linalg::negated_product(#n, fd.minv.as_slice(), r.dtau_dq.as_slice(), fd.dqdd_dq.as_mut_slice());
                 #krate::linalg::negated_product(#n, fd.minv.as_slice(), r.dtau_dqd.as_slice(), fd.dqdd_dqd.as_mut_slice());
             },
-            (Kind::ForwardDynamicsDerivatives, Width::Lanes) => quote! {
-                let (mut qdd, mut minv) = ([#krate::nalgebra::SVector::<#t, #n>::zeros(); #LANES], [#krate::nalgebra::SMatrix::<#t, #n, #n>::zeros(); #LANES]);
-                let zero = #krate::nalgebra::SMatrix::<#t, #n, #n>::zeros();
-                let mut r = [#krate::RneaDerivatives { dtau_dq: zero, dtau_dqd: zero }; #LANES];
-                Self::forward_dynamics_lanes(q, qd, tau, &mut qdd);
-                let q_ddot: [[#t; #n]; #LANES] = core::array::from_fn(|l| qdd[l].into());
-                Self::rnea_derivatives_lanes(q, qd, &q_ddot, &mut r);
-                Self::inverse_mass_matrix_lanes(q, &mut minv);
-                #product
-                for (l, o) in out.iter_mut().enumerate() {
-                    *o = #krate::ForwardDynamicsDerivatives {
-                        qdd: qdd[l],
-                        dqdd_dq: product(&minv[l], &r[l].dtau_dq),
-                        dqdd_dqd: product(&minv[l], &r[l].dtau_dqd),
-                        minv: minv[l],
-                    };
+            (Kind::ForwardDynamicsDerivatives, Width::Lanes) => {
+                // `−M⁻¹ B`, skipping `B`'s zeros
+                let product = quote!(let product = |minv: &#krate::nalgebra::SMatrix<#t, #n, #n>, b: &#krate::nalgebra::SMatrix<#t, #n, #n>| {
+                    let mut out = #krate::nalgebra::SMatrix::<#t, #n, #n>::zeros();
+                    #krate::linalg::negated_product(#n, minv.as_slice(), b.as_slice(), out.as_mut_slice());
+                    out
+                };);
+                quote! {
+                    let (mut qdd, mut minv) = ([#krate::nalgebra::SVector::<#t, #n>::zeros(); #LANES], [#krate::nalgebra::SMatrix::<#t, #n, #n>::zeros(); #LANES]);
+                    let zero = #krate::nalgebra::SMatrix::<#t, #n, #n>::zeros();
+                    let mut r = [#krate::RneaDerivatives { dtau_dq: zero, dtau_dqd: zero }; #LANES];
+                    Self::forward_dynamics_lanes(q, qd, tau, &mut qdd);
+                    let q_ddot: [[#t; #n]; #LANES] = core::array::from_fn(|l| qdd[l].into());
+                    Self::rnea_derivatives_lanes(q, qd, &q_ddot, &mut r);
+                    Self::inverse_mass_matrix_lanes(q, &mut minv);
+                    #product
+                    for (l, o) in out.iter_mut().enumerate() {
+                        *o = #krate::ForwardDynamicsDerivatives {
+                            qdd: qdd[l],
+                            dqdd_dq: product(&minv[l], &r[l].dtau_dq),
+                            dqdd_dqd: product(&minv[l], &r[l].dtau_dqd),
+                            minv: minv[l],
+                        };
+                    }
                 }
-            },
+            }
             (Kind::ForwardDynamics, Width::One) => {
                 let (nv, nn) = (f.args[1].len, f.args[1].len * f.args[1].len);
                 quote! {

@@ -7,8 +7,9 @@ use crate::Real;
 /// turn, skipping `Bₖⱼ = 0` (forward dynamics' derivatives from RNEA's:
 /// `∂τ/∂q` vanishes for the joints on other branches of a tree, about half of
 /// a humanoid's entries). The rows go in blocks of 32, 16 and 4 (eight, four
-/// and one AVX register of `f64`), each block's sums held in registers over
-/// the whole of `k`: the humanoid's products 2.0 µs each, natively, against
+/// and one AVX register of `f64`; the last block of four overlaps the rows
+/// before it, recomputed equal; below four rows, one by one), each block's
+/// sums held in registers over the whole of `k`: the humanoid's products 2.0 µs each, natively, against
 /// 4.1 when every step loaded and stored `out`. Bit for
 /// bit the dense product's sums, but for the signs of zeros.
 pub fn negated_product<T: Real>(n: usize, minv: &[T], b: &[T], out: &mut [T]) {
@@ -74,16 +75,23 @@ mod tests {
         assert!(out.column(2).iter().all(|x| *x == 0.0));
     }
 
-    /// Every row block and tail (blocks of 16 and 4, the last overlapping,
-    /// and single rows below 4), bit for bit the sums in the order of `k`.
+    /// Every row block and tail (blocks of 32, 16 and 4, the last of four
+    /// overlapping, single rows below 4), bit for bit the sums in the order of
+    /// `k`; a column of zeros gives zeros.
     #[test]
     fn every_size_equals_the_sums_in_order() {
-        for n in 1..=40 {
+        for n in 1..=70 {
             let minv = DMatrix::from_fn(n, n, |i, j| ((i * n + j) as f64 * 0.7).sin());
-            let b =
-                DMatrix::from_fn(n, 2, |i, j| if (i + j) % 3 == 0 { 0.0 } else { (i as f64 - j as f64) * 0.3 + 0.1 });
-            let mut out = DMatrix::from_element(n, 2, f64::NAN);
+            let b = DMatrix::from_fn(n, 3, |i, j| {
+                if (i + j) % 3 == 0 || j == 2 {
+                    0.0
+                } else {
+                    (i as f64 - j as f64) * 0.3 + 0.1
+                }
+            });
+            let mut out = DMatrix::from_element(n, 3, f64::NAN);
             negated_product(n, minv.as_slice(), b.as_slice(), out.as_mut_slice());
+            assert!(out.column(2).iter().all(|x| x.to_bits() == 0), "n = {n}: a column of zeros");
             for j in 0..2 {
                 for i in 0..n {
                     let sum = (0..n).filter(|&k| b[(k, j)] != 0.0).fold(0.0, |s, k| s - minv[(i, k)] * b[(k, j)]);

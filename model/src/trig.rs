@@ -68,7 +68,8 @@ fn zip(f: impl Fn(f64, f64) -> f64, a: Lanes, b: Lanes) -> Lanes {
 /// The constants of [`reduced`], each repeated in the four lanes, so that
 /// every step reads its constant as one full-width memory operand: LLVM
 /// lowers a splat constant with AVX2 to a broadcast, an instruction of its
-/// own each time it is reloaded (85 a call in the Panda's RNEA across lanes).
+/// own each time it is reloaded (85 broadcasts a call in the Panda's RNEA
+/// across lanes).
 #[repr(C, align(32))]
 struct Table {
     frac_2_pi: Lanes,
@@ -122,7 +123,8 @@ fn polynomial(z: Lanes, z2: Lanes, z4: Lanes, c: &[Lanes; 6]) -> Lanes {
     [lane(0), lane(1), lane(2), lane(3)]
 }
 
-/// `r = x − k π/2`: two fused steps, or three exact products (see the module docs).
+/// `r = x − k π/2` in lane `i` (the parts of π/2 from `t`): two fused steps,
+/// or three exact products (see the module docs).
 #[inline(always)]
 fn remainder(x: f64, k: f64, t: &Table, i: usize) -> f64 {
     if FUSED {
