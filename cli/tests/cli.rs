@@ -382,7 +382,7 @@ fn expand_prints_the_generated_code_and_its_operation_counts() {
         ),
         "{code}"
     );
-    assert!(code.contains("// forward_dynamics_derivatives      57      46     4     2        5"), "{code}");
+    assert!(code.contains("// forward_dynamics_derivatives      58      48     4     1        5"), "{code}");
     assert!(code.contains("pub fn inverse_mass_matrix(") && code.contains("pub fn gravity_derivatives("), "{code}");
     let bad = std::process::Command::new(env!("CARGO_BIN_EXE_articulate"))
         .args(["expand", &root("robots/descriptions/planar2r.toml"), "--functions", "fly"])

@@ -342,43 +342,59 @@ impl Target {
         let (t, n, krate) = (self.scalar.tokens(), f.args[1].len, &self.krate);
         let v = Ident::new(f.args[1].name, Span::call_site());
         match (f.kind, w) {
-            // `−M⁻¹ B` (`B`'s zeros skipped) straight into the result, built in
-            // place: the G1's 35 × 35 matrices copied cost about 0.5 µs of its 25
-            (Kind::ForwardDynamicsDerivatives, Width::One) => quote! {
-                let qdd = Self::forward_dynamics(q, #v, tau);
-                let q_ddot: [#t; #n] = qdd.into();
-                let r = Self::rnea_derivatives(q, #v, &q_ddot);
-                let zero = #krate::nalgebra::SMatrix::<#t, #n, #n>::zeros();
-                let mut fd = #krate::ForwardDynamicsDerivatives {
-                    qdd,
-                    dqdd_dq: zero,
-                    dqdd_dqd: zero,
-                    minv: Self::inverse_mass_matrix(q),
+            // `q̈ = M⁻¹ (τ − h)` from the `M⁻¹` it returns (forward dynamics
+            // builds and factors `M` again: 3.3 µs of the G1's 25), then
+            // `−M⁻¹ B` (`B`'s zeros skipped) straight into the result, built
+            // in place (the G1's 35 × 35 matrices copied: about 0.5 µs)
+            (Kind::ForwardDynamicsDerivatives, Width::One) => {
+                let h = match f.floating {
+                    true => quote!(Self::nonlinear_effects(q, #v)),
+                    false => {
+                        let zero = self.scalar.literal(0.0);
+                        quote!(Self::rnea(q, #v, &[#zero; #n]))
+                    }
                 };
-                #krate::linalg::negated_product(#n, fd.minv.as_slice(), r.dtau_dq.as_slice(), fd.dqdd_dq.as_mut_slice());
-                #krate::linalg::negated_product(#n, fd.minv.as_slice(), r.dtau_dqd.as_slice(), fd.dqdd_dqd.as_mut_slice());
-            },
+                quote! {
+                    let h = #h;
+                    let minv = Self::inverse_mass_matrix(q);
+                    let b: [#t; #n] = core::array::from_fn(|i| h[i] - tau[i]);
+                    let mut qdd = #krate::nalgebra::SVector::<#t, #n>::zeros();
+                    #krate::linalg::negated_product(#n, minv.as_slice(), &b, qdd.as_mut_slice());
+                    let q_ddot: [#t; #n] = qdd.into();
+                    let r = Self::rnea_derivatives(q, #v, &q_ddot);
+                    let zero = #krate::nalgebra::SMatrix::<#t, #n, #n>::zeros();
+                    let mut fd = #krate::ForwardDynamicsDerivatives { qdd, dqdd_dq: zero, dqdd_dqd: zero, minv };
+                    #krate::linalg::negated_product(#n, fd.minv.as_slice(), r.dtau_dq.as_slice(), fd.dqdd_dq.as_mut_slice());
+                    #krate::linalg::negated_product(#n, fd.minv.as_slice(), r.dtau_dqd.as_slice(), fd.dqdd_dqd.as_mut_slice());
+                }
+            }
             (Kind::ForwardDynamicsDerivatives, Width::Lanes) => {
                 // `−M⁻¹ B`, skipping `B`'s zeros
-                let product = quote!(let product = |minv: &#krate::nalgebra::SMatrix<#t, #n, #n>, b: &#krate::nalgebra::SMatrix<#t, #n, #n>| {
+                let product = quote!(let product = |minv: &#krate::nalgebra::SMatrix<#t, #n, #n>, b: &[#t]| {
                     let mut out = #krate::nalgebra::SMatrix::<#t, #n, #n>::zeros();
-                    #krate::linalg::negated_product(#n, minv.as_slice(), b.as_slice(), out.as_mut_slice());
+                    #krate::linalg::negated_product(#n, minv.as_slice(), b, out.as_mut_slice());
                     out
                 };);
                 quote! {
-                    let (mut qdd, mut minv) = ([#krate::nalgebra::SVector::<#t, #n>::zeros(); #LANES], [#krate::nalgebra::SMatrix::<#t, #n, #n>::zeros(); #LANES]);
                     let zero = #krate::nalgebra::SMatrix::<#t, #n, #n>::zeros();
+                    let (mut h, mut minv) = ([#krate::nalgebra::SVector::<#t, #n>::zeros(); #LANES], [zero; #LANES]);
                     let mut r = [#krate::RneaDerivatives { dtau_dq: zero, dtau_dqd: zero }; #LANES];
-                    Self::forward_dynamics_lanes(q, qd, tau, &mut qdd);
+                    Self::rnea_lanes(q, qd, &[[0.0; #n]; #LANES], &mut h);
+                    Self::inverse_mass_matrix_lanes(q, &mut minv);
+                    let qdd: [#krate::nalgebra::SVector<#t, #n>; #LANES] = core::array::from_fn(|l| {
+                        let b: [#t; #n] = core::array::from_fn(|i| h[l][i] - tau[l][i]);
+                        let mut qdd = #krate::nalgebra::SVector::<#t, #n>::zeros();
+                        #krate::linalg::negated_product(#n, minv[l].as_slice(), &b, qdd.as_mut_slice());
+                        qdd
+                    });
                     let q_ddot: [[#t; #n]; #LANES] = core::array::from_fn(|l| qdd[l].into());
                     Self::rnea_derivatives_lanes(q, qd, &q_ddot, &mut r);
-                    Self::inverse_mass_matrix_lanes(q, &mut minv);
                     #product
                     for (l, o) in out.iter_mut().enumerate() {
                         *o = #krate::ForwardDynamicsDerivatives {
                             qdd: qdd[l],
-                            dqdd_dq: product(&minv[l], &r[l].dtau_dq),
-                            dqdd_dqd: product(&minv[l], &r[l].dtau_dqd),
+                            dqdd_dq: product(&minv[l], r[l].dtau_dq.as_slice()),
+                            dqdd_dqd: product(&minv[l], r[l].dtau_dqd.as_slice()),
                             minv: minv[l],
                         };
                     }

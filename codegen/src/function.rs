@@ -172,9 +172,7 @@ impl Kind {
     /// twice as much to compile.
     pub fn calls(self) -> &'static [Kind] {
         match self {
-            Kind::ForwardDynamicsDerivatives => {
-                &[Kind::ForwardDynamics, Kind::RneaDerivatives, Kind::InverseMassMatrix]
-            }
+            Kind::ForwardDynamicsDerivatives => &[Kind::Rnea, Kind::RneaDerivatives, Kind::InverseMassMatrix],
             _ => &[],
         }
     }
@@ -266,7 +264,7 @@ impl Kind {
                 "`∂τ/∂q` and `∂τ/∂q̇` of inverse dynamics `τ = RNEA(q, q̇, q̈)` (`∂τ/∂q̈ = M(q)`; analytical, Carpentier & Mansard 2018)."
             }
             Kind::ForwardDynamicsDerivatives => {
-                "Forward dynamics `q̈` and its derivatives `∂q̈/∂q = −M⁻¹ ∂τ/∂q`, `∂q̈/∂q̇ = −M⁻¹ ∂τ/∂q̇` (RNEA's at `q̈`), `∂q̈/∂τ = M⁻¹`: `forward_dynamics`, `rnea_derivatives` and `inverse_mass_matrix`, and the two products."
+                "Forward dynamics `q̈` and its derivatives `∂q̈/∂q = −M⁻¹ ∂τ/∂q`, `∂q̈/∂q̇ = −M⁻¹ ∂τ/∂q̇` (RNEA's at `q̈`), `∂q̈/∂τ = M⁻¹`: `q̈ = M⁻¹ (τ − h)` from `inverse_mass_matrix` and `rnea` at `q̈ = 0`, `rnea_derivatives` at `q̈`, and the two products."
             }
             Kind::GravityDerivatives => "`∂g/∂q` of the gravity torques.",
             Kind::InverseMassMatrix => "The inverse of the joint-space inertia matrix, `M(q)⁻¹` (an unrolled `Lᵀ D L`).",
@@ -299,7 +297,7 @@ impl Kind {
             Kind::ForwardDynamics => "Forward dynamics `a = M(q)⁻¹ (τ − C(q, v) v − g(q))`: `mass_matrix`, `nonlinear_effects` and `solve_mass_matrix` (`Lᵀ D L`, from the leaves to the base).",
             Kind::KineticEnergy => "Kinetic energy `½ vᵀ M(q) v`.",
             Kind::RneaDerivatives => "`∂τ/∂q` and `∂τ/∂v` of inverse dynamics `τ = RNEA(q, v, a)`, `q` in its tangent (column `c` along `q ⊕ ε e_c`: the base's displacement and rotation in base axes, then the joints; Pinocchio's convention); `∂τ/∂a = M(q)` (analytical, Carpentier & Mansard 2018).",
-            Kind::ForwardDynamicsDerivatives => "Forward dynamics `a` and its derivatives `∂a/∂q = −M⁻¹ ∂τ/∂q` (`q` in its tangent), `∂a/∂v = −M⁻¹ ∂τ/∂v` (RNEA's at `a`), `∂a/∂τ = M⁻¹`: `forward_dynamics`, `rnea_derivatives` and `inverse_mass_matrix`, and the two products.",
+            Kind::ForwardDynamicsDerivatives => "Forward dynamics `a` and its derivatives `∂a/∂q = −M⁻¹ ∂τ/∂q` (`q` in its tangent), `∂a/∂v = −M⁻¹ ∂τ/∂v` (RNEA's at `a`), `∂a/∂τ = M⁻¹`: `a = M⁻¹ (τ − h)` from `inverse_mass_matrix` and `nonlinear_effects`, `rnea_derivatives` at `a`, and the two products.",
             Kind::InverseMassMatrix => "The inverse of the mass matrix, `M(q)⁻¹` (`Lᵀ D L` from the leaves to the base, on unit right-hand sides).",
             Kind::PotentialEnergy => "Potential energy `−m gᵀ c(q)`.",
             k => k.doc(),
@@ -589,7 +587,7 @@ fn evaluate_floating(
             out.extend(floating_mass_matrix_inverse(fl::crba(model, data, &args[0])?.clone())?);
             Shape::Matrix(nv, nv)
         }
-        // composed of forward_dynamics, rnea_derivatives and inverse_mass_matrix ([`Kind::calls`])
+        // composed of nonlinear_effects, rnea_derivatives and inverse_mass_matrix ([`Function::calls`])
         Kind::ForwardDynamicsDerivatives => Shape::ForwardDynamicsDerivatives(nv),
         Kind::CenterOfMass => {
             out.extend(fl::center_of_mass(model, data, &args[0])?.iter().copied());
@@ -953,7 +951,9 @@ impl Function {
         match (self.floating, self.kind) {
             (true, Kind::ForwardDynamics) => &[Kind::MassMatrix, Kind::NonlinearEffects, Kind::SolveMassMatrix],
             (true, Kind::CentroidalMomentum) => &[Kind::CentroidalMomentumMatrix],
-            (true, Kind::ForwardDynamicsDerivatives) => Kind::ForwardDynamicsDerivatives.calls(),
+            (true, Kind::ForwardDynamicsDerivatives) => {
+                &[Kind::NonlinearEffects, Kind::RneaDerivatives, Kind::InverseMassMatrix]
+            }
             (true, _) => &[],
             (false, k) => k.calls(),
         }

@@ -205,17 +205,18 @@ fn compose(traced: &mut [Function]) {
 }
 
 /// The operations a composed function adds to those it calls: for forward
-/// dynamics' derivatives, `−M⁻¹ ∂τ/∂q` and `−M⁻¹ ∂τ/∂q̇`, `n` multiplications
-/// and subtractions for each entry of `∂τ/∂q` and `∂τ/∂q̇` not structurally
-/// zero (`linalg::negated_product` skips the zeros); on a floating base,
-/// forward dynamics' `τ − h` and the centroidal momentum's `A_g v`.
+/// dynamics' derivatives, `q̈ = M⁻¹ (τ − h)` (`n` subtractions, `n²`
+/// multiplications and additions) and `−M⁻¹ ∂τ/∂q`, `−M⁻¹ ∂τ/∂q̇`, `n`
+/// multiplications and subtractions for each entry of `∂τ/∂q` and `∂τ/∂q̇` not
+/// structurally zero (`linalg::negated_product` skips the zeros); on a
+/// floating base, forward dynamics' `τ − h` and the centroidal momentum's `A_g v`.
 fn products(traced: &[Function], f: &Function) -> Counts {
     let n = f.args.last().map_or(f.dof, |a| a.len);
     match f.kind {
         Kind::ForwardDynamicsDerivatives => {
             let r = traced.iter().find(|r| r.kind == Kind::RneaDerivatives).expect("called functions are traced");
             let nonzero = r.outputs.iter().filter(|&&o| r.graph.node(o).constant() != Some(0.0)).count();
-            Counts { mul: n * nonzero, add: n * nonzero, ..Counts::default() }
+            Counts { mul: n * nonzero + n * n, add: n * nonzero + n * n + n, ..Counts::default() }
         }
         Kind::ForwardDynamics => Counts { add: n, ..Counts::default() },
         Kind::CentroidalMomentum => Counts { mul: 6 * n, add: 6 * (n - 1), ..Counts::default() },

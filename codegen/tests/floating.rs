@@ -178,7 +178,7 @@ fn the_floating_functions_of_anymal_and_g1_equal_the_engine() {
 /// [`Kind::FLOATING_DERIVATIVES`] order (forward dynamics' composed: the
 /// functions it calls and its two `nv × nv` products), asserted exactly.
 const FLOATING_DERIVATIVE_COUNTS: [(usize, usize); 6] =
-    [(4493, 4741), (16148, 15837), (2376, 2104), (13786, 13800), (72064, 69921), (9650, 8484)];
+    [(4493, 4741), (14954, 14766), (2376, 2104), (13786, 13800), (68158, 66689), (9650, 8484)];
 
 /// `derivatives = true` on a floating base: RNEA's derivatives and `M⁻¹` equal
 /// the engine's at random states; forward dynamics' derivatives are composed of
