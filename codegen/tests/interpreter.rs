@@ -170,7 +170,7 @@ fn traced(model: &Model) -> Vec<Function> {
     functions(model, &Spec::new("R")).unwrap()
 }
 
-/// What `derivatives = true` adds (and `forward_dynamics`, which
+/// What `derivatives = true` adds (and `rnea`, which
 /// `forward_dynamics_derivatives` calls).
 fn derivatives_only(model: &Model) -> Vec<Function> {
     functions(model, &Spec { functions: Kind::DERIVATIVES.to_vec(), ..Spec::new("R") }).unwrap()
@@ -432,8 +432,9 @@ fn the_expansion_is_deterministic() {
 
 /// The derivatives' operation counts (mul, add, neg, div, sin/cos) in
 /// `Kind::DERIVATIVES` order: `rnea_derivatives`, `forward_dynamics_derivatives`
-/// (`forward_dynamics`, `rnea_derivatives` and `inverse_mass_matrix`, which it
-/// calls, and its two products `−M⁻¹ B` over `B`'s entries not structurally zero),
+/// (`rnea`, `inverse_mass_matrix` and `rnea_derivatives`, which it calls,
+/// `q̈ = M⁻¹ (τ − h)`, and its two products `−M⁻¹ B` over `B`'s entries not
+/// structurally zero),
 /// `gravity_derivatives`, `inverse_mass_matrix`.
 #[rustfmt::skip]
 const DERIVATIVE_COUNTS: [(&str, [[usize; 5]; 4]); 8] = [
