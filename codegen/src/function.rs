@@ -167,9 +167,9 @@ impl Kind {
 
     /// The generated functions this one calls instead of unrolling them again
     /// (they are generated with it): forward dynamics' derivatives are
-    /// `forward_dynamics`, RNEA's derivatives at its `q̈` and `M⁻¹`, multiplied;
-    /// one straight-line function of all of it would cost as much to run and
-    /// twice as much to compile.
+    /// `q̈ = M⁻¹ (τ − h)` from `M⁻¹` and `rnea` at `q̈ = 0`, RNEA's derivatives
+    /// at that `q̈`, multiplied by `M⁻¹`; one straight-line function of all of
+    /// it would cost as much to run and twice as much to compile.
     pub fn calls(self) -> &'static [Kind] {
         match self {
             Kind::ForwardDynamicsDerivatives => &[Kind::Rnea, Kind::RneaDerivatives, Kind::InverseMassMatrix],
