@@ -341,6 +341,22 @@ impl Target {
     fn composed_statements(&self, f: &Function, w: Width) -> TokenStream {
         let (t, n, krate) = (self.scalar.tokens(), f.args[1].len, &self.krate);
         let v = Ident::new(f.args[1].name, Span::call_site());
+        // `M⁻¹ (τ − h)`, as `−M⁻¹ (h − τ)`
+        let accelerate = |minv: TokenStream, h: TokenStream, tau: TokenStream| {
+            quote!({
+                let b: [#t; #n] = core::array::from_fn(|i| #h[i] - #tau[i]);
+                let mut qdd = #krate::nalgebra::SVector::<#t, #n>::zeros();
+                #krate::linalg::negated_product(#n, #minv.as_slice(), &b, qdd.as_mut_slice());
+                qdd
+            })
+        };
+        // `∂q̈/∂q = −M⁻¹ ∂τ/∂q`, `∂q̈/∂q̇ = −M⁻¹ ∂τ/∂q̇` into `fd`, from RNEA's `r`
+        let products = |fd: TokenStream, r: TokenStream| {
+            quote! {
+                #krate::linalg::negated_product(#n, #fd.minv.as_slice(), #r.dtau_dq.as_slice(), #fd.dqdd_dq.as_mut_slice());
+                #krate::linalg::negated_product(#n, #fd.minv.as_slice(), #r.dtau_dqd.as_slice(), #fd.dqdd_dqd.as_mut_slice());
+            }
+        };
         match (f.kind, w) {
             // `q̈ = M⁻¹ (τ − h)` from the `M⁻¹` it returns (forward dynamics
             // builds and factors `M` again: 3.3 µs of the G1's 25), then
@@ -354,49 +370,35 @@ impl Target {
                         quote!(Self::rnea(q, #v, &[#zero; #n]))
                     }
                 };
+                let (qdd, products) =
+                    (accelerate(quote!(minv), quote!(h), quote!(tau)), products(quote!(fd), quote!(r)));
                 quote! {
                     let h = #h;
                     let minv = Self::inverse_mass_matrix(q);
-                    let b: [#t; #n] = core::array::from_fn(|i| h[i] - tau[i]);
-                    let mut qdd = #krate::nalgebra::SVector::<#t, #n>::zeros();
-                    #krate::linalg::negated_product(#n, minv.as_slice(), &b, qdd.as_mut_slice());
+                    let qdd = #qdd;
                     let q_ddot: [#t; #n] = qdd.into();
                     let r = Self::rnea_derivatives(q, #v, &q_ddot);
                     let zero = #krate::nalgebra::SMatrix::<#t, #n, #n>::zeros();
                     let mut fd = #krate::ForwardDynamicsDerivatives { qdd, dqdd_dq: zero, dqdd_dqd: zero, minv };
-                    #krate::linalg::negated_product(#n, fd.minv.as_slice(), r.dtau_dq.as_slice(), fd.dqdd_dq.as_mut_slice());
-                    #krate::linalg::negated_product(#n, fd.minv.as_slice(), r.dtau_dqd.as_slice(), fd.dqdd_dqd.as_mut_slice());
+                    #products
                 }
             }
+            // the same, each step across the lanes
             (Kind::ForwardDynamicsDerivatives, Width::Lanes) => {
-                // `−M⁻¹ B`, skipping `B`'s zeros
-                let product = quote!(let product = |minv: &#krate::nalgebra::SMatrix<#t, #n, #n>, b: &[#t]| {
-                    let mut out = #krate::nalgebra::SMatrix::<#t, #n, #n>::zeros();
-                    #krate::linalg::negated_product(#n, minv.as_slice(), b, out.as_mut_slice());
-                    out
-                };);
+                let qdd = accelerate(quote!(minv[l]), quote!(h[l]), quote!(tau[l]));
+                let products = products(quote!(o), quote!(r[l]));
                 quote! {
                     let zero = #krate::nalgebra::SMatrix::<#t, #n, #n>::zeros();
                     let (mut h, mut minv) = ([#krate::nalgebra::SVector::<#t, #n>::zeros(); #LANES], [zero; #LANES]);
                     let mut r = [#krate::RneaDerivatives { dtau_dq: zero, dtau_dqd: zero }; #LANES];
                     Self::rnea_lanes(q, qd, &[[0.0; #n]; #LANES], &mut h);
                     Self::inverse_mass_matrix_lanes(q, &mut minv);
-                    let qdd: [#krate::nalgebra::SVector<#t, #n>; #LANES] = core::array::from_fn(|l| {
-                        let b: [#t; #n] = core::array::from_fn(|i| h[l][i] - tau[l][i]);
-                        let mut qdd = #krate::nalgebra::SVector::<#t, #n>::zeros();
-                        #krate::linalg::negated_product(#n, minv[l].as_slice(), &b, qdd.as_mut_slice());
-                        qdd
-                    });
+                    let qdd: [#krate::nalgebra::SVector<#t, #n>; #LANES] = core::array::from_fn(|l| #qdd);
                     let q_ddot: [[#t; #n]; #LANES] = core::array::from_fn(|l| qdd[l].into());
                     Self::rnea_derivatives_lanes(q, qd, &q_ddot, &mut r);
-                    #product
                     for (l, o) in out.iter_mut().enumerate() {
-                        *o = #krate::ForwardDynamicsDerivatives {
-                            qdd: qdd[l],
-                            dqdd_dq: product(&minv[l], r[l].dtau_dq.as_slice()),
-                            dqdd_dqd: product(&minv[l], r[l].dtau_dqd.as_slice()),
-                            minv: minv[l],
-                        };
+                        *o = #krate::ForwardDynamicsDerivatives { qdd: qdd[l], dqdd_dq: zero, dqdd_dqd: zero, minv: minv[l] };
+                        #products
                     }
                 }
             }
